@@ -1,0 +1,165 @@
+//! One intersection's controller: a sans-IO state machine, detector demand in, lamps out.
+//!
+//! Each [`Controller::step`] is one control tick: the signal timing moves on, then the method's
+//! rule decides whether the resting green ends. A light that changed on this tick is not decided
+//! again until the next one (otherwise a rule could flip it straight back).
+
+use rand_core::Rng;
+
+use crate::demand::Demand;
+use crate::group::Group;
+use crate::method::Method;
+use crate::methods::fixed_time::FixedTimePlan;
+use crate::methods::optim::Site;
+use crate::methods::sotl::{Sotl, SotlVariant};
+use crate::methods::{cut_off, marching, no_corr, optim};
+use crate::params::{Params, ParamsError};
+use crate::signal::{Lamps, SignalState, SignalTiming};
+use crate::time::Instant;
+
+/// The rule that decides when a green ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+enum Rule {
+    FixedTime(FixedTimePlan),
+    Sotl(Sotl),
+    CutOff,
+}
+
+/// One intersection's controller running one [`Method`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Controller {
+    method: Method,
+    params: Params,
+    rule: Rule,
+    timing: SignalTiming,
+    /// True until the first step after construction or reset: that tick counts as a change.
+    fresh: bool,
+}
+
+impl Controller {
+    /// A controller for the intersection at `site`, whose first [`step`](Self::step) is at
+    /// `start`. `rng` is drawn from only by no-corr (its offset); `site` is read only by optim.
+    ///
+    /// Fixed-time methods join their plan at `start`'s position; the demand methods start
+    /// with group A green.
+    ///
+    /// # Errors
+    /// [`ParamsError`] when `params` fail [`Params::validate`].
+    pub fn new(
+        method: Method,
+        params: Params,
+        site: Site,
+        start: Instant,
+        rng: &mut impl Rng,
+    ) -> Result<Controller, ParamsError> {
+        let params = params.validate()?;
+        let rule = match method {
+            Method::Marching => Rule::FixedTime(marching::plan(&params, Instant::ZERO)),
+            Method::Optim => Rule::FixedTime(optim::plan(&params, site, Instant::ZERO)),
+            Method::NoCorr => Rule::FixedTime(no_corr::plan(&params, Instant::ZERO, rng)),
+            Method::SotlRequest => Rule::Sotl(Sotl::new(SotlVariant::Request)),
+            Method::SotlPhase => Rule::Sotl(Sotl::new(SotlVariant::Phase)),
+            Method::SotlPlatoon => Rule::Sotl(Sotl::new(SotlVariant::Platoon)),
+            Method::CutOff => Rule::CutOff,
+        };
+        Ok(Controller::with_rule(method, params, rule, start))
+    }
+
+    /// A controller running `plan` whatever its method is called; used for the paper's
+    /// "faulty" intersections, which keep a random fixed phase.
+    ///
+    /// # Errors
+    /// [`ParamsError`] when `params` fail [`Params::validate`].
+    pub fn fixed_time(
+        method: Method,
+        params: Params,
+        plan: FixedTimePlan,
+        start: Instant,
+    ) -> Result<Controller, ParamsError> {
+        let params = params.validate()?;
+        Ok(Controller::with_rule(method, params, Rule::FixedTime(plan), start))
+    }
+
+    fn with_rule(method: Method, params: Params, rule: Rule, start: Instant) -> Controller {
+        let state = match rule {
+            Rule::FixedTime(plan) => plan.state_at(start, &params),
+            Rule::Sotl(_) | Rule::CutOff => {
+                SignalState::Green { group: Group::A, elapsed: crate::time::Ticks::ZERO }
+            }
+        };
+        Controller { method, params, rule, timing: SignalTiming::starting_in(&params, state), fresh: true }
+    }
+
+    /// One control tick at `now` with this tick's detector `demand`; returns the lamps to show.
+    pub fn step(&mut self, now: Instant, demand: &Demand) -> Lamps {
+        let began = if self.fresh {
+            self.fresh = false;
+            true
+        } else {
+            self.timing.advance()
+        };
+        if let Some((green, phi)) = self.timing.green() {
+            let ends = match &mut self.rule {
+                // The clock alone decides: a plan can never flip a green straight back.
+                Rule::FixedTime(plan) => plan.green_ends(now, green),
+                Rule::Sotl(sotl) => sotl.tick(&self.params, green, phi, demand, !began),
+                Rule::CutOff => !began && cut_off::green_ends(&self.params, green, phi, demand),
+            };
+            if ends {
+                self.timing.end_green();
+            }
+        }
+        self.timing.lamps()
+    }
+
+    /// Restarts lights and counters as at power-on, at `now` (the paper's reset experiment):
+    /// demand methods return to group A green with `κ = 0`, fixed-time plans restart their
+    /// cycle at `now` with their own offset. Lamps jump; a field cabinet goes through its
+    /// start-up sequence instead.
+    pub fn reset(&mut self, now: Instant) {
+        let rule = match self.rule {
+            Rule::FixedTime(plan) => Rule::FixedTime(plan.restarted(now)),
+            Rule::Sotl(mut sotl) => {
+                sotl.reset();
+                Rule::Sotl(sotl)
+            }
+            Rule::CutOff => Rule::CutOff,
+        };
+        *self = Controller::with_rule(self.method, self.params, rule, now);
+    }
+
+    /// The method this controller runs.
+    #[must_use]
+    pub const fn method(&self) -> Method {
+        self.method
+    }
+
+    /// The validated parameters.
+    #[must_use]
+    pub const fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The signal timing's state after the last step.
+    #[must_use]
+    pub const fn state(&self) -> SignalState {
+        self.timing.state()
+    }
+
+    /// The lamps shown since the last step.
+    #[must_use]
+    pub const fn lamps(&self) -> Lamps {
+        self.timing.lamps()
+    }
+
+    /// The sotl counter `κ` (0 for methods without one).
+    #[must_use]
+    pub const fn kappa(&self) -> u32 {
+        match &self.rule {
+            Rule::Sotl(sotl) => sotl.kappa(),
+            Rule::FixedTime(_) | Rule::CutOff => 0,
+        }
+    }
+}

@@ -1,0 +1,63 @@
+//! # sotl-firmware: self-organizing traffic-light controllers
+//!
+//! Every control method of C. Gershenson, *Self-Organizing Traffic Lights* (Complex Systems 16,
+//! 2005) as a `no_std`, fixed-memory, sans-IO state machine: the caller passes time and detector
+//! readings in and gets lamp states out. No clock, no heap, no global state.
+//!
+//! ## Layers
+//! - [`time`]: [`Instant`] and [`Ticks`], passed in by the caller.
+//! - [`detector`]: inductive loops ([`detector::LoopDetector`]) and detection zones, or ideal
+//!   zone counts, producing an [`ApproachDemand`] per approach.
+//! - [`methods`]: the seven rules (`marching optim sotl-request sotl-phase sotl-platoon
+//!   cut-off no-corr`), which only decide *when* a green ends.
+//! - [`signal`]: [`SignalTiming`], the only thing that changes lamps: green → yellow →
+//!   all-red → other green, never two groups permissive.
+//! - [`Controller`]: one intersection, a method and its timing.
+//!
+//! ## Cargo features
+//! | feature | default | what it does |
+//! |---|---|---|
+//! | `defmt` | no | derives `defmt::Format` on the public types, for logging on a board |
+//!
+//! ## Example
+//! ```
+//! use sotl_firmware::{ApproachDemand, Controller, Demand, Instant, Method, Params, Site, Aspect};
+//! # struct Zero; impl rand_core::TryRng for Zero { type Error = core::convert::Infallible;
+//! #   fn try_next_u32(&mut self) -> Result<u32, Self::Error> { Ok(0) }
+//! #   fn try_next_u64(&mut self) -> Result<u64, Self::Error> { Ok(0) }
+//! #   fn try_fill_bytes(&mut self, d: &mut [u8]) -> Result<(), Self::Error> { d.fill(0); Ok(()) } }
+//! let mut c = Controller::new(Method::SotlRequest, Params::PAPER, Site::default(), Instant(0), &mut Zero)?;
+//! // Ten cars wait at B's red: κ grows by 10 a tick and reaches θ = 41 on the fifth tick.
+//! let demand = Demand::new(ApproachDemand::default(), ApproachDemand { approaching: 10, ..Default::default() });
+//! for t in 0..4 { assert_eq!(c.step(Instant(t), &demand).a, Aspect::Green); }
+//! assert_eq!(c.step(Instant(4), &demand).a, Aspect::Yellow);
+//! assert_eq!(c.step(Instant(5), &demand).b, Aspect::Green);
+//! # Ok::<(), sotl_firmware::ParamsError>(())
+//! ```
+#![cfg_attr(not(test), no_std)]
+#![deny(unsafe_code)]
+#![warn(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)
+)]
+
+pub mod controller;
+pub mod demand;
+pub mod detector;
+pub mod group;
+pub mod method;
+pub mod methods;
+pub mod params;
+pub mod signal;
+pub mod time;
+
+pub use controller::Controller;
+pub use demand::{ApproachDemand, Demand};
+pub use group::{Group, PerGroup};
+pub use method::{Method, UnknownMethod};
+pub use methods::fixed_time::FixedTimePlan;
+pub use methods::optim::Site;
+pub use params::{Params, ParamsError};
+pub use signal::{Aspect, Lamps, SignalState, SignalTiming};
+pub use time::{Instant, Ticks};

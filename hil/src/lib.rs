@@ -1,0 +1,1 @@
+//! sotl-hil (filled by a later issue).

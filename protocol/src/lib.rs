@@ -1,0 +1,1 @@
+//! sotl-protocol (filled by a later issue).

@@ -1,0 +1,1 @@
+//! sotl-sim (filled by a later issue).

@@ -1,0 +1,1 @@
+//! sotl-tests (filled by a later issue).
