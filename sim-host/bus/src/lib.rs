@@ -1,0 +1,1 @@
+//! sotl-bus (filled by issue 4).
