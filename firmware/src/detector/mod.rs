@@ -1,11 +1,17 @@
 //! Sensing: inductive loops, detection zones, and ideal zone counts behind one interface.
 //!
 //! A controller never sees vehicle positions, only an [`ApproachDemand`](crate::ApproachDemand)
-//! per approach. [`ApproachSensor`] is the interface both front ends implement.
+//! per approach. [`ApproachSensor`] is the interface both front ends implement:
+//! [`IdealApproach`] (exact counts, as in the paper's model) and [`LoopApproach`] (counts derived
+//! from an approach's four loops, each a [`LoopDetector`]).
 
 pub mod ideal;
+pub mod loop_approach;
+pub mod loop_detector;
 
 pub use ideal::IdealApproach;
+pub use loop_approach::{ApproachDiagnostics, LoopApproach, LoopApproachConfig, LoopSample};
+pub use loop_detector::{Edge, LoopConfig, LoopDetector, LoopDiagnostics};
 
 use crate::demand::ApproachDemand;
 

@@ -1,0 +1,220 @@
+//! Detection zones of one approach, derived from four inductive loops.
+//!
+//! Distances count patches upstream of the stop line, 1 being the patch just before the
+//! intersection. The loops:
+//! - **entry** at the far end of the approach zone (`d = L`): a rising edge is a vehicle in;
+//! - **near** at `d = ω`: a rising edge is a vehicle entering the near zone;
+//! - **queue** at `d = λ`: occupied for [`LoopApproachConfig::standing`] ticks means a vehicle
+//!   stands there, so (cars cannot pass each other) at least `λ` vehicles stand in the queue;
+//! - **stop line** at `d = 1`: a falling edge is a vehicle out, into the intersection.
+//!
+//! Zone counts are arrivals minus departures, never below zero. Gapless vehicles merge on a loop,
+//! so counts from loops can fall short of the truth; the simulator measures the difference.
+
+use crate::demand::ApproachDemand;
+use crate::detector::ApproachSensor;
+use crate::detector::loop_detector::{Edge, LoopConfig, LoopDetector, LoopDiagnostics};
+use crate::time::Ticks;
+
+/// The presence of each of an approach's loops on one tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct LoopSample {
+    /// Entry loop, at the far end of the approach zone.
+    pub entry: bool,
+    /// Near loop, `ω` patches from the stop line.
+    pub near: bool,
+    /// Queue loop, `λ` patches from the stop line.
+    pub queue: bool,
+    /// Stop-line loop, on the patch before the intersection.
+    pub stop: bool,
+}
+
+/// Configuration of an approach's loops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct LoopApproachConfig {
+    /// Debouncing and diagnostics of every loop.
+    pub loops: LoopConfig,
+    /// Queue length `λ` the queue loop stands for (its distance from the stop line).
+    pub lambda: u16,
+    /// Continuous presence that means a vehicle stands on the queue or stop-line loop.
+    pub standing: Ticks,
+}
+
+impl LoopApproachConfig {
+    /// The simulator profile for queue length `lambda`: [`LoopConfig::SIMULATION`], and a
+    /// vehicle counts as standing after 3 ticks on one patch (a moving car crosses a patch in
+    /// one tick at full speed; the model's acceleration of 0.099 keeps a starting car on its
+    /// patch for a few ticks, which this threshold accepts as standing).
+    #[must_use]
+    pub const fn simulation(lambda: u16) -> LoopApproachConfig {
+        LoopApproachConfig { loops: LoopConfig::SIMULATION, lambda, standing: Ticks(3) }
+    }
+}
+
+/// Which of an approach's loops report a diagnostic.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ApproachDiagnostics {
+    /// The entry loop's diagnostics.
+    pub entry: LoopDiagnostics,
+    /// The near loop's diagnostics.
+    pub near: LoopDiagnostics,
+    /// The queue loop's diagnostics.
+    pub queue: LoopDiagnostics,
+    /// The stop-line loop's diagnostics.
+    pub stop: LoopDiagnostics,
+}
+
+impl ApproachDiagnostics {
+    /// True when any loop of the approach reports a diagnostic.
+    #[must_use]
+    pub const fn any(&self) -> bool {
+        self.entry.any() || self.near.any() || self.queue.any() || self.stop.any()
+    }
+}
+
+/// One approach's loops and the zone counts derived from them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct LoopApproach {
+    config: LoopApproachConfig,
+    entry: LoopDetector,
+    near: LoopDetector,
+    queue: LoopDetector,
+    stop: LoopDetector,
+    in_zone: u16,
+    in_near: u16,
+}
+
+impl LoopApproach {
+    /// An approach with empty zones.
+    #[must_use]
+    pub const fn new(config: LoopApproachConfig) -> LoopApproach {
+        let l = LoopDetector::new(config.loops);
+        LoopApproach { config, entry: l, near: l, queue: l, stop: l, in_zone: 0, in_near: 0 }
+    }
+
+    /// Feeds this tick's presence of every loop and updates the zone counts.
+    pub fn sample(&mut self, s: LoopSample) {
+        let entered = self.entry.sample(s.entry) == Edge::Rising;
+        let entered_near = self.near.sample(s.near) == Edge::Rising;
+        self.queue.sample(s.queue);
+        let left = self.stop.sample(s.stop) == Edge::Falling;
+        if entered {
+            self.in_zone = self.in_zone.saturating_add(1);
+        }
+        if entered_near {
+            self.in_near = self.in_near.saturating_add(1);
+        }
+        if left {
+            self.in_zone = self.in_zone.saturating_sub(1);
+            self.in_near = self.in_near.saturating_sub(1);
+        }
+        // The near zone lies inside the approach zone.
+        self.in_zone = self.in_zone.max(self.in_near);
+    }
+
+    /// Clears the zone counts (the zone is known empty, or after a reset).
+    pub const fn clear(&mut self) {
+        self.in_zone = 0;
+        self.in_near = 0;
+    }
+
+    /// The diagnostics of the four loops.
+    #[must_use]
+    pub const fn diagnostics(&self) -> ApproachDiagnostics {
+        ApproachDiagnostics {
+            entry: self.entry.diagnostics(),
+            near: self.near.diagnostics(),
+            queue: self.queue.diagnostics(),
+            stop: self.stop.diagnostics(),
+        }
+    }
+
+    /// The loops, in the order entry, near, queue, stop line.
+    #[must_use]
+    pub const fn loops(&self) -> [&LoopDetector; 4] {
+        [&self.entry, &self.near, &self.queue, &self.stop]
+    }
+
+    fn standing_lower_bound(&self) -> u16 {
+        let standing = self.config.standing;
+        if self.queue.occupied() && self.queue.presence_run() >= standing {
+            self.config.lambda
+        } else if self.stop.occupied() && self.stop.presence_run() >= standing {
+            1
+        } else {
+            0
+        }
+    }
+}
+
+impl ApproachSensor for LoopApproach {
+    fn demand(&self) -> ApproachDemand {
+        ApproachDemand { approaching: self.in_zone, near: self.in_near, stopped: self.standing_lower_bound() }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const fn s(entry: bool, near: bool, queue: bool, stop: bool) -> LoopSample {
+        LoopSample { entry, near, queue, stop }
+    }
+
+    #[test]
+    fn a_car_passing_through_is_counted_in_then_out() {
+        let mut a = LoopApproach::new(LoopApproachConfig::simulation(3));
+        a.sample(s(true, false, false, false));
+        assert_eq!(a.demand().approaching, 1);
+        assert_eq!(a.demand().near, 0);
+        a.sample(s(false, false, false, false));
+        a.sample(s(false, true, false, false));
+        assert_eq!(a.demand(), ApproachDemand { approaching: 1, near: 1, stopped: 0 });
+        a.sample(s(false, false, true, false));
+        a.sample(s(false, false, false, true));
+        assert_eq!(a.demand().approaching, 1, "still on the stop-line patch");
+        a.sample(s(false, false, false, false));
+        assert_eq!(a.demand(), ApproachDemand::default());
+    }
+
+    #[test]
+    fn a_standing_queue_reports_lambda_stopped() {
+        let mut a = LoopApproach::new(LoopApproachConfig::simulation(3));
+        for _ in 0..2 {
+            a.sample(s(false, false, true, true));
+        }
+        assert_eq!(a.demand().stopped, 0, "two ticks on a patch is not yet standing");
+        a.sample(s(false, false, true, true));
+        assert_eq!(a.demand().stopped, 3);
+        a.sample(s(false, false, false, true));
+        assert_eq!(a.demand().stopped, 1, "only the stop-line car still stands");
+    }
+
+    #[test]
+    fn departures_never_drive_counts_negative() {
+        let mut a = LoopApproach::new(LoopApproachConfig::simulation(3));
+        a.sample(s(false, false, false, true));
+        a.sample(s(false, false, false, false));
+        assert_eq!(a.demand().approaching, 0);
+        assert_eq!(a.demand().near, 0);
+    }
+
+    #[test]
+    fn stuck_loop_raises_the_approach_diagnostic() {
+        let cfg = LoopApproachConfig {
+            loops: LoopConfig { max_presence: Some(Ticks(4)), ..LoopConfig::SIMULATION },
+            ..LoopApproachConfig::simulation(3)
+        };
+        let mut a = LoopApproach::new(cfg);
+        for _ in 0..5 {
+            a.sample(s(true, false, false, false));
+        }
+        assert!(a.diagnostics().entry.max_presence);
+        assert!(a.diagnostics().any());
+        assert!(!a.diagnostics().stop.any());
+    }
+}
