@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The whole test suite: the README's test command; .ci/run calls exactly this.
+#
+#   tools/test-all.sh
+#
+# On a fresh machine it first installs what the tests need: the Rust targets and components that
+# rust-toolchain.toml lists (through rustup), and the Debian packages (tools/install-deps.sh:
+# installs them as root, else names them and stops). Every tier prints its wall time; a tier that
+# cannot run says why, loudly, and fails the run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+t_all=$(date +%s)
+
+tier() { # tier NAME COMMAND...
+  local name=$1; shift
+  local t0; t0=$(date +%s)
+  printf '\n=== %s\n' "$name"
+  "$@"
+  printf '=== %s: ok (%ss)\n' "$name" "$(( $(date +%s) - t0 ))"
+}
+
+setup() {
+  # rustup installs the pinned toolchain with its targets and components on first use.
+  command -v rustup >/dev/null || { echo "rustup is required (the toolchain is pinned in rust-toolchain.toml)" >&2; exit 3; }
+  rustup toolchain install >/dev/null
+  rustup target list --installed
+  bash tools/install-deps.sh
+}
+
+host_checks() {
+  cargo fmt --all --check
+  cargo clippy --workspace --all-targets --locked -- -D warnings
+  RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked -q
+}
+
+host_tests() {
+  local log=target/test-all-host-tests.log
+  mkdir -p target
+  if ! cargo test --workspace --locked >"$log" 2>&1; then
+    grep -E '^(test |---- |failures:|error)|panicked' "$log" | tail -60
+    echo "host tests FAILED; full log: $log" >&2
+    return 1
+  fi
+  grep -E '^test result' "$log" | awk '{p += $4; f += $6; i += $8} END {printf "host tests: %d passed, %d failed, %d ignored\n", p, f, i}'
+}
+
+thumb_builds() {
+  cargo build --release --locked -p sotl-firmware --target thumbv7em-none-eabihf
+  bash tools/firmware-size.sh
+}
+
+tier "setup (toolchain targets, Debian packages)" setup
+tier "fmt, clippy -D warnings, rustdoc -D warnings" host_checks
+tier "host tests (workspace)" host_tests
+tier "thumbv7em-none-eabihf builds and sizes" thumb_builds
+
+printf '\nALL TIERS PASSED in %ss\n' "$(( $(date +%s) - t_all ))"
