@@ -17,6 +17,15 @@ use crate::params::{Params, ParamsError};
 use crate::signal::{Lamps, SignalState, SignalTiming};
 use crate::time::Instant;
 
+/// True when a demand method's green has reached the maximum green and the red approach has
+/// demand (a green never ends for an empty approach).
+fn max_green_reached(params: &Params, phi: crate::time::Ticks, red: &crate::demand::ApproachDemand) -> bool {
+    match params.max_green {
+        Some(max) => phi >= max && (red.approaching > 0 || red.stopped > 0),
+        None => false,
+    }
+}
+
 /// The rule that decides when a green ends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -101,11 +110,18 @@ impl Controller {
             self.timing.advance()
         };
         if let Some((green, phi)) = self.timing.green() {
+            let capped = !began && max_green_reached(&self.params, phi, demand.get(green.other()));
             let ends = match &mut self.rule {
                 // The clock alone decides: a plan can never flip a green straight back.
                 Rule::FixedTime(plan) => plan.green_ends(now, green),
-                Rule::Sotl(sotl) => sotl.tick(&self.params, green, phi, demand, !began),
-                Rule::CutOff => !began && cut_off::green_ends(&self.params, green, phi, demand),
+                Rule::Sotl(sotl) => {
+                    let ends = sotl.tick(&self.params, green, phi, demand, !began) || capped;
+                    if ends {
+                        sotl.reset();
+                    }
+                    ends
+                }
+                Rule::CutOff => capped || (!began && cut_off::green_ends(&self.params, green, phi, demand)),
             };
             if ends {
                 self.timing.end_green();

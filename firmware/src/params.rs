@@ -32,6 +32,9 @@ pub struct Params {
     pub yellow: Ticks,
     /// All-red clearance between yellow and the next green; the paper uses none.
     pub all_red: Ticks,
+    /// Maximum green of the demand methods: a green this old ends as soon as the red approach
+    /// has demand, so a stuck detector cannot hold it for ever. `None` (the paper) is unbounded.
+    pub max_green: Option<Ticks>,
 }
 
 impl Params {
@@ -47,6 +50,7 @@ impl Params {
         cutoff_min_green: Ticks(20),
         yellow: Ticks(1),
         all_red: Ticks(0),
+        max_green: None,
     };
 
     /// Checks that the signal timing can run these parameters; returns them unchanged if so.
@@ -67,6 +71,11 @@ impl Params {
         }
         if self.lambda == 0 {
             return Err(ParamsError::ZeroLambda);
+        }
+        if let Some(max) = self.max_green
+            && (max.0 < self.phi_min.0 || max.0 < self.cutoff_min_green.0 || max.0 == 0)
+        {
+            return Err(ParamsError::MaxGreenBelowMinimum);
         }
         Ok(self)
     }
@@ -98,6 +107,8 @@ pub enum ParamsError {
     ZeroOmega,
     /// The cut-off queue `λ` must be at least one vehicle.
     ZeroLambda,
+    /// The maximum green must be at least one tick and not below a minimum green.
+    MaxGreenBelowMinimum,
 }
 
 impl fmt::Display for ParamsError {
@@ -107,6 +118,9 @@ impl fmt::Display for ParamsError {
             ParamsError::PeriodTooShort => "period p must exceed yellow + all-red",
             ParamsError::ZeroOmega => "platoon distance omega must be at least 1 patch",
             ParamsError::ZeroLambda => "cut-off queue lambda must be at least 1 vehicle",
+            ParamsError::MaxGreenBelowMinimum => {
+                "maximum green must be at least 1 tick and not below a minimum green"
+            }
         })
     }
 }
@@ -136,5 +150,9 @@ mod tests {
         assert_eq!(omega.validate(), Err(ParamsError::ZeroOmega));
         let lambda = Params { lambda: 0, ..Params::PAPER };
         assert_eq!(lambda.validate(), Err(ParamsError::ZeroLambda));
+        let max = Params { max_green: Some(Ticks(19)), ..Params::PAPER };
+        assert_eq!(max.validate(), Err(ParamsError::MaxGreenBelowMinimum));
+        let max = Params { max_green: Some(Ticks(20)), ..Params::PAPER };
+        assert!(max.validate().is_ok());
     }
 }

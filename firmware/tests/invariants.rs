@@ -21,6 +21,7 @@ fn arb_params() -> impl Strategy<Value = Params> {
                 cutoff_min_green: Ticks(cutoff),
                 yellow: Ticks(yellow),
                 all_red: Ticks(all_red),
+                max_green: None,
             })
         },
     )

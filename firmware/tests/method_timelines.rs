@@ -258,3 +258,26 @@ fn invalid_params_are_refused_not_run() {
         assert!(Controller::new(m, bad, Site::default(), Instant(0), &mut Fixed(0)).is_err());
     }
 }
+
+#[test]
+fn max_green_ends_a_green_held_by_its_platoon_rule_when_the_red_has_demand() {
+    let params = Params { max_green: Some(Ticks(50)), ..Params::PAPER };
+    let mut c = controller(Method::SotlPlatoon, params);
+    // A's near zone always shows 2 cars (a stuck count): the platoon rule would hold A for ever.
+    let lamps = run(&mut c, 60, |_| platoon_demand(2));
+    assert_eq!(changes(&lamps), vec![(0, G, R), (50, Y, R), (51, R, G)]);
+    assert_eq!(c.kappa(), 9 * 2, "κ restarted at the forced switch and counts A's 2 cars from tick 51");
+}
+
+#[test]
+fn max_green_never_ends_a_green_for_an_empty_approach() {
+    let params = Params { max_green: Some(Ticks(30)), ..Params::PAPER };
+    for method in [Method::SotlRequest, Method::SotlPhase, Method::SotlPlatoon, Method::CutOff] {
+        let mut c = controller(method, params);
+        let lamps = run(&mut c, 100, |_| demand(approaching(5), approaching(0)));
+        assert_eq!(changes(&lamps), vec![(0, G, R)], "{method}");
+    }
+    let mut c = controller(Method::CutOff, params);
+    let lamps = run(&mut c, 40, |_| demand(approaching(0), stopped(1)));
+    assert_eq!(changes(&lamps), vec![(0, G, R), (30, Y, R), (31, R, G)], "cut-off capped at 30");
+}
