@@ -1,0 +1,28 @@
+//! # sotl-board-mps2-an386: the emulated board
+//!
+//! Board support for the Arm MPS2-AN386 (Cortex-M4F) as `qemu-system-arm -machine mps2-an386`
+//! emulates it. QEMU emulates no CAN controller here, so CAN frames cross CMSDK UART0 in SLCAN
+//! (Lawicel) framing; `defmt` logs leave over semihosting; tests end with a semihosting exit code.
+//!
+//! ## Layers
+//! - [`uart`]: polled CMSDK APB UART0 at `0x4000_4000` whose RX interrupt only wakes the core.
+//! - [`clock`]: SysTick as a millisecond clock (timeouts and heartbeat, never the control tick
+//!   of a lock-step run) and as a cycle counter for cost measurements.
+//! - [`exit`]: semihosting exit codes, the HardFault handler that reports and exits, the
+//!   panic handler (`panic-probe` prints over defmt, then faults into the handler).
+//!
+//! The binaries: `node` (a sotl controller node over SLCAN), `selftest` (the controller through
+//! a scripted detector timeline), `step_cost` (instructions per control step under `-icount`).
+#![no_std]
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(missing_docs, clippy::undocumented_unsafe_blocks)]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
+
+pub mod clock;
+pub mod exit;
+mod interrupts;
+pub mod uart;
+
+// The defmt transport and the panic handler are linked into every binary through this crate.
+use defmt_semihosting as _;
+use panic_probe as _;

@@ -1,0 +1,27 @@
+//! # sotl-board-node: what every sotl board runs
+//!
+//! Board-independent, `no_std`, no heap, sans-IO: the boards own pins, timers and the bus, and
+//! hand this crate loop samples, received frames and the time.
+//!
+//! ## Layers
+//! - [`loops`]: an intersection's detector front end, loop presence per tick to
+//!   [`sotl_firmware::Demand`].
+//! - [`lamp_rules`]: the lamp-sequence rules, checked from lamps alone (a test oracle).
+//! - [`scenario`]: scripted detector timelines with their exact expected lamp changes, run by
+//!   the emulated board's selftest on the target and by this crate's tests on the host.
+//! - [`rng`]: the seeded random source a controller draws its no-corr offset from.
+//!
+//! ## Cargo features
+//! | feature | default | what it does |
+//! |---|---|---|
+//! | `defmt` | no | `defmt::Format` on the public types |
+#![cfg_attr(not(test), no_std)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)
+)]
+
+pub mod lamp_rules;
+pub mod loops;
+pub mod rng;
+pub mod scenario;

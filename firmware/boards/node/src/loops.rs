@@ -1,0 +1,48 @@
+//! An intersection's detector front end: both groups' loops, sampled once per control tick.
+//!
+//! Each signal group has one approach with four loops (entry, near at `ω`, queue at `λ`, stop
+//! line; see [`sotl_firmware::detector::LoopApproach`]). On a board the samples come from the loop
+//! amplifiers' outputs on input pins, on the emulated board from detector frames; both end here.
+
+use sotl_firmware::detector::{ApproachSensor, LoopApproach, LoopApproachConfig, LoopSample};
+use sotl_firmware::{Demand, Group, PerGroup};
+
+/// The loops of a two-group intersection and the zone counts derived from them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct IntersectionLoops {
+    approaches: PerGroup<LoopApproach>,
+}
+
+impl IntersectionLoops {
+    /// Both approaches configured alike, zones empty.
+    #[must_use]
+    pub const fn new(config: LoopApproachConfig) -> IntersectionLoops {
+        IntersectionLoops { approaches: PerGroup::splat(LoopApproach::new(config)) }
+    }
+
+    /// Feeds this tick's presence of every loop; returns the demand the controller steps on.
+    pub fn sample(&mut self, samples: PerGroup<LoopSample>) -> Demand {
+        self.approaches.a.sample(samples.a);
+        self.approaches.b.sample(samples.b);
+        self.demand()
+    }
+
+    /// The demand after the last sample.
+    #[must_use]
+    pub fn demand(&self) -> Demand {
+        PerGroup::new(self.approaches.a.demand(), self.approaches.b.demand())
+    }
+
+    /// One group's approach (diagnostics, loop counters).
+    #[must_use]
+    pub const fn approach(&self, group: Group) -> &LoopApproach {
+        self.approaches.get(group)
+    }
+
+    /// Empties both zones' counts (after a controller reset).
+    pub const fn clear(&mut self) {
+        self.approaches.a.clear();
+        self.approaches.b.clear();
+    }
+}
