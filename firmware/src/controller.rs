@@ -15,11 +15,11 @@ use crate::methods::sotl::{Sotl, SotlVariant};
 use crate::methods::{cut_off, marching, no_corr, optim};
 use crate::params::{Params, ParamsError};
 use crate::signal::{Lamps, SignalState, SignalTiming};
-use crate::time::Instant;
+use crate::time::{Instant, Ticks};
 
 /// True when a demand method's green has reached the maximum green and the red approach has
 /// demand (a green never ends for an empty approach).
-fn max_green_reached(params: &Params, phi: crate::time::Ticks, red: &crate::demand::ApproachDemand) -> bool {
+fn max_green_reached(params: &Params, phi: Ticks, red: &crate::demand::ApproachDemand) -> bool {
     match params.max_green {
         Some(max) => phi >= max && (red.approaching > 0 || red.stopped > 0),
         None => false,
@@ -94,9 +94,7 @@ impl Controller {
     fn with_rule(method: Method, params: Params, rule: Rule, start: Instant) -> Controller {
         let state = match rule {
             Rule::FixedTime(plan) => plan.state_at(start, &params),
-            Rule::Sotl(_) | Rule::CutOff => {
-                SignalState::Green { group: Group::A, elapsed: crate::time::Ticks::ZERO }
-            }
+            Rule::Sotl(_) | Rule::CutOff => SignalState::Green { group: Group::A, elapsed: Ticks::ZERO },
         };
         Controller { method, params, rule, timing: SignalTiming::starting_in(&params, state), fresh: true }
     }
@@ -144,6 +142,33 @@ impl Controller {
             Rule::CutOff => Rule::CutOff,
         };
         *self = Controller::with_rule(self.method, self.params, rule, now);
+    }
+
+    /// Takes over at `now` after the lamps were dark or red (start-up, a fail-safe reset): the
+    /// next [`step`](Self::step) must be at `now`. Demand methods start with group A green and
+    /// `κ = 0`; fixed-time plans keep their epoch and join the cycle where it stands, holding
+    /// all-red until the next green if it stands in a yellow or all-red.
+    pub fn rejoin(&mut self, now: Instant) {
+        let state = match self.rule {
+            Rule::FixedTime(plan) => match plan.state_at(now, &self.params) {
+                // A green that ends on this very tick would go red → yellow: hold all-red instead.
+                green @ SignalState::Green { elapsed, .. } if elapsed < self.params.fixed_green() => green,
+                SignalState::Green { group, .. } | SignalState::Yellow { group, .. } => {
+                    let phase = plan.position(now).phase.get();
+                    SignalState::AllRed {
+                        next: group.other(),
+                        left: Ticks(self.params.period.get().saturating_sub(phase)),
+                    }
+                }
+                all_red @ SignalState::AllRed { .. } => all_red,
+            },
+            Rule::Sotl(_) | Rule::CutOff => SignalState::Green { group: Group::A, elapsed: Ticks::ZERO },
+        };
+        if let Rule::Sotl(sotl) = &mut self.rule {
+            sotl.reset();
+        }
+        self.timing = SignalTiming::starting_in(&self.params, state);
+        self.fresh = true;
     }
 
     /// The method this controller runs.

@@ -13,6 +13,8 @@
 //! - [`signal`]: [`SignalTiming`], the only thing that changes lamps: green → yellow →
 //!   all-red → other green, never two groups permissive.
 //! - [`Controller`]: one intersection, a method and its timing.
+//! - [`safety`]: an independent conflict monitor, the start-up sequence, and the
+//!   [`safety::Supervisor`] that puts a controller behind both (fail-safe: flashing red, latched).
 //!
 //! ## Cargo features
 //! | feature | default | what it does |
@@ -49,6 +51,7 @@ pub mod group;
 pub mod method;
 pub mod methods;
 pub mod params;
+pub mod safety;
 pub mod signal;
 pub mod time;
 

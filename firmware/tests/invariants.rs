@@ -177,6 +177,35 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    #[test]
+    fn start_up_hands_over_safely_and_the_monitor_never_trips(
+        method in arb_method(),
+        params in arb_params(),
+        flash in 0u32..20, all_red in 0u32..20, seed in any::<u32>(),
+        script in prop::collection::vec((arb_approach(), arb_approach()), 1..500),
+    ) {
+        use sotl_firmware::safety::{MonitorConfig, StartupSequence, Supervisor, SupervisorMode};
+        use sotl_firmware::safety::supervisor::MonitorSource;
+        let c = Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(seed)).unwrap();
+        let monitor = MonitorConfig { min_yellow: params.yellow, ..MonitorConfig::PAPER };
+        let startup = StartupSequence { flash: Ticks(flash), all_red: Ticks(all_red) };
+        let mut s = Supervisor::new(c, monitor, startup, MonitorSource::Commanded).unwrap();
+        let lamps: Vec<Lamps> = script
+            .iter()
+            .enumerate()
+            .map(|(t, (a, b))| s.step(Instant(t as u32), &Demand::new(*a, *b)))
+            .collect();
+        let after_flash: Vec<Lamps> = lamps.iter().skip(flash as usize).copied().collect();
+        if let Err(e) = check(&after_flash, &params, 1) {
+            prop_assert!(false, "{method}: {e}");
+        }
+        prop_assert!(!matches!(s.mode(), SupervisorMode::FailSafe(_)), "{method} tripped: {:?}", s.mode());
+    }
+}
+
 #[test]
 fn the_checker_rejects_unsafe_sequences() {
     use Aspect::{Green as G, Red as R, Yellow as Y};

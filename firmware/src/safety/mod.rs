@@ -1,0 +1,17 @@
+//! Safety: an independent conflict monitor, the cabinet start-up sequence, and the supervisor
+//! that puts a controller behind both.
+//!
+//! The monitor is separate from the control logic on purpose (as a NEMA TS2 MMU is separate from
+//! the controller): it sees only lamp readings — the commanded states, or on a board the states
+//! read back from the lamp drivers — and the intersection's conflict rules. A fault trips it into
+//! the fail-safe state (every head flashing red) and latches until a manual reset.
+
+pub mod conflict_monitor;
+pub mod lamp_reading;
+pub mod startup;
+pub mod supervisor;
+
+pub use conflict_monitor::{ConflictMonitor, MonitorConfig, MonitorFault};
+pub use lamp_reading::{LampReading, Reading};
+pub use startup::StartupSequence;
+pub use supervisor::{Supervisor, SupervisorError, SupervisorMode};

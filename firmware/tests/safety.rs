@@ -1,0 +1,184 @@
+//! The supervisor: start-up sequence, each fault class injected through lamp read-back, latching
+//! fail-safe, and the manual reset.
+
+mod timeline;
+
+use sotl_firmware::safety::supervisor::MonitorSource;
+use sotl_firmware::safety::{
+    LampReading, MonitorConfig, MonitorFault, StartupSequence, Supervisor, SupervisorError, SupervisorMode,
+};
+use sotl_firmware::{Aspect, Demand, Group, Instant, Lamps, Method, Params, PerGroup, Ticks};
+use timeline::*;
+
+const STARTUP: StartupSequence = StartupSequence { flash: Ticks(6), all_red: Ticks(4) };
+const F: Aspect = Aspect::FlashingRed;
+
+fn supervisor(method: Method, monitor: MonitorConfig, source: MonitorSource) -> Supervisor {
+    Supervisor::new(controller(method, Params::PAPER), monitor, STARTUP, source).unwrap()
+}
+
+fn busy(_: u32) -> Demand {
+    demand(approaching(41), approaching(41))
+}
+
+#[test]
+fn start_up_flashes_red_then_all_red_then_the_controller_takes_over() {
+    let mut s = supervisor(Method::SotlPhase, MonitorConfig::PAPER, MonitorSource::Commanded);
+    let lamps: Vec<Lamps> = (0..40).map(|t| s.step(Instant(t), &busy(t))).collect();
+    assert_eq!(changes(&lamps), vec![(0, F, F), (6, R, R), (10, G, R), (30, Y, R), (31, R, G)]);
+    assert_eq!(s.mode(), SupervisorMode::Running);
+}
+
+#[test]
+fn fixed_time_plans_keep_their_global_epoch_across_start_up() {
+    let mut s = supervisor(Method::Marching, MonitorConfig::PAPER, MonitorSource::Commanded);
+    let mut plain = controller(Method::Marching, Params::PAPER);
+    for t in 0..400 {
+        let l = s.step(Instant(t), &busy(t));
+        let p = plain.step(Instant(t), &busy(t));
+        if t >= 10 {
+            assert_eq!(l, p, "tick {t}");
+        }
+    }
+}
+
+#[test]
+fn joining_a_fixed_time_plan_in_its_clearance_holds_all_red_until_the_next_green() {
+    // Start-up ends at tick 10; a plan offset by 94 is then on A's phase 82 of 83: yellow.
+    let params = Params::PAPER;
+    let plan = sotl_firmware::FixedTimePlan::new(&params, Ticks(94), Instant(0));
+    let c = sotl_firmware::Controller::fixed_time(Method::NoCorr, params, plan, Instant(0)).unwrap();
+    let mut s = Supervisor::new(c, MonitorConfig::PAPER, STARTUP, MonitorSource::Commanded).unwrap();
+    let lamps: Vec<Lamps> = (0..15).map(|t| s.step(Instant(t), &busy(t))).collect();
+    assert_eq!(changes(&lamps), vec![(0, F, F), (6, R, R), (11, R, G)]);
+}
+
+/// Runs a supervisor whose drivers read back `fault(t, commanded)` and returns the tick the
+/// fail-safe started and its fault.
+fn inject(
+    monitor: MonitorConfig,
+    from: u32,
+    mut fault: impl FnMut(u32, Lamps) -> PerGroup<LampReading>,
+) -> (Option<(u32, MonitorFault)>, Vec<Lamps>) {
+    let mut s = supervisor(Method::SotlPhase, monitor, MonitorSource::ReadBack);
+    let mut lamps = Vec::new();
+    let mut tripped = None;
+    for t in 0..200 {
+        let commanded = s.step(Instant(t), &busy(t));
+        lamps.push(commanded);
+        let reading = if t >= from { fault(t, commanded) } else { commanded.map(LampReading::of) };
+        if let Some(f) = s.observe_readback(reading)
+            && tripped.is_none()
+        {
+            tripped = Some((t, f));
+        }
+    }
+    (tripped, lamps)
+}
+
+fn trips_to_flashing_red_and_latches(lamps: &[Lamps], at: u32) {
+    for (t, l) in lamps.iter().enumerate().skip(at as usize + 1) {
+        assert_eq!(*l, Lamps::splat(F), "tick {t} after the trip at {at}");
+    }
+}
+
+#[test]
+fn a_welded_green_trips_the_conflict_monitor_within_its_trip_time() {
+    // The real-world profile's 450 ms at a 100 ms tick: 4 ticks of conflict trip it.
+    let monitor = MonitorConfig { conflict_trip: Ticks(4), ..MonitorConfig::PAPER };
+    let welded = |_, c: Lamps| {
+        PerGroup::new(LampReading::of(c.a), LampReading { green: true, ..LampReading::default() })
+    };
+    let (tripped, lamps) = inject(monitor, 15, welded);
+    // From tick 15 B reads green while A is green (A's green runs 10..=29): conflict on 15..18.
+    assert_eq!(tripped, Some((18, MonitorFault::Conflict)));
+    trips_to_flashing_red_and_latches(&lamps, 18);
+}
+
+#[test]
+fn a_short_yellow_trips_at_the_red() {
+    let monitor = MonitorConfig { min_yellow: Ticks(1), ..MonitorConfig::PAPER };
+    // The yellow lamp of A is dead: A's green (10..=29) reads red at tick 30 instead of yellow.
+    let dead_yellow = |_, c: Lamps| {
+        c.map(|a| if a == Aspect::Yellow { LampReading::of(Aspect::Red) } else { LampReading::of(a) })
+    };
+    let (tripped, lamps) = inject(monitor, 0, dead_yellow);
+    assert_eq!(tripped, Some((30, MonitorFault::ShortYellow { group: Group::A, yellow: Ticks(0) })));
+    trips_to_flashing_red_and_latches(&lamps, 30);
+}
+
+#[test]
+fn a_dark_head_trips_as_missing_red() {
+    let monitor = MonitorConfig { dark_trip: Ticks(3), ..MonitorConfig::PAPER };
+    let red_out =
+        |_, c: Lamps| c.map(|a| if a == Aspect::Red { LampReading::default() } else { LampReading::of(a) });
+    let (tripped, lamps) = inject(monitor, 12, red_out);
+    assert_eq!(tripped, Some((14, MonitorFault::MissingRed { group: Group::B })));
+    trips_to_flashing_red_and_latches(&lamps, 14);
+}
+
+#[test]
+fn two_lamps_lit_at_once_trip() {
+    // A's red lamp stays lit beside its green (A is green on ticks 10..=29; B is red).
+    let both = |_, c: Lamps| {
+        PerGroup::new(LampReading { red: true, yellow: false, green: true }, LampReading::of(c.b))
+    };
+    let (tripped, lamps) = inject(MonitorConfig::PAPER, 20, both);
+    assert_eq!(tripped, Some((20, MonitorFault::MultipleLamps { group: Group::A })));
+    trips_to_flashing_red_and_latches(&lamps, 20);
+}
+
+#[test]
+fn manual_reset_clears_the_fault_and_runs_start_up_again() {
+    let mut s = supervisor(Method::SotlPhase, MonitorConfig::PAPER, MonitorSource::ReadBack);
+    for t in 0..12 {
+        s.step(Instant(t), &busy(t));
+    }
+    let conflict = PerGroup::splat(LampReading::of(Aspect::Green));
+    assert_eq!(s.observe_readback(conflict), Some(MonitorFault::Conflict));
+    assert_eq!(s.mode(), SupervisorMode::FailSafe(MonitorFault::Conflict));
+    assert_eq!(s.step(Instant(12), &busy(12)), Lamps::splat(F));
+    s.manual_reset();
+    assert_eq!(s.fault(), None);
+    let lamps: Vec<Lamps> = (13..40).map(|t| s.step(Instant(t), &busy(t))).collect();
+    let shifted: Vec<_> = changes(&lamps).into_iter().map(|(t, a, b)| (t + 13, a, b)).collect();
+    assert_eq!(shifted, vec![(13, F, F), (19, R, R), (23, G, R)]);
+}
+
+#[test]
+fn readings_are_ignored_outside_running() {
+    let mut s = supervisor(Method::SotlPhase, MonitorConfig::PAPER, MonitorSource::ReadBack);
+    s.step(Instant(0), &busy(0));
+    // Flashing red reads dark half the time: not a missing red during start-up.
+    assert_eq!(s.observe_readback(PerGroup::splat(LampReading::default())), None);
+}
+
+#[test]
+fn a_yellow_below_the_monitor_minimum_is_refused() {
+    let c = controller(Method::SotlPlatoon, Params::PAPER);
+    let monitor = MonitorConfig { min_yellow: Ticks(2), ..MonitorConfig::PAPER };
+    assert_eq!(
+        Supervisor::new(c, monitor, STARTUP, MonitorSource::Commanded),
+        Err(SupervisorError::YellowBelowMonitorMinimum)
+    );
+}
+
+#[test]
+fn the_commanded_lamps_of_every_method_never_trip_the_monitor() {
+    for method in Method::ALL {
+        let mut s = supervisor(method, MonitorConfig::PAPER, MonitorSource::Commanded);
+        for t in 0..5000u32 {
+            let n = (t.wrapping_mul(2_654_435_761) >> 27) as u16;
+            let d = demand(
+                sotl_firmware::ApproachDemand { approaching: n, near: n % 6, stopped: n % 5 },
+                sotl_firmware::ApproachDemand {
+                    approaching: 31 - n,
+                    near: (31 - n) % 6,
+                    stopped: (31 - n) % 5,
+                },
+            );
+            s.step(Instant(t), &d);
+        }
+        assert_eq!(s.mode(), SupervisorMode::Running, "{method}");
+    }
+}
