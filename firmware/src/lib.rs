@@ -10,6 +10,8 @@
 //!   zone counts, producing an [`ApproachDemand`] per approach.
 //! - [`methods`]: the seven rules (`marching optim sotl-request sotl-phase sotl-platoon
 //!   cut-off no-corr`), which only decide *when* a green ends.
+//! - [`params`]: [`Params`] (the paper's profile, `Params::PAPER`) and [`field_timing`]: the
+//!   real-world profile in seconds ([`FieldTiming`]: ITE yellow, all-red, min/max green).
 //! - [`signal`]: [`SignalTiming`], the only thing that changes lamps: green → yellow →
 //!   all-red → other green, never two groups permissive.
 //! - [`Controller`]: one intersection, a method and its timing.
@@ -47,6 +49,7 @@
 pub mod controller;
 pub mod demand;
 pub mod detector;
+pub mod field_timing;
 pub mod group;
 pub mod method;
 pub mod methods;
@@ -57,6 +60,7 @@ pub mod time;
 
 pub use controller::Controller;
 pub use demand::{ApproachDemand, Demand};
+pub use field_timing::{FieldTiming, FieldTimingError};
 pub use group::{Group, PerGroup};
 pub use method::{Method, UnknownMethod};
 pub use methods::fixed_time::FixedTimePlan;

@@ -182,3 +182,32 @@ fn the_commanded_lamps_of_every_method_never_trip_the_monitor() {
         assert_eq!(s.mode(), SupervisorMode::Running, "{method}");
     }
 }
+
+#[test]
+fn a_failed_detector_places_a_recall_so_its_approach_is_never_starved() {
+    use sotl_firmware::detector::{ApproachSensor, LoopApproach, LoopApproachConfig, LoopSample};
+    // B's loop is open (no presence ever) and its card reports the fault from tick 100; A's loops
+    // see a car every other tick. Without recall B would never be served.
+    let mut c = controller(Method::SotlPlatoon, Params::PAPER);
+    let mut a = LoopApproach::new(LoopApproachConfig::simulation(3));
+    let mut b = LoopApproach::new(LoopApproachConfig::simulation(3));
+    let mut b_greens = Vec::new();
+    let mut prev = Aspect::Red;
+    for t in 0..1000u32 {
+        let car = t % 2 == 0;
+        a.sample(LoopSample { entry: car, near: car, queue: false, stop: car });
+        b.sample(LoopSample::default());
+        b.set_card_fault(t >= 100);
+        let l = c.step(Instant(t), &demand(a.demand(), b.demand()));
+        if l.b == Aspect::Green && prev != Aspect::Green {
+            b_greens.push(t);
+        }
+        prev = l.b;
+    }
+    assert!(b_greens.iter().all(|&t| t > 100), "no demand on B before its card failed: {b_greens:?}");
+    // Every cycle serves B: A's green ends once B's recall has filled κ and A's platoon rule
+    // lets go; B's green ends when A's single cars have filled κ again (about 102 ticks a cycle).
+    assert!(b_greens.len() >= 8, "B is served every cycle once on recall: {b_greens:?}");
+    let gaps: Vec<u32> = b_greens.windows(2).map(|w| w[1] - w[0]).collect();
+    assert!(gaps.iter().all(|&g| g <= 120), "B waits at most 120 ticks: {gaps:?}");
+}

@@ -10,10 +10,17 @@
 //!
 //! Zone counts are arrivals minus departures, never below zero. Gapless vehicles merge on a loop,
 //! so counts from loops can fall short of the truth; the simulator measures the difference.
+//!
+//! **Fallback (NTCIP 1202 recall):** while any loop of the approach reports a diagnostic, or the
+//! detector card reports a fault, the approach places its configured *recall* demand instead of
+//! its counts, so it is served as if vehicles were waiting and never starved; its near-zone count
+//! is then 0 so a failed loop cannot hold a green through the platoon rule. When every loop is
+//! healthy again the zone counts restart from empty (what the zones held meanwhile is unknown).
 
 use crate::demand::ApproachDemand;
 use crate::detector::ApproachSensor;
 use crate::detector::loop_detector::{Edge, LoopConfig, LoopDetector, LoopDiagnostics};
+use crate::params::Params;
 use crate::time::Ticks;
 
 /// The presence of each of an approach's loops on one tick.
@@ -40,6 +47,8 @@ pub struct LoopApproachConfig {
     pub lambda: u16,
     /// Continuous presence that means a vehicle stands on the queue or stop-line loop.
     pub standing: Ticks,
+    /// The demand placed while the approach's detection has failed.
+    pub recall: ApproachDemand,
 }
 
 impl LoopApproachConfig {
@@ -47,10 +56,33 @@ impl LoopApproachConfig {
     /// vehicle counts as standing after 3 ticks on one patch (a moving car crosses a patch in
     /// one tick at full speed; the model's acceleration of 0.099 keeps a starting car on its
     /// patch for a few ticks, which this threshold accepts as standing).
+    /// The recall demand is [`recall_for`] the paper's parameters.
     #[must_use]
     pub const fn simulation(lambda: u16) -> LoopApproachConfig {
-        LoopApproachConfig { loops: LoopConfig::SIMULATION, lambda, standing: Ticks(3) }
+        let paper = Params::PAPER;
+        LoopApproachConfig {
+            loops: LoopConfig::SIMULATION,
+            lambda,
+            standing: Ticks(3),
+            recall: recall_for(&Params { lambda, ..paper }),
+        }
     }
+}
+
+/// The recall demand for `params`: `⌈θ / φ_min⌉` vehicles approaching (so `κ` reaches `θ` within
+/// a minimum green of red), none near (no platoon holds a green), `λ` stopped (cut-off serves it).
+#[must_use]
+pub const fn recall_for(params: &Params) -> ApproachDemand {
+    let phi = if params.phi_min.get() == 0 { 1 } else { params.phi_min.get() };
+    let per_tick = params.theta.div_ceil(phi);
+    let approaching = if per_tick == 0 {
+        1
+    } else if per_tick > u16::MAX as u32 {
+        u16::MAX
+    } else {
+        per_tick as u16
+    };
+    ApproachDemand { approaching, near: 0, stopped: params.lambda }
 }
 
 /// Which of an approach's loops report a diagnostic.
@@ -86,6 +118,8 @@ pub struct LoopApproach {
     stop: LoopDetector,
     in_zone: u16,
     in_near: u16,
+    card_fault: bool,
+    was_failed: bool,
 }
 
 impl LoopApproach {
@@ -93,7 +127,17 @@ impl LoopApproach {
     #[must_use]
     pub const fn new(config: LoopApproachConfig) -> LoopApproach {
         let l = LoopDetector::new(config.loops);
-        LoopApproach { config, entry: l, near: l, queue: l, stop: l, in_zone: 0, in_near: 0 }
+        LoopApproach {
+            config,
+            entry: l,
+            near: l,
+            queue: l,
+            stop: l,
+            in_zone: 0,
+            in_near: 0,
+            card_fault: false,
+            was_failed: false,
+        }
     }
 
     /// Feeds this tick's presence of every loop and updates the zone counts.
@@ -114,6 +158,23 @@ impl LoopApproach {
         }
         // The near zone lies inside the approach zone.
         self.in_zone = self.in_zone.max(self.in_near);
+        let failed = self.failed();
+        if self.was_failed && !failed {
+            self.clear();
+        }
+        self.was_failed = failed;
+    }
+
+    /// Sets the fault the detector card itself reports (open or shorted loop, card failure).
+    pub const fn set_card_fault(&mut self, fault: bool) {
+        self.card_fault = fault;
+    }
+
+    /// True while the approach's counts cannot be trusted: a loop diagnostic or a card fault.
+    /// The approach then places its recall demand.
+    #[must_use]
+    pub const fn failed(&self) -> bool {
+        self.card_fault || self.diagnostics().any()
     }
 
     /// Clears the zone counts (the zone is known empty, or after a reset).
@@ -153,6 +214,9 @@ impl LoopApproach {
 
 impl ApproachSensor for LoopApproach {
     fn demand(&self) -> ApproachDemand {
+        if self.failed() {
+            return self.config.recall;
+        }
         ApproachDemand { approaching: self.in_zone, near: self.in_near, stopped: self.standing_lower_bound() }
     }
 }
@@ -201,6 +265,52 @@ mod tests {
         a.sample(s(false, false, false, false));
         assert_eq!(a.demand().approaching, 0);
         assert_eq!(a.demand().near, 0);
+    }
+
+    #[test]
+    fn a_failed_approach_places_its_recall_and_recovers_from_empty() {
+        let cfg = LoopApproachConfig {
+            loops: LoopConfig { max_presence: Some(Ticks(4)), ..LoopConfig::SIMULATION },
+            ..LoopApproachConfig::simulation(3)
+        };
+        let mut a = LoopApproach::new(cfg);
+        a.sample(s(true, false, false, false));
+        a.sample(s(false, false, false, false));
+        a.sample(s(false, true, false, false));
+        assert_eq!(a.demand(), ApproachDemand { approaching: 1, near: 1, stopped: 0 });
+        // The near loop sticks on: 4 ticks of presence are tolerated, the 5th fails it.
+        for tick in 2..=4 {
+            a.sample(s(false, true, false, false));
+            assert!(!a.failed(), "failed early at {tick}");
+        }
+        a.sample(s(false, true, false, false));
+        assert!(a.failed());
+        assert_eq!(
+            a.demand(),
+            ApproachDemand { approaching: 3, near: 0, stopped: 3 },
+            "recall: ⌈41/20⌉, 0, λ"
+        );
+        a.sample(s(false, false, false, false));
+        assert!(!a.failed());
+        assert_eq!(a.demand(), ApproachDemand::default(), "counts restart from empty");
+    }
+
+    #[test]
+    fn a_card_fault_places_the_recall_until_cleared() {
+        let mut a = LoopApproach::new(LoopApproachConfig::simulation(3));
+        a.set_card_fault(true);
+        assert_eq!(a.demand(), LoopApproachConfig::simulation(3).recall);
+        a.set_card_fault(false);
+        a.sample(LoopSample::default());
+        assert_eq!(a.demand(), ApproachDemand::default());
+    }
+
+    #[test]
+    fn recall_serves_the_approach_within_a_minimum_green() {
+        let r = recall_for(&Params::PAPER);
+        assert!(u32::from(r.approaching) * Params::PAPER.phi_min.get() >= Params::PAPER.theta);
+        let zero = recall_for(&Params { theta: 0, phi_min: Ticks(0), ..Params::PAPER });
+        assert_eq!(zero.approaching, 1);
     }
 
     #[test]

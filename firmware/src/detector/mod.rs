@@ -10,7 +10,7 @@ pub mod loop_approach;
 pub mod loop_detector;
 
 pub use ideal::IdealApproach;
-pub use loop_approach::{ApproachDiagnostics, LoopApproach, LoopApproachConfig, LoopSample};
+pub use loop_approach::{ApproachDiagnostics, LoopApproach, LoopApproachConfig, LoopSample, recall_for};
 pub use loop_detector::{Edge, LoopConfig, LoopDetector, LoopDiagnostics};
 
 use crate::demand::ApproachDemand;
