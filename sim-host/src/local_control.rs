@@ -1,0 +1,93 @@
+//! The in-process controller side: one firmware [`Controller`] per intersection, called directly.
+
+use core::convert::Infallible;
+
+use sotl_firmware::detector::{ApproachSensor, LoopApproach, LoopApproachConfig};
+use sotl_firmware::{Controller, Demand, Instant, Lamps, PerGroup};
+
+use crate::control::{Readings, SignalControl};
+
+/// Every controller in this process; with loop readings, also every approach's
+/// [`LoopApproach`], as the firmware would run them.
+#[derive(Clone, Debug)]
+pub struct LocalControl {
+    controllers: Vec<Controller>,
+    loops: Vec<PerGroup<LoopApproach>>,
+    demands: Vec<Demand>,
+    lamps: Vec<Lamps>,
+}
+
+impl LocalControl {
+    /// Runs `controllers` (one per intersection, e.g. from [`crate::build_controllers`]).
+    #[must_use]
+    pub fn new(controllers: Vec<Controller>) -> LocalControl {
+        let n = controllers.len();
+        let lambda = controllers.first().map_or(3, |c| c.params().lambda);
+        let lamps = controllers.iter().map(Controller::lamps).collect();
+        LocalControl {
+            controllers,
+            loops: vec![PerGroup::splat(LoopApproach::new(LoopApproachConfig::simulation(lambda))); n],
+            demands: vec![Demand::default(); n],
+            lamps,
+        }
+    }
+
+    /// The controllers, in intersection order.
+    #[must_use]
+    pub fn controllers(&self) -> &[Controller] {
+        &self.controllers
+    }
+
+    /// The demand each controller was fed on the last tick.
+    #[must_use]
+    pub fn last_demands(&self) -> &[Demand] {
+        &self.demands
+    }
+}
+
+impl SignalControl for LocalControl {
+    type Error = Infallible;
+
+    fn intersections(&self) -> usize {
+        self.controllers.len()
+    }
+
+    fn step(&mut self, now: Instant, readings: Readings<'_>) -> Result<&[Lamps], Infallible> {
+        match readings {
+            Readings::Counts(d) => {
+                for (((c, lamps), demand), last) in
+                    self.controllers.iter_mut().zip(&mut self.lamps).zip(d).zip(&mut self.demands)
+                {
+                    *last = *demand;
+                    *lamps = c.step(now, demand);
+                }
+            }
+            Readings::Loops(samples) => {
+                for (((c, lamps), loops), (s, demand)) in self
+                    .controllers
+                    .iter_mut()
+                    .zip(&mut self.lamps)
+                    .zip(&mut self.loops)
+                    .zip(samples.iter().zip(&mut self.demands))
+                {
+                    loops.a.sample(s.a);
+                    loops.b.sample(s.b);
+                    *demand = Demand::new(loops.a.demand(), loops.b.demand());
+                    *lamps = c.step(now, demand);
+                }
+            }
+        }
+        Ok(&self.lamps)
+    }
+
+    fn reset(&mut self, now: Instant) -> Result<(), Infallible> {
+        for c in &mut self.controllers {
+            c.reset(now);
+        }
+        for l in &mut self.loops {
+            l.a.clear();
+            l.b.clear();
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,479 @@
+//! `sotl-sim`: run, sweep and benchmark the grid of Gershenson's *Self-Organizing Traffic Lights*.
+//!
+//! Every default is the paper's; nothing needs to be installed or configured.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::PathBuf;
+use std::time::Instant as WallClock;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use sotl_firmware::{Method, Params, Ticks};
+use sotl_sim::sweep::{CarsRange, SweepSpec, paper_params, run_sweep, write_csv};
+use sotl_sim::{
+    Boundary, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, plot, run, write_series,
+};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "sotl-sim",
+    version,
+    about = "Grid simulator of Gershenson (2005), self-organizing traffic lights"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// One run; prints the run summary.
+    Run(RunArgs),
+    /// The paper's sweep over the number of cars, every method; writes results.csv and plots.
+    Sweep(SweepArgs),
+    /// Car-steps per second per core, and the wall time of the full reproduction.
+    Bench(BenchArgs),
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ExperimentArg {
+    A,
+    B,
+}
+
+impl From<ExperimentArg> for Experiment {
+    fn from(e: ExperimentArg) -> Experiment {
+        match e {
+            ExperimentArg::A => Experiment::A,
+            ExperimentArg::B => Experiment::B,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum DetectorsArg {
+    /// Exact zone counts.
+    Ideal,
+    /// Four inductive loops per approach, counted by the firmware.
+    Loop,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum BoundaryArg {
+    Torus,
+    Open,
+}
+
+/// Options shared by `run` and `sweep`: the model and the controllers.
+#[derive(Args, Debug, Clone)]
+struct ModelArgs {
+    /// Experiment preset: a (torus, 2 directions) or b (open, 4 directions, turning, inflow).
+    #[arg(long, value_enum, default_value = "a")]
+    experiment: ExperimentArg,
+    /// Ticks per run.
+    #[arg(long, default_value_t = 10_000)]
+    ticks: u32,
+    /// Ticks at the start left out of the averages.
+    #[arg(long, default_value_t = 0)]
+    warmup: u32,
+    /// Detector front end fed to the controllers.
+    #[arg(long, value_enum, default_value = "ideal")]
+    detectors: DetectorsArg,
+    /// Fraction of intersections given a random fixed phase (the paper's faulty test).
+    #[arg(long, default_value_t = 0.0)]
+    faulty: f64,
+    /// Reset every light and counter every N ticks (the paper's reset experiment).
+    #[arg(long)]
+    reset_every: Option<u32>,
+    /// World radius r (both axes); paper 80.
+    #[arg(long)]
+    r: Option<u16>,
+    /// World half width r_x (overrides --r).
+    #[arg(long)]
+    rx: Option<u16>,
+    /// World half height r_y (overrides --r).
+    #[arg(long)]
+    ry: Option<u16>,
+    /// Number of vertical roads; paper 10.
+    #[arg(long)]
+    vertical_roads: Option<u16>,
+    /// Number of horizontal roads; paper 10.
+    #[arg(long)]
+    horizontal_roads: Option<u16>,
+    /// Torus or open world (default: the experiment's).
+    #[arg(long, value_enum)]
+    boundary: Option<BoundaryArg>,
+    /// 2 or 4 directions (default: the experiment's).
+    #[arg(long)]
+    directions: Option<u8>,
+    /// Acceleration in patches/tick² (multiple of 0.001); NetLogo 0.099.
+    #[arg(long)]
+    acceleration: Option<f64>,
+    /// Probability per tick on an intersection patch to turn (B: 0.1).
+    #[arg(long)]
+    p_turn: Option<f64>,
+    /// Fraction of its speed a turning car keeps (0.5).
+    #[arg(long)]
+    turn_keep: Option<f64>,
+    /// Share of traffic on vertical roads (0.5).
+    #[arg(long)]
+    share_vertical: Option<f64>,
+    /// Share of vertical traffic going south (0.6).
+    #[arg(long)]
+    share_southbound: Option<f64>,
+    /// Share of horizontal traffic going east (0.75).
+    #[arg(long)]
+    share_eastbound: Option<f64>,
+    /// Gates create cars (default: on in B); `--inflow false` turns them off.
+    #[arg(long)]
+    inflow: Option<bool>,
+    /// Half cycle p of the fixed-time methods (default 83; optim uses r + 3).
+    #[arg(long)]
+    period: Option<u32>,
+    /// sotl threshold θ.
+    #[arg(long)]
+    theta: Option<u32>,
+    /// sotl minimum green φ_min.
+    #[arg(long)]
+    phi_min: Option<u32>,
+    /// Platoon distance ω.
+    #[arg(long)]
+    omega: Option<u16>,
+    /// Platoon size μ.
+    #[arg(long)]
+    mu: Option<u16>,
+    /// Cut-off queue λ.
+    #[arg(long)]
+    lambda: Option<u16>,
+    /// Cut-off minimum green (default φ_min; 0 = literal reading).
+    #[arg(long)]
+    cutoff_min_green: Option<u32>,
+    /// Yellow ticks (paper 1).
+    #[arg(long)]
+    yellow: Option<u32>,
+    /// All-red ticks (paper 0).
+    #[arg(long)]
+    all_red: Option<u32>,
+}
+
+impl ModelArgs {
+    fn experiment(&self) -> Experiment {
+        self.experiment.into()
+    }
+
+    fn grid(&self) -> Result<GridConfig> {
+        let mut g = self.experiment().grid();
+        if let Some(r) = self.r {
+            g.rx = r;
+            g.ry = r;
+        }
+        g.rx = self.rx.unwrap_or(g.rx);
+        g.ry = self.ry.unwrap_or(g.ry);
+        g.vertical_roads = self.vertical_roads.unwrap_or(g.vertical_roads);
+        g.horizontal_roads = self.horizontal_roads.unwrap_or(g.horizontal_roads);
+        if let Some(b) = self.boundary {
+            g.boundary = match b {
+                BoundaryArg::Torus => Boundary::Torus,
+                BoundaryArg::Open => Boundary::Open,
+            };
+            if g.boundary == Boundary::Torus {
+                g.inflow = false;
+            }
+        }
+        g.directions = match self.directions {
+            None => g.directions,
+            Some(2) => Directions::Two,
+            Some(4) => Directions::Four,
+            Some(n) => bail!("--directions must be 2 or 4, not {n}"),
+        };
+        if let Some(a) = self.acceleration {
+            let milli = (a * f64::from(SCALE)).round();
+            if !(1.0..=f64::from(SCALE)).contains(&milli) {
+                bail!("--acceleration must be in [0.001, 1]");
+            }
+            g.acceleration = milli as u16;
+        }
+        g.p_turn = self.p_turn.unwrap_or(g.p_turn);
+        g.turn_keep = self.turn_keep.unwrap_or(g.turn_keep);
+        g.shares.vertical = self.share_vertical.unwrap_or(g.shares.vertical);
+        g.shares.southbound = self.share_southbound.unwrap_or(g.shares.southbound);
+        g.shares.eastbound = self.share_eastbound.unwrap_or(g.shares.eastbound);
+        g.inflow = self.inflow.unwrap_or(g.inflow);
+        Ok(g.validate()?)
+    }
+
+    /// Controller parameters for `method` on `grid`: the paper's, optim with `p = r + 3`.
+    fn params(&self, method: Method, grid: &GridConfig) -> Params {
+        let mut p = paper_params(method, grid);
+        if let Some(v) = self.period {
+            p.period = Ticks(v);
+        }
+        p.theta = self.theta.unwrap_or(p.theta);
+        p.phi_min = self.phi_min.map_or(p.phi_min, Ticks);
+        p.omega = self.omega.unwrap_or(p.omega);
+        p.mu = self.mu.unwrap_or(p.mu);
+        p.lambda = self.lambda.unwrap_or(p.lambda);
+        p.cutoff_min_green = self.cutoff_min_green.map_or(p.phi_min, Ticks);
+        p.yellow = self.yellow.map_or(p.yellow, Ticks);
+        p.all_red = self.all_red.map_or(p.all_red, Ticks);
+        p
+    }
+
+    fn config(&self, method: Method, cars: u32, seed: u64) -> Result<RunConfig> {
+        let grid = self.grid()?;
+        let cfg = RunConfig {
+            grid,
+            method,
+            params: self.params(method, &grid),
+            cars,
+            ticks: self.ticks,
+            seed,
+            warmup: self.warmup,
+            detectors: match self.detectors {
+                DetectorsArg::Ideal => Detectors::Ideal,
+                DetectorsArg::Loop => Detectors::Loop,
+            },
+            faulty: self.faulty,
+            reset_every: self.reset_every,
+        };
+        Ok(cfg.validate()?)
+    }
+}
+
+#[derive(Args, Debug)]
+struct RunArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Control method (marching, optim, sotl-request, sotl-phase, sotl-platoon, cut-off, no-corr).
+    #[arg(long, default_value = "sotl-platoon")]
+    method: String,
+    /// Cars placed at the start (c_max in B).
+    #[arg(long, default_value_t = 1000)]
+    cars: u32,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the per-tick series to this CSV file.
+    #[arg(long)]
+    series: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+struct SweepArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Methods, comma-separated (default: all seven).
+    #[arg(long, value_delimiter = ',')]
+    methods: Vec<String>,
+    /// Cars FROM:TO:STEP.
+    #[arg(long, default_value = "20:2000:20")]
+    cars: String,
+    /// Seeds per (method, cars).
+    #[arg(long, default_value_t = 3)]
+    seeds: u32,
+    /// First seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output directory (results.csv and the plots).
+    #[arg(long, default_value = "sweep-out")]
+    out: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Skip the plots.
+    #[arg(long)]
+    no_plots: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Args, Debug)]
+struct BenchArgs {
+    /// Cars of the single-core runs.
+    #[arg(long, default_value_t = 1000)]
+    cars: u32,
+    /// Ticks of the single-core runs.
+    #[arg(long, default_value_t = 10_000)]
+    ticks: u32,
+    /// Repeats of each single-core run (the median is reported).
+    #[arg(long, default_value_t = 5)]
+    repeats: u32,
+    /// Skip the full reproduction (A and B, seven methods, 20:2000:20 cars, 10 000 ticks, one seed).
+    #[arg(long)]
+    skip_full: bool,
+    /// Ticks of the full reproduction's runs.
+    #[arg(long, default_value_t = 10_000)]
+    full_ticks: u32,
+    /// Worker threads of the full reproduction (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+fn main() -> Result<()> {
+    match Cli::parse().command {
+        Command::Run(a) => cmd_run(&a),
+        Command::Sweep(a) => cmd_sweep(&a),
+        Command::Bench(a) => cmd_bench(&a),
+    }
+}
+
+fn parse_method(s: &str) -> Result<Method> {
+    s.trim().parse::<Method>().map_err(|e| anyhow::anyhow!("{e}: {s:?}"))
+}
+
+fn cmd_run(a: &RunArgs) -> Result<()> {
+    let method = parse_method(&a.method)?;
+    let cfg = a.model.config(method, a.cars, a.seed)?;
+    let start = WallClock::now();
+    let out = run(&cfg, a.series.is_some())?;
+    let wall = start.elapsed().as_secs_f64();
+    if let (Some(path), Some(series)) = (&a.series, &out.series) {
+        let f = File::create(path).with_context(|| format!("creating {}", path.display()))?;
+        write_series(BufWriter::new(f), series)?;
+    }
+    let s = out.summary;
+    println!("experiment        {}", a.model.experiment().name());
+    println!("method            {}", method.name());
+    println!("cars              {}", cfg.cars);
+    println!("ticks             {} (measured {})", cfg.ticks, s.ticks);
+    println!("seed              {}", cfg.seed);
+    println!("avg_speed         {:.6}", s.avg_speed);
+    println!("stopped_fraction  {:.6}", s.stopped_fraction);
+    println!("avg_wait          {:.6}", s.avg_wait);
+    println!("avg_cars          {:.6}", s.avg_cars);
+    println!("throughput        {:.6}", s.throughput);
+    println!("avg_delay         {:.6}", s.avg_delay);
+    println!("trips             {}", s.trips);
+    println!("car_steps         {}", s.car_steps);
+    println!("wall_s            {wall:.3}");
+    Ok(())
+}
+
+fn sweep_spec(model: &ModelArgs, methods: &[String], cars: &str, seeds: u32, seed: u64) -> Result<SweepSpec> {
+    let methods: Vec<Method> = if methods.is_empty() {
+        Method::ALL.to_vec()
+    } else {
+        methods.iter().map(|m| parse_method(m)).collect::<Result<_>>()?
+    };
+    let range: CarsRange = cars.parse()?;
+    if seeds == 0 {
+        bail!("--seeds must be at least 1");
+    }
+    // Validates the model options once, with the first method.
+    let base = model.config(methods[0], range.from, seed)?;
+    let params = methods.iter().map(|&m| model.params(m, &base.grid)).collect();
+    let spec = SweepSpec {
+        experiment: model.experiment(),
+        base,
+        methods,
+        params,
+        cars: range.values(),
+        seeds: (0..u64::from(seeds)).map(|k| seed + k).collect(),
+    };
+    Ok(spec)
+}
+
+fn cmd_sweep(a: &SweepArgs) -> Result<()> {
+    let spec = sweep_spec(&a.model, &a.methods, &a.cars, a.seeds, a.seed)?;
+    let n = spec.runs().len();
+    let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(n as u64) };
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let start = WallClock::now();
+    let rows = run_sweep(&spec, a.threads, &|_| bar.inc(1))?;
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let csv_path = a.out.join("results.csv");
+    write_csv(BufWriter::new(File::create(&csv_path)?), &rows)?;
+    let mut files = vec![csv_path];
+    if !a.no_plots {
+        files.extend(plot::plot_sweep(&a.out, spec.experiment, &spec.methods, &rows)?);
+    }
+    let steps: u64 = rows.iter().map(|r| r.summary.car_steps).sum();
+    println!("{} runs in {wall:.1} s ({:.1} M car-steps/s)", rows.len(), steps as f64 / wall / 1e6);
+    for f in files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        0.0
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        f64::midpoint(v[n / 2 - 1], v[n / 2])
+    }
+}
+
+fn cmd_bench(a: &BenchArgs) -> Result<()> {
+    println!("single core: median of {} runs of {} cars x {} ticks", a.repeats, a.cars, a.ticks);
+    for experiment in Experiment::ALL {
+        for method in [Method::SotlPlatoon, Method::Marching] {
+            let cfg = RunConfig::paper(experiment, method, a.cars, a.ticks, 1);
+            let mut rates = Vec::new();
+            for _ in 0..a.repeats.max(1) {
+                let start = WallClock::now();
+                let out = run(&cfg, false)?;
+                let wall = start.elapsed().as_secs_f64();
+                rates.push(out.summary.car_steps as f64 / wall);
+            }
+            println!(
+                "  experiment {} {:<13} {:>7.1} M car-steps/s per core",
+                experiment.name(),
+                method.name(),
+                median(rates) / 1e6
+            );
+        }
+    }
+    if a.skip_full {
+        return Ok(());
+    }
+    let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
+    println!(
+        "full reproduction: A and B, 7 methods, cars 20:2000:20, {} ticks, 1 seed, {threads} threads",
+        a.full_ticks
+    );
+    let mut total_steps = 0u64;
+    let start = WallClock::now();
+    for experiment in Experiment::ALL {
+        let model_start = WallClock::now();
+        let model = bench_model(experiment, a.full_ticks);
+        let spec = sweep_spec(&model, &[], "20:2000:20", 1, 1)?;
+        let rows = run_sweep(&spec, Some(threads), &|_| {})?;
+        let steps: u64 = rows.iter().map(|r| r.summary.car_steps).sum();
+        total_steps += steps;
+        let wall = model_start.elapsed().as_secs_f64();
+        println!(
+            "  experiment {}: {} runs, {:.1} s, {:.2e} car-steps, {:.1} M car-steps/s per core",
+            experiment.name(),
+            rows.len(),
+            wall,
+            steps as f64,
+            steps as f64 / wall / threads as f64 / 1e6
+        );
+    }
+    let wall = start.elapsed().as_secs_f64();
+    println!(
+        "  total: {wall:.1} s wall, {:.1} M car-steps/s per core",
+        total_steps as f64 / wall / threads as f64 / 1e6
+    );
+    Ok(())
+}
+
+fn bench_model(experiment: Experiment, ticks: u32) -> ModelArgs {
+    let argv = ["sotl-sim", "sweep", "--experiment", experiment.name(), "--ticks", &ticks.to_string()];
+    match Cli::parse_from(argv).command {
+        Command::Sweep(s) => s.model,
+        _ => unreachable!("the argv above is a sweep"),
+    }
+}

@@ -1,0 +1,94 @@
+//! One run from start to end: build the controllers, step the grid, average the metrics.
+
+use std::io::Write;
+
+use crate::config::RunConfig;
+use crate::control::SignalControl;
+use crate::controllers::build_controllers;
+use crate::error::SimError;
+use crate::layout::Layout;
+use crate::local_control::LocalControl;
+use crate::metrics::{RunAccumulator, RunSummary, TickMetrics};
+use crate::sim::Sim;
+
+/// A finished run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunOutput {
+    /// The run averages.
+    pub summary: RunSummary,
+    /// Every tick's metrics, when asked for.
+    pub series: Option<Vec<TickMetrics>>,
+}
+
+/// Runs `config` with in-process controllers ([`LocalControl`] over [`build_controllers`]).
+///
+/// # Errors
+/// [`SimError`] for a bad configuration.
+pub fn run(config: &RunConfig, keep_series: bool) -> Result<RunOutput, SimError> {
+    let control = local_control(config)?;
+    run_with(config, control, keep_series)
+}
+
+/// The in-process controller side of `config`.
+///
+/// # Errors
+/// [`SimError`] for a bad configuration.
+pub fn local_control(config: &RunConfig) -> Result<LocalControl, SimError> {
+    let layout = Layout::new(&config.grid)?;
+    let controllers =
+        build_controllers(&layout, config.method, config.params, config.faulty, config.seed, config.cars)?;
+    Ok(LocalControl::new(controllers))
+}
+
+/// Runs `config` against any controller side; the same controllers give the same output.
+///
+/// # Errors
+/// [`SimError`] for a bad configuration or a failing controller side.
+pub fn run_with<C: SignalControl>(
+    config: &RunConfig,
+    control: C,
+    keep_series: bool,
+) -> Result<RunOutput, SimError> {
+    let mut sim = Sim::new(config, control)?;
+    let mut acc = RunAccumulator::new(0);
+    let mut series = keep_series.then(|| Vec::with_capacity(config.ticks as usize));
+    for t in 0..config.ticks {
+        if t == config.warmup {
+            acc = RunAccumulator::new(sim.car_count());
+        }
+        let cars_before = sim.car_count();
+        let m = sim.step()?;
+        acc.add_car_steps(u64::from(m.moved_cars) + u64::from(m.left));
+        debug_assert!(m.moved_cars + m.left == cars_before);
+        if t >= config.warmup {
+            acc.add(&m);
+        }
+        if let Some(s) = series.as_mut() {
+            s.push(m);
+        }
+    }
+    Ok(RunOutput { summary: acc.finish(), series })
+}
+
+/// Writes a per-tick series as CSV: `tick,cars,avg_speed,stopped_fraction,avg_wait,left,entered,lost`.
+///
+/// # Errors
+/// [`SimError::Io`] or [`SimError::Csv`] when writing fails.
+pub fn write_series(out: impl Write, series: &[TickMetrics]) -> Result<(), SimError> {
+    let mut w = csv::Writer::from_writer(out);
+    w.write_record(["tick", "cars", "avg_speed", "stopped_fraction", "avg_wait", "left", "entered", "lost"])?;
+    for m in series {
+        w.write_record([
+            m.tick.to_string(),
+            m.cars.to_string(),
+            format!("{:.6}", m.mean_speed),
+            format!("{:.6}", m.stopped_fraction),
+            format!("{:.6}", m.mean_wait),
+            m.left.to_string(),
+            m.entered.to_string(),
+            format!("{:.3}", m.lost),
+        ])?;
+    }
+    w.flush()?;
+    Ok(())
+}
