@@ -6,6 +6,10 @@
 //! ## Layers
 //! - [`loops`]: an intersection's detector front end, loop presence per tick to
 //!   [`sotl_firmware::Demand`].
+//! - [`control`]: one intersection's control core: loop samples → zone counts → supervised
+//!   controller (start-up, conflict monitor, fail-safe) → lamps, once per tick.
+//! - [`loop_inputs`], [`signal_head`]: loop-amplifier inputs and lamp outputs on `embedded-hal`
+//!   pins, for boards with real pins.
 //! - [`lamp_rules`]: the lamp-sequence rules, checked from lamps alone (a test oracle).
 //! - [`scenario`]: scripted detector timelines with their exact expected lamp changes, run by
 //!   the emulated board's selftest on the target and by this crate's tests on the host.
@@ -21,7 +25,10 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)
 )]
 
+pub mod control;
 pub mod lamp_rules;
+pub mod loop_inputs;
 pub mod loops;
 pub mod rng;
 pub mod scenario;
+pub mod signal_head;

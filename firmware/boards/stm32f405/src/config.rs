@@ -1,0 +1,76 @@
+//! Build-time settings and the field timing profile of this board.
+//!
+//! `build.rs` turns `SOTL_NODE`, `SOTL_METHOD`, `SOTL_TICK_MS` and `SOTL_HSE_HZ` into the
+//! constants below (see the board README). The paper's parameters count ticks of a simulated
+//! patch; on a street a tick is [`TICK_MS`] of wall time, so yellow, all-red and the monitor's
+//! minimum yellow are converted from seconds here, while `θ`, `ω`, `μ`, `λ` keep the paper's
+//! values and `φ_min` stays 20 ticks (10 s at the default 500 ms tick).
+
+use sotl_board_node::control::CoreConfig;
+use sotl_firmware::detector::{LoopApproachConfig, LoopConfig};
+use sotl_firmware::safety::supervisor::MonitorSource;
+use sotl_firmware::safety::{MonitorConfig, StartupSequence};
+use sotl_firmware::{Params, Site, Ticks};
+
+include!(concat!(env!("OUT_DIR"), "/config.rs"));
+
+/// Ticks in `ms` milliseconds, rounded up (a safety time is never shortened).
+#[must_use]
+pub const fn ticks(ms: u32) -> Ticks {
+    Ticks(ms.div_ceil(TICK_MS))
+}
+
+/// Yellow: 4 s (ITE for about 50 km/h; the safety profile of `sotl-firmware` will supersede it).
+pub const YELLOW_MS: u32 = 4000;
+/// All-red clearance: 2 s.
+pub const ALL_RED_MS: u32 = 2000;
+/// The conflict monitor's shortest accepted yellow: 3 s (NEMA TS2 trips below 2.7 s).
+pub const MIN_YELLOW_MS: u32 = 3000;
+/// Start-up: 10 s flashing red, then 4 s all-red.
+pub const STARTUP_FLASH_MS: u32 = 10_000;
+/// Start-up all-red.
+pub const STARTUP_ALL_RED_MS: u32 = 4000;
+/// Loop outputs must agree for this long before a change counts (contact bounce, adjacent-lane
+/// splash-over): 100 ms, at least one tick.
+pub const DEBOUNCE_MS: u32 = 100;
+/// A loop occupied longer than this is stuck on (NTCIP max presence): 5 minutes.
+pub const MAX_PRESENCE_MS: u32 = 300_000;
+
+/// The controller parameters of the field profile.
+pub const PARAMS: Params = Params {
+    yellow: ticks(YELLOW_MS),
+    all_red: ticks(ALL_RED_MS),
+    max_green: Some(ticks(120_000)),
+    ..Params::PAPER
+};
+
+/// The whole control-core configuration of this board.
+#[must_use]
+pub const fn core_config() -> CoreConfig {
+    let debounce = ticks(DEBOUNCE_MS).get();
+    CoreConfig {
+        method: METHOD,
+        params: PARAMS,
+        site: Site { x: 0, y: 0, r: 80 },
+        monitor: MonitorConfig {
+            conflict_trip: Ticks(1),
+            min_yellow: ticks(MIN_YELLOW_MS),
+            dark_trip: Ticks(2),
+        },
+        source: if cfg!(feature = "lamp-readback") {
+            MonitorSource::ReadBack
+        } else {
+            MonitorSource::Commanded
+        },
+        startup: StartupSequence { flash: ticks(STARTUP_FLASH_MS), all_red: ticks(STARTUP_ALL_RED_MS) },
+        loops: LoopApproachConfig {
+            loops: LoopConfig {
+                debounce: if debounce > 255 { 255 } else { debounce as u8 },
+                max_presence: Some(ticks(MAX_PRESENCE_MS)),
+                ..LoopConfig::SIMULATION
+            },
+            ..LoopApproachConfig::simulation(Params::PAPER.lambda)
+        },
+        seed: NODE as u64,
+    }
+}

@@ -1,0 +1,83 @@
+//! TIM2 as the control tick, SysTick as the millisecond clock.
+//!
+//! The TIM2 update interrupt only counts due ticks ([`take_due`] hands them to the control
+//! loop), so the control step runs in thread mode, never inside an interrupt. A count above 1
+//! when the loop takes it means a tick was late: the loop reports it and withholds the
+//! watchdog's feed.
+
+use core::sync::atomic::{AtomicU32, Ordering};
+
+use cortex_m::peripheral::SYST;
+use cortex_m::peripheral::syst::SystClkSource;
+use cortex_m_rt::exception;
+use stm32f4xx_hal::pac::{self, TIM2, interrupt};
+use stm32f4xx_hal::prelude::*;
+use stm32f4xx_hal::rcc::{Clocks, Rcc};
+use stm32f4xx_hal::timer::{CounterMs, Event, Flag};
+
+static DUE: AtomicU32 = AtomicU32::new(0);
+static MILLIS: AtomicU32 = AtomicU32::new(0);
+
+/// Timer interrupt state: the counter, handed to the interrupt once.
+static TIMER: critical_section::Mutex<core::cell::RefCell<Option<CounterMs<TIM2>>>> =
+    critical_section::Mutex::new(core::cell::RefCell::new(None));
+
+/// Why the tick timer did not start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, defmt::Format)]
+pub struct TickTimerError;
+
+/// Starts TIM2 with a `period_ms` update interrupt.
+///
+/// # Errors
+/// [`TickTimerError`] when the timer cannot produce the period.
+pub fn start_control_tick(tim2: TIM2, rcc: &mut Rcc, period_ms: u32) -> Result<(), TickTimerError> {
+    let mut timer = tim2.counter_ms(rcc);
+    timer.start(period_ms.millis()).map_err(|_| TickTimerError)?;
+    timer.listen(Event::Update);
+    critical_section::with(|cs| TIMER.borrow(cs).replace(Some(timer)));
+    // SAFETY: the TIM2 handler below only touches TIMER (behind the critical section) and DUE.
+    unsafe { cortex_m::peripheral::NVIC::unmask(pac::Interrupt::TIM2) };
+    Ok(())
+}
+
+/// Control ticks that fell due since the last call (normally 0 or 1).
+pub fn take_due() -> u32 {
+    DUE.swap(0, Ordering::AcqRel)
+}
+
+/// True when a control tick is due (for the idle check before `wfi`).
+#[must_use]
+pub fn is_due() -> bool {
+    DUE.load(Ordering::Acquire) > 0
+}
+
+#[interrupt]
+fn TIM2() {
+    critical_section::with(|cs| {
+        if let Some(t) = TIMER.borrow(cs).borrow_mut().as_mut() {
+            t.clear_flags(Flag::Update);
+        }
+    });
+    DUE.fetch_add(1, Ordering::AcqRel);
+}
+
+/// Starts SysTick as a 1 kHz interrupt that counts [`millis`].
+pub fn start_millis(mut syst: SYST, clocks: &Clocks) {
+    syst.disable_counter();
+    syst.set_clock_source(SystClkSource::Core);
+    syst.set_reload(clocks.hclk().raw() / 1000 - 1);
+    syst.clear_current();
+    syst.enable_interrupt();
+    syst.enable_counter();
+}
+
+/// Milliseconds since [`start_millis`], wrapping after 2³² ms (49.7 days).
+#[must_use]
+pub fn millis() -> u32 {
+    MILLIS.load(Ordering::Relaxed)
+}
+
+#[exception]
+fn SysTick() {
+    MILLIS.fetch_add(1, Ordering::Relaxed);
+}
