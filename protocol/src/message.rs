@@ -1,0 +1,176 @@
+//! [`Message`]: any message of the catalogue, the decoder entry point for a whole bus.
+
+use embedded_can::{Frame, StandardId};
+
+use crate::e2e::AliveCounter;
+use crate::error::DecodeError;
+use crate::frame::CanFrame;
+use crate::frames::{detector_counts, fault_report, lamp_state, loop_presence, status, sync};
+use crate::id::{self, Function, Node};
+
+/// One decoded catalogue message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[non_exhaustive]
+pub enum Message {
+    /// [`sync`]: the master's tick.
+    Sync(sync::Repr),
+    /// [`fault_report`]: a fault raised or cleared.
+    FaultReport(fault_report::Repr),
+    /// [`lamp_state`]: a controller's lamp command.
+    LampState(lamp_state::Repr),
+    /// [`detector_counts`]: zone counts from a detector card.
+    DetectorCounts(detector_counts::Repr),
+    /// [`loop_presence`]: loop presence from a loop-detector card.
+    LoopPresence(loop_presence::Repr),
+    /// [`status`]: controller status and heartbeat.
+    Status(status::Repr),
+}
+
+impl Message {
+    /// Decodes any catalogue frame: the id picks the message, then that message's checks run
+    /// (see [`DecodeError`] for the order). Never panics.
+    pub fn parse(frame: &impl Frame) -> Result<Message, DecodeError> {
+        let (function, _) = id::classify(frame.id())?;
+        Ok(match function {
+            Function::Sync => Message::Sync(sync::Repr::parse(frame)?),
+            Function::FaultReport => Message::FaultReport(fault_report::Repr::parse(frame)?),
+            Function::LampState => Message::LampState(lamp_state::Repr::parse(frame)?),
+            Function::DetectorCounts => Message::DetectorCounts(detector_counts::Repr::parse(frame)?),
+            Function::LoopPresence => Message::LoopPresence(loop_presence::Repr::parse(frame)?),
+            Function::Status => Message::Status(status::Repr::parse(frame)?),
+        })
+    }
+
+    /// Encodes the message.
+    #[must_use]
+    pub fn emit(&self) -> CanFrame {
+        match self {
+            Message::Sync(r) => r.emit(),
+            Message::FaultReport(r) => r.emit(),
+            Message::LampState(r) => r.emit(),
+            Message::DetectorCounts(r) => r.emit(),
+            Message::LoopPresence(r) => r.emit(),
+            Message::Status(r) => r.emit(),
+        }
+    }
+
+    /// The message's function.
+    #[must_use]
+    pub const fn function(&self) -> Function {
+        match self {
+            Message::Sync(_) => Function::Sync,
+            Message::FaultReport(_) => Function::FaultReport,
+            Message::LampState(_) => Function::LampState,
+            Message::DetectorCounts(_) => Function::DetectorCounts,
+            Message::LoopPresence(_) => Function::LoopPresence,
+            Message::Status(_) => Function::Status,
+        }
+    }
+
+    /// The node in the message's id.
+    #[must_use]
+    pub const fn node(&self) -> Node {
+        match self {
+            Message::Sync(_) => Node::MASTER,
+            Message::FaultReport(r) => r.node,
+            Message::LampState(r) => r.node,
+            Message::DetectorCounts(r) => r.node,
+            Message::LoopPresence(r) => r.node,
+            Message::Status(r) => r.node,
+        }
+    }
+
+    /// The message's id.
+    #[must_use]
+    pub const fn id(&self) -> StandardId {
+        self.function().id(self.node())
+    }
+
+    /// The alive counter, `None` for an unprotected message.
+    #[must_use]
+    pub const fn counter(&self) -> Option<AliveCounter> {
+        match self {
+            Message::Sync(r) => Some(r.counter),
+            Message::FaultReport(r) => Some(r.counter),
+            Message::LampState(r) => Some(r.counter),
+            Message::DetectorCounts(r) => Some(r.counter),
+            Message::LoopPresence(r) => Some(r.counter),
+            Message::Status(_) => None,
+        }
+    }
+}
+
+impl From<sync::Repr> for Message {
+    fn from(r: sync::Repr) -> Message {
+        Message::Sync(r)
+    }
+}
+impl From<fault_report::Repr> for Message {
+    fn from(r: fault_report::Repr) -> Message {
+        Message::FaultReport(r)
+    }
+}
+impl From<lamp_state::Repr> for Message {
+    fn from(r: lamp_state::Repr) -> Message {
+        Message::LampState(r)
+    }
+}
+impl From<detector_counts::Repr> for Message {
+    fn from(r: detector_counts::Repr) -> Message {
+        Message::DetectorCounts(r)
+    }
+}
+impl From<loop_presence::Repr> for Message {
+    fn from(r: loop_presence::Repr) -> Message {
+        Message::LoopPresence(r)
+    }
+}
+impl From<status::Repr> for Message {
+    fn from(r: status::Repr) -> Message {
+        Message::Status(r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frames::test_util::raw;
+    use embedded_can::ExtendedId;
+
+    #[test]
+    fn test_unknown_id() {
+        for id in [0x300, 0x37F, 0x7FF, 0x001] {
+            assert_eq!(
+                Message::parse(&raw(id, &[0; 8])),
+                Err(DecodeError::UnknownId { raw: u32::from(id), extended: false })
+            );
+        }
+        let ext = CanFrame::new(ExtendedId::new(0x105).unwrap(), &[0; 8]).unwrap();
+        assert_eq!(Message::parse(&ext), Err(DecodeError::UnknownId { raw: 0x105, extended: true }));
+    }
+
+    #[test]
+    fn test_dispatch() {
+        let lamp = lamp_state::Repr { node: Node::new(9).unwrap(), ..Default::default() };
+        let m = Message::parse(&lamp.emit()).unwrap();
+        assert_eq!(m, Message::LampState(lamp));
+        assert_eq!((m.function(), m.node().get(), m.id().as_raw()), (Function::LampState, 9, 0x109));
+        assert_eq!(m.counter(), Some(AliveCounter::ZERO));
+        let st = status::Repr { node: Node::new(9).unwrap(), ..Default::default() };
+        assert_eq!(Message::parse(&st.emit()).unwrap().counter(), None);
+        assert_eq!(Message::from(st).emit(), st.emit());
+    }
+
+    #[test]
+    fn test_never_panics_on_short_frames() {
+        for function in Function::ALL {
+            for len in 0..8 {
+                let f = raw(function.id(Node::MASTER).as_raw(), &[0xFF; 8][..len]);
+                assert!(
+                    matches!(Message::parse(&f), Err(DecodeError::WrongLength { got, .. }) if usize::from(got) == len)
+                );
+            }
+        }
+    }
+}
