@@ -12,7 +12,7 @@
 
 use embedded_can::nb::Can;
 use embedded_can::{Frame, StandardId};
-use sotl_bus::{BusConfig, ClassicFrame, EndpointConfig, Filter, Latency, Probability, VirtualBus};
+use sotl_bus::{BusConfig, CanFrame, EndpointConfig, Filter, Latency, Probability, VirtualBus};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -25,13 +25,13 @@ fn sid(raw: u16) -> StandardId {
     StandardId::new(raw).unwrap_or(StandardId::ZERO)
 }
 
-fn frame(id: u16, tick: u64) -> ClassicFrame {
-    ClassicFrame::new(sid(id), &tick.to_le_bytes()).unwrap_or_else(|| unreachable!())
+fn frame(id: u16, tick: u64) -> CanFrame {
+    CanFrame::new(sid(id), &tick.to_le_bytes()).unwrap_or_else(|| unreachable!())
 }
 
 /// Runs `ticks` lock-step ticks over the bus; returns a checksum of what the simulator got.
 fn over_bus(config: BusConfig, ticks: u64) -> u64 {
-    let mut bus = VirtualBus::<ClassicFrame>::new(config);
+    let mut bus = VirtualBus::<CanFrame>::new(config);
     let sim = bus.add_endpoint(EndpointConfig::new()).unwrap_or_else(|| unreachable!());
     let nodes: Vec<_> = (0..NODES)
         .map(|n| {
@@ -67,8 +67,8 @@ fn over_bus(config: BusConfig, ticks: u64) -> u64 {
 
 /// The same hand-over without a bus: frames copied into per-node slots and back.
 fn direct(ticks: u64) -> u64 {
-    let mut inbox: Vec<[Option<ClassicFrame>; 2]> = vec![[None, None]; usize::from(NODES)];
-    let mut lamps: Vec<ClassicFrame> = Vec::with_capacity(usize::from(NODES));
+    let mut inbox: Vec<[Option<CanFrame>; 2]> = vec![[None, None]; usize::from(NODES)];
+    let mut lamps: Vec<CanFrame> = Vec::with_capacity(usize::from(NODES));
     let mut sum = 0u64;
     for tick in 0..ticks {
         let sync = frame(SYNC, tick);

@@ -45,24 +45,24 @@ pub fn arbitration_key(id: Id, remote: bool) -> u32 {
 /// Length of the frame on the wire in bits, worst-case bit stuffing included, plus the 3-bit
 /// interframe space: `g + 8n + 13 + floor((g + 8n - 1) / 4)` with `g = 34` (standard) or
 /// `54` (extended) and `n` data bytes (0 for a remote frame); Davis et al., *Controller Area
-/// Network (CAN) schedulability analysis* (2007), eq. (2). 8 data bytes: 135 bits standard,
+/// Network (CAN) schedulability analysis* (2007), eq. (2), as
+/// [`sotl_protocol::bit_timing::worst_case_bits`] computes it. 8 data bytes: 135 bits standard,
 /// 160 extended.
+#[inline]
 pub fn wire_bits<F: Frame>(frame: &F) -> u32 {
-    let g: u32 = if frame.is_extended() { 54 } else { 34 };
     let n = if frame.is_remote_frame() {
         0
     } else {
-        // a Frame holds at most 8 bytes; the clamp keeps the formula total
-        frame.data().len().min(8) as u32
+        // a Frame holds at most 8 bytes; worst_case_bits clamps above 8 too
+        frame.data().len().min(8) as u8
     };
-    let stuffed = g + 8 * n;
-    stuffed + 13 + (stuffed - 1) / 4
+    sotl_protocol::bit_timing::worst_case_bits(n, frame.is_extended())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ClassicFrame;
+    use crate::CanFrame;
     use embedded_can::{ExtendedId, StandardId};
 
     fn std_id(raw: u16) -> Id {
@@ -101,9 +101,9 @@ mod tests {
 
     #[test]
     fn test_raw_id_flags() {
-        let f = ClassicFrame::new(StandardId::new(0x123).unwrap(), &[1]).unwrap();
+        let f = CanFrame::new(StandardId::new(0x123).unwrap(), &[1]).unwrap();
         assert_eq!(raw_id(&f), 0x123);
-        let f = ClassicFrame::new_remote(ExtendedId::new(0x1234_5678).unwrap(), 2).unwrap();
+        let f = CanFrame::new_remote(ExtendedId::new(0x1234_5678).unwrap(), 2).unwrap();
         assert_eq!(raw_id(&f), 0x1234_5678 | EFF_FLAG | RTR_FLAG);
     }
 
@@ -111,9 +111,9 @@ mod tests {
     fn test_wire_bits_worst_case() {
         let s = StandardId::new(1).unwrap();
         let e = ExtendedId::new(1).unwrap();
-        assert_eq!(wire_bits(&ClassicFrame::new(s, &[0; 8]).unwrap()), 135);
-        assert_eq!(wire_bits(&ClassicFrame::new(e, &[0; 8]).unwrap()), 160);
-        assert_eq!(wire_bits(&ClassicFrame::new(s, &[]).unwrap()), 34 + 13 + 8);
-        assert_eq!(wire_bits(&ClassicFrame::new_remote(s, 8).unwrap()), 55);
+        assert_eq!(wire_bits(&CanFrame::new(s, &[0; 8]).unwrap()), 135);
+        assert_eq!(wire_bits(&CanFrame::new(e, &[0; 8]).unwrap()), 160);
+        assert_eq!(wire_bits(&CanFrame::new(s, &[]).unwrap()), 34 + 13 + 8);
+        assert_eq!(wire_bits(&CanFrame::new_remote(s, 8).unwrap()), 55);
     }
 }

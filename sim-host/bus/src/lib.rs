@@ -11,17 +11,17 @@
 //! | [`candump`] | `candump -L` log lines: writer, bus tap, parser |
 //!
 //! Both buses are generic over the frame type (`F: embedded_can::Frame + Clone`): the simulator
-//! uses the protocol crate's frame; [`ClassicFrame`] is a plain one for tests and tools.
+//! and the tests use the protocol crate's [`CanFrame`] (re-exported here), plain `Copy` data.
 //!
 //! ```
 //! use embedded_can::{nb::Can, Frame, StandardId};
-//! use sotl_bus::{BusConfig, ClassicFrame, EndpointConfig, VirtualBus};
+//! use sotl_bus::{BusConfig, CanFrame, EndpointConfig, VirtualBus};
 //!
-//! let mut bus = VirtualBus::<ClassicFrame>::new(BusConfig::DEFAULT);
+//! let mut bus = VirtualBus::<CanFrame>::new(BusConfig::DEFAULT);
 //! let a = bus.add_endpoint(EndpointConfig::new()).unwrap();
 //! let b = bus.add_endpoint(EndpointConfig::new()).unwrap();
-//! let hi = ClassicFrame::new(StandardId::new(0x200).unwrap(), &[2]).unwrap();
-//! let lo = ClassicFrame::new(StandardId::new(0x100).unwrap(), &[1]).unwrap();
+//! let hi = CanFrame::new(StandardId::new(0x200).unwrap(), &[2]).unwrap();
+//! let lo = CanFrame::new(StandardId::new(0x100).unwrap(), &[1]).unwrap();
 //! bus.port(a).transmit(&hi).unwrap();
 //! bus.port(a).transmit(&lo).unwrap();
 //! bus.deliver(); // one round: both frames were pending at the same time
@@ -42,7 +42,6 @@ pub mod arbitration;
 mod bus_time;
 pub mod candump;
 mod filter;
-mod frame;
 #[cfg(feature = "socketcan")]
 mod socketcan_bus;
 mod tap;
@@ -50,9 +49,9 @@ pub mod virtual_bus;
 
 pub use bus_time::BusTime;
 pub use filter::Filter;
-pub use frame::ClassicFrame;
 #[cfg(feature = "socketcan")]
 pub use socketcan_bus::{SocketCan, SocketCanError};
+pub use sotl_protocol::CanFrame;
 pub use tap::Tap;
 pub use virtual_bus::{
     BusConfig, BusError, BusStats, EndpointConfig, EndpointId, Latency, Port, Probability, SharedBus,

@@ -14,7 +14,7 @@
 use crate::Filter;
 use core::marker::PhantomData;
 use embedded_can::Frame;
-use socketcan::{CanFilter, CanFrame, CanSocket, ShouldRetry, Socket, SocketOptions};
+use socketcan::{CanFilter, CanFrame as KernelFrame, CanSocket, ShouldRetry, Socket, SocketOptions};
 use std::io;
 use std::time::{Duration, Instant};
 
@@ -61,7 +61,7 @@ impl embedded_can::Error for SocketCanError {
 
 /// A raw CAN socket bound to one interface, carrying frames of type `F`.
 #[derive(Debug)]
-pub struct SocketCan<F = CanFrame> {
+pub struct SocketCan<F = sotl_protocol::CanFrame> {
     socket: CanSocket,
     interface: String,
     write_timeout: Duration,
@@ -139,20 +139,20 @@ impl<F: Frame> SocketCan<F> {
 }
 
 /// A frame from the caller's type to the kernel's.
-fn to_kernel<F: Frame>(frame: &F) -> Option<CanFrame> {
+fn to_kernel<F: Frame>(frame: &F) -> Option<KernelFrame> {
     if frame.is_remote_frame() {
-        CanFrame::new_remote(frame.id(), frame.dlc())
+        KernelFrame::new_remote(frame.id(), frame.dlc())
     } else {
-        CanFrame::new(frame.id(), frame.data())
+        KernelFrame::new(frame.id(), frame.data())
     }
 }
 
 /// A frame from the kernel's type to the caller's.
-fn from_kernel<F: Frame>(frame: CanFrame) -> Result<F, SocketCanError> {
+fn from_kernel<F: Frame>(frame: KernelFrame) -> Result<F, SocketCanError> {
     match frame {
-        CanFrame::Error(e) => Err(SocketCanError::ErrorFrame(e.into_error().to_string())),
-        CanFrame::Remote(r) => F::new_remote(r.id(), r.dlc()).ok_or(SocketCanError::Unrepresentable),
-        CanFrame::Data(d) => F::new(d.id(), d.data()).ok_or(SocketCanError::Unrepresentable),
+        KernelFrame::Error(e) => Err(SocketCanError::ErrorFrame(e.into_error().to_string())),
+        KernelFrame::Remote(r) => F::new_remote(r.id(), r.dlc()).ok_or(SocketCanError::Unrepresentable),
+        KernelFrame::Data(d) => F::new(d.id(), d.data()).ok_or(SocketCanError::Unrepresentable),
     }
 }
 
@@ -226,27 +226,27 @@ impl<F: Frame> embedded_can::blocking::Can for SocketCan<F> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ClassicFrame;
+    use crate::CanFrame;
     use embedded_can::{ExtendedId, StandardId};
 
     #[test]
     fn test_frame_conversion_round_trip() {
         let frames = [
-            ClassicFrame::new(StandardId::new(0x123).unwrap(), &[1, 2, 3]).unwrap(),
-            ClassicFrame::new(ExtendedId::new(0x1234_5678).unwrap(), &[0; 8]).unwrap(),
-            ClassicFrame::new_remote(StandardId::new(0x7FF).unwrap(), 4).unwrap(),
-            ClassicFrame::new(StandardId::ZERO, &[]).unwrap(),
+            CanFrame::new(StandardId::new(0x123).unwrap(), &[1, 2, 3]).unwrap(),
+            CanFrame::new(ExtendedId::new(0x1234_5678).unwrap(), &[0; 8]).unwrap(),
+            CanFrame::new_remote(StandardId::new(0x7FF).unwrap(), 4).unwrap(),
+            CanFrame::new(StandardId::ZERO, &[]).unwrap(),
         ];
         for f in frames {
             let k = to_kernel(&f).unwrap();
-            assert_eq!(from_kernel::<ClassicFrame>(k).unwrap(), f);
+            assert_eq!(from_kernel::<CanFrame>(k).unwrap(), f);
         }
     }
 
     #[test]
     fn test_open_missing_interface_is_typed_error() {
         // no interface of this name exists on any machine (names are at most 15 bytes)
-        match SocketCan::<ClassicFrame>::open("sotl-no-such") {
+        match SocketCan::<CanFrame>::open("sotl-no-such") {
             Err(SocketCanError::Open { interface, .. }) => assert_eq!(interface, "sotl-no-such"),
             other => panic!("expected Open error, got {other:?}"),
         }

@@ -14,7 +14,7 @@
 use anyhow::{Context, Result, bail, ensure};
 use embedded_can::{Frame, blocking, nb::Can as _};
 use sotl_bus::candump::{CandumpWriter, Timestamp, format_frame, parse_frame, parse_log};
-use sotl_bus::{ClassicFrame, Filter, SocketCan};
+use sotl_bus::{CanFrame, Filter, SocketCan};
 use std::time::{Duration, Instant, SystemTime};
 
 /// The frames `tx` sends and `verify` expects: every DLC, both id formats, remote frames.
@@ -37,19 +37,19 @@ const INTEROP: &[&str] = &[
     "0ABCDEF0#R8",
 ];
 
-fn interop() -> Result<Vec<ClassicFrame>> {
+fn interop() -> Result<Vec<CanFrame>> {
     INTEROP.iter().map(|t| parse_frame(t).with_context(|| format!("interop frame {t}"))).collect()
 }
 
-fn open(iface: &str) -> Result<SocketCan<ClassicFrame>> {
+fn open(iface: &str) -> Result<SocketCan<CanFrame>> {
     SocketCan::open(iface).with_context(|| format!("open {iface}"))
 }
 
-fn recv(s: &mut SocketCan<ClassicFrame>, what: &str) -> Result<ClassicFrame> {
+fn recv(s: &mut SocketCan<CanFrame>, what: &str) -> Result<CanFrame> {
     s.receive_timeout(Duration::from_secs(5))?.with_context(|| format!("no frame within 5 s ({what})"))
 }
 
-fn expect_nothing(s: &mut SocketCan<ClassicFrame>, what: &str) -> Result<()> {
+fn expect_nothing(s: &mut SocketCan<CanFrame>, what: &str) -> Result<()> {
     if let Some(f) = s.receive_timeout(Duration::from_millis(50))? {
         bail!("{what}: unexpected frame {}", format_frame(&f));
     }
@@ -93,7 +93,7 @@ fn selftest(iface: &str) -> Result<()> {
     // 4. a does not see its own frames by default; with recv_own_msgs it does
     expect_nothing(&mut a, "own frame without recv_own_msgs")?;
     a.set_recv_own_msgs(true)?;
-    let own = parse_frame::<ClassicFrame>("321#CAFE")?;
+    let own = parse_frame::<CanFrame>("321#CAFE")?;
     blocking::Can::transmit(&mut a, &own)?;
     ensure!(recv(&mut a, "own frame")? == own, "own frame differs");
     ensure!(recv(&mut b, "b copy of own frame")? == own, "b copy differs");
@@ -101,10 +101,10 @@ fn selftest(iface: &str) -> Result<()> {
     println!("ok: own frames only with recv_own_msgs");
 
     // 5. acceptance filters, same meaning as on the virtual bus
-    let want = parse_frame::<ClassicFrame>("124#02")?;
+    let want = parse_frame::<CanFrame>("124#02")?;
     b.set_filters(&[Filter::exact(embedded_can::StandardId::new(0x124).context("id")?)])?;
     for t in ["123#01", "124#02", "12345124#03"] {
-        blocking::Can::transmit(&mut a, &parse_frame::<ClassicFrame>(t)?)?;
+        blocking::Can::transmit(&mut a, &parse_frame::<CanFrame>(t)?)?;
     }
     ensure!(recv(&mut b, "filtered")? == want, "filter let the wrong frame through");
     expect_nothing(&mut b, "filtered")?;
@@ -114,7 +114,7 @@ fn selftest(iface: &str) -> Result<()> {
     // 6. nonblocking transmit and receive, polled
     a.set_nonblocking(true)?;
     b.set_nonblocking(true)?;
-    let f = parse_frame::<ClassicFrame>("0AA#55")?;
+    let f = parse_frame::<CanFrame>("0AA#55")?;
     nb::block!(a.transmit(&f))?;
     let deadline = Instant::now() + Duration::from_secs(5);
     let got = loop {
@@ -133,7 +133,7 @@ fn rx(iface: &str, ready: &str, expected: &[String]) -> Result<()> {
     let mut s = open(iface)?;
     std::fs::write(ready, b"ready\n").with_context(|| format!("write {ready}"))?;
     for text in expected {
-        let want: ClassicFrame = parse_frame(text).with_context(|| format!("expected frame {text}"))?;
+        let want: CanFrame = parse_frame(text).with_context(|| format!("expected frame {text}"))?;
         let got = recv(&mut s, text)?;
         let data: Vec<String> = got.data().iter().map(|b| format!("{b:02X}")).collect();
         println!(
@@ -172,10 +172,10 @@ fn untimed(line: &str) -> &str {
 fn verify(candump: &str, own_log: &str) -> Result<()> {
     let theirs = std::fs::read_to_string(candump).with_context(|| format!("read {candump}"))?;
     let ours = std::fs::read_to_string(own_log).with_context(|| format!("read {own_log}"))?;
-    let records = parse_log::<ClassicFrame>(&theirs)
+    let records = parse_log::<CanFrame>(&theirs)
         .collect::<Result<Vec<_>, _>>()
         .with_context(|| format!("parse {candump}"))?;
-    let frames: Vec<ClassicFrame> = records.iter().map(|r| r.frame).collect();
+    let frames: Vec<CanFrame> = records.iter().map(|r| r.frame).collect();
     ensure!(frames == interop()?, "candump captured {} frames, not the interop set", frames.len());
     ensure!(records.windows(2).all(|w| w[0].timestamp <= w[1].timestamp), "candump timestamps go backwards");
     let their_lines: Vec<&str> = theirs.lines().map(untimed).collect();

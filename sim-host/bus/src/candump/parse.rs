@@ -183,13 +183,13 @@ fn hex_digit(b: u8) -> Result<u8, ParseError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ClassicFrame;
+    use crate::CanFrame;
     use crate::candump::format_frame;
 
-    fn line(s: &str) -> Result<LogRecord<'_, ClassicFrame>, ParseError> {
+    fn line(s: &str) -> Result<LogRecord<'_, CanFrame>, ParseError> {
         parse_line(s)
     }
-    fn frame(s: &str) -> Result<ClassicFrame, ParseError> {
+    fn frame(s: &str) -> Result<CanFrame, ParseError> {
         parse_frame(s)
     }
 
@@ -275,7 +275,7 @@ mod tests {
     #[test]
     fn test_parse_log_numbers_lines() {
         let text = "(1.000000) vcan0 100#01\n\n(2.000000) vcan0 zz#01\n(3.000000) vcan0 101#\n";
-        let got: Vec<_> = parse_log::<ClassicFrame>(text).collect();
+        let got: Vec<_> = parse_log::<CanFrame>(text).collect();
         assert_eq!(got.len(), 3);
         assert!(got[0].is_ok());
         assert_eq!(got[1].as_ref().err(), Some(&LogError { line: 3, error: ParseError::BadIdLength }));

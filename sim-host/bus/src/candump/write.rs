@@ -126,7 +126,7 @@ impl<F: Frame, W: io::Write> Tap<F> for CandumpTap<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ClassicFrame;
+    use crate::CanFrame;
     use embedded_can::{ExtendedId, StandardId};
 
     fn sid(raw: u16) -> StandardId {
@@ -135,23 +135,23 @@ mod tests {
 
     #[test]
     fn test_emit_standard_extended_remote() {
-        let f = ClassicFrame::new(sid(0x123), &[0xDE, 0xAD, 0xBE, 0xEF]).unwrap();
+        let f = CanFrame::new(sid(0x123), &[0xDE, 0xAD, 0xBE, 0xEF]).unwrap();
         assert_eq!(format_frame(&f).to_string(), "123#DEADBEEF");
-        let f = ClassicFrame::new(sid(0x7), &[]).unwrap();
+        let f = CanFrame::new(sid(0x7), &[]).unwrap();
         assert_eq!(format_frame(&f).to_string(), "007#");
-        let f = ClassicFrame::new(ExtendedId::new(0x1234_5678).unwrap(), &[1, 2, 3]).unwrap();
+        let f = CanFrame::new(ExtendedId::new(0x1234_5678).unwrap(), &[1, 2, 3]).unwrap();
         assert_eq!(format_frame(&f).to_string(), "12345678#010203");
-        let f = ClassicFrame::new(ExtendedId::new(0xAB).unwrap(), &[0x0A]).unwrap();
+        let f = CanFrame::new(ExtendedId::new(0xAB).unwrap(), &[0x0A]).unwrap();
         assert_eq!(format_frame(&f).to_string(), "000000AB#0A");
-        let f = ClassicFrame::new_remote(sid(0x7FF), 0).unwrap();
+        let f = CanFrame::new_remote(sid(0x7FF), 0).unwrap();
         assert_eq!(format_frame(&f).to_string(), "7FF#R");
-        let f = ClassicFrame::new_remote(ExtendedId::new(0x1234_5678).unwrap(), 5).unwrap();
+        let f = CanFrame::new_remote(ExtendedId::new(0x1234_5678).unwrap(), 5).unwrap();
         assert_eq!(format_frame(&f).to_string(), "12345678#R5");
     }
 
     #[test]
     fn test_emit_line() {
-        let f = ClassicFrame::new(sid(0x123), &[0xDE, 0xAD, 0xBE, 0xEF]).unwrap();
+        let f = CanFrame::new(sid(0x123), &[0xDE, 0xAD, 0xBE, 0xEF]).unwrap();
         let mut w = CandumpWriter::new(Vec::new(), "vcan0");
         w.write_frame(Timestamp::new(1_700_000_000, 123_456).unwrap(), &f).unwrap();
         w.write_frame(Timestamp::new(5, 7).unwrap(), &f).unwrap();
@@ -163,10 +163,10 @@ mod tests {
 
     #[test]
     fn test_tap_stamps_epoch_plus_bus_time() {
-        let f = ClassicFrame::new(sid(0x10), &[0xFF]).unwrap();
+        let f = CanFrame::new(sid(0x10), &[0xFF]).unwrap();
         let mut tap = CandumpTap::new(Vec::new(), "sim", Timestamp::new(100, 999_000).unwrap());
-        Tap::<ClassicFrame>::frame(&mut tap, BusTime::from_micros(1_500), EndpointId::first(), &f);
-        Tap::<ClassicFrame>::finish(&mut tap).unwrap();
+        Tap::<CanFrame>::frame(&mut tap, BusTime::from_micros(1_500), EndpointId::first(), &f);
+        Tap::<CanFrame>::finish(&mut tap).unwrap();
         assert_eq!(String::from_utf8(tap.into_inner()).unwrap(), "(0000000101.000500) sim 010#FF\n");
     }
 
@@ -181,10 +181,10 @@ mod tests {
                 Ok(())
             }
         }
-        let f = ClassicFrame::new(sid(0x10), &[]).unwrap();
+        let f = CanFrame::new(sid(0x10), &[]).unwrap();
         let mut tap = CandumpTap::new(Broken, "x", Timestamp::ZERO);
-        Tap::<ClassicFrame>::frame(&mut tap, BusTime::ZERO, EndpointId::first(), &f);
-        let err = Tap::<ClassicFrame>::finish(&mut tap).unwrap_err();
+        Tap::<CanFrame>::frame(&mut tap, BusTime::ZERO, EndpointId::first(), &f);
+        let err = Tap::<CanFrame>::finish(&mut tap).unwrap_err();
         assert_eq!(err.to_string(), "disk full");
     }
 }

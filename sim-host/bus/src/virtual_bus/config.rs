@@ -87,6 +87,10 @@ pub struct BusConfig {
     /// and frames are pending (default off: the caller calls
     /// [`deliver`](crate::VirtualBus::deliver), which keeps "at the same time" explicit).
     pub auto_deliver: bool,
+    /// Time frames by their exact stuffed length ([`sotl_protocol::bit_timing::frame_bits`],
+    /// serializes every frame with its CRC: ~10x slower per frame) instead of the worst-case
+    /// bound ([`wire_bits`](crate::arbitration::wire_bits), default).
+    pub exact_stuffing: bool,
 }
 
 impl BusConfig {
@@ -97,6 +101,7 @@ impl BusConfig {
         loss: Probability::NEVER,
         latency: Latency::NONE,
         auto_deliver: false,
+        exact_stuffing: false,
     };
 
     /// How long `bits` bits occupy the bus at this bit rate, ns (rounded down).
@@ -125,6 +130,12 @@ impl BusConfig {
     /// The same configuration with automatic delivery on/off.
     pub const fn with_auto_deliver(mut self, on: bool) -> Self {
         self.auto_deliver = on;
+        self
+    }
+
+    /// The same configuration with exact (on) or worst-case (off) bit stuffing.
+    pub const fn with_exact_stuffing(mut self, on: bool) -> Self {
+        self.exact_stuffing = on;
         self
     }
 

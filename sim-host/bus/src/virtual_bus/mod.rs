@@ -10,7 +10,8 @@
 //! of CAN: whenever the wire goes idle, every ready frame contends and the one with the smallest
 //! arbitration field ([`arbitration_key`]: lower id first,
 //! data before remote, standard before extended) goes next, occupying the wire for its
-//! worst-case stuffed length at the configured bit rate. A round sends every frame ready by the
+//! length at the configured bit rate (worst-case bit stuffing, or exact with
+//! [`BusConfig::exact_stuffing`]). A round sends every frame ready by the
 //! current time, plus any that becomes ready while the wire is still busy with those; frames
 //! that become ready later stay pending for a later round.
 //!
@@ -122,7 +123,12 @@ impl<F: Frame + Clone> Wire<F> {
     /// Send `p` starting at `start`; returns when the wire is idle again.
     #[inline]
     fn send(&mut self, p: &Pending<F>, start: u64) -> u64 {
-        let ns = self.config.wire_ns(wire_bits(&p.frame));
+        let bits = if self.config.exact_stuffing {
+            sotl_protocol::bit_timing::frame_bits(&p.frame)
+        } else {
+            wire_bits(&p.frame)
+        };
+        let ns = self.config.wire_ns(bits);
         let end = start.saturating_add(ns);
         self.idle_at = end;
         self.stats.on_wire += 1;

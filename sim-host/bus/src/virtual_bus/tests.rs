@@ -1,30 +1,30 @@
 //! Story tests of the virtual bus on its own clock.
 
 use super::*;
-use crate::ClassicFrame;
+use crate::CanFrame;
 use crate::candump::{CandumpTap, Timestamp};
 use embedded_can::nb::Can;
 use embedded_can::{ExtendedId, Id, StandardId};
 use std::cell::RefCell;
 use std::rc::Rc;
 
-fn sf(id: u16, data: &[u8]) -> ClassicFrame {
-    ClassicFrame::new(StandardId::new(id).unwrap(), data).unwrap()
+fn sf(id: u16, data: &[u8]) -> CanFrame {
+    CanFrame::new(StandardId::new(id).unwrap(), data).unwrap()
 }
-fn ef(id: u32, data: &[u8]) -> ClassicFrame {
-    ClassicFrame::new(ExtendedId::new(id).unwrap(), data).unwrap()
+fn ef(id: u32, data: &[u8]) -> CanFrame {
+    CanFrame::new(ExtendedId::new(id).unwrap(), data).unwrap()
 }
-fn ids(frames: &[ClassicFrame]) -> Vec<Id> {
+fn ids(frames: &[CanFrame]) -> Vec<Id> {
     frames.iter().map(|f| f.id()).collect()
 }
-fn drain(bus: &mut VirtualBus<ClassicFrame>, ep: EndpointId) -> Vec<ClassicFrame> {
+fn drain(bus: &mut VirtualBus<CanFrame>, ep: EndpointId) -> Vec<CanFrame> {
     let mut out = Vec::new();
     while let Ok(f) = bus.receive(ep) {
         out.push(f);
     }
     out
 }
-fn bus_with(n: usize, config: BusConfig) -> (VirtualBus<ClassicFrame>, Vec<EndpointId>) {
+fn bus_with(n: usize, config: BusConfig) -> (VirtualBus<CanFrame>, Vec<EndpointId>) {
     let mut bus = VirtualBus::new(config);
     let eps = (0..n).map(|_| bus.add_endpoint(EndpointConfig::new()).unwrap()).collect();
     (bus, eps)
@@ -33,7 +33,7 @@ fn bus_with(n: usize, config: BusConfig) -> (VirtualBus<ClassicFrame>, Vec<Endpo
 #[test]
 fn test_round_is_sent_in_arbitration_order() {
     let (mut bus, e) = bus_with(4, BusConfig::DEFAULT);
-    let remote = ClassicFrame::new_remote(StandardId::new(0x100).unwrap(), 1).unwrap();
+    let remote = CanFrame::new_remote(StandardId::new(0x100).unwrap(), 1).unwrap();
     let sent = [
         (e[0], sf(0x300, &[1])),
         (e[1], ef(0x100 << 18, &[2])), // extended, base 0x100: after the standard 0x100s
@@ -195,6 +195,18 @@ fn test_wire_time_back_to_back_at_bitrate() {
 }
 
 #[test]
+fn test_exact_stuffing_times_frames_by_their_real_length() {
+    let frame = sf(0x000, &[0; 8]); // long runs of zeros: many stuff bits, still under the bound
+    let exact = sotl_protocol::bit_timing::frame_bits(&frame);
+    assert!(exact < crate::arbitration::wire_bits(&frame));
+    let (mut bus, e) = bus_with(2, BusConfig::DEFAULT.with_exact_stuffing(true));
+    bus.transmit(e[0], &frame).unwrap();
+    bus.deliver();
+    let (_, at) = bus.receive_timestamped(e[1]).unwrap();
+    assert_eq!(at.as_nanos(), u64::from(exact) * 2_000);
+}
+
+#[test]
 fn test_fixed_latency_holds_frames_until_due() {
     let config = BusConfig::DEFAULT.with_latency(Latency::uniform(1_000_000, 1_000_000));
     let (mut bus, e) = bus_with(2, config);
@@ -300,8 +312,8 @@ fn test_tx_capacity_gives_would_block() {
 
 #[test]
 fn test_unknown_endpoint() {
-    let mut bus = VirtualBus::<ClassicFrame>::new(BusConfig::DEFAULT);
-    let mut other = VirtualBus::<ClassicFrame>::new(BusConfig::DEFAULT);
+    let mut bus = VirtualBus::<CanFrame>::new(BusConfig::DEFAULT);
+    let mut other = VirtualBus::<CanFrame>::new(BusConfig::DEFAULT);
     let _ = other.add_endpoint(EndpointConfig::new()).unwrap();
     let foreign = other.add_endpoint(EndpointConfig::new()).unwrap();
     assert_eq!(bus.transmit(foreign, &sf(1, &[])), Err(nb::Error::Other(BusError::UnknownEndpoint)));
@@ -323,10 +335,10 @@ fn test_auto_deliver_on_receive() {
 
 #[test]
 fn test_shared_endpoints_are_owned_nb_can() {
-    fn ping<C: Can<Frame = ClassicFrame>>(c: &mut C, f: &ClassicFrame) {
+    fn ping<C: Can<Frame = CanFrame>>(c: &mut C, f: &CanFrame) {
         assert!(c.transmit(f).is_ok());
     }
-    let bus = SharedBus::<ClassicFrame>::new(BusConfig::DEFAULT);
+    let bus = SharedBus::<CanFrame>::new(BusConfig::DEFAULT);
     let mut a = bus.add_endpoint(EndpointConfig::new()).unwrap();
     let mut b = bus.add_endpoint(EndpointConfig::new()).unwrap();
     ping(&mut a, &sf(0x42, &[1, 2]));
@@ -342,7 +354,7 @@ fn test_tap_sees_wire_order_and_writes_candump() {
     let (mut bus, e) = bus_with(2, BusConfig::DEFAULT);
     let seen = Rc::new(RefCell::new(Vec::new()));
     let s2 = Rc::clone(&seen);
-    bus.set_tap(Some(Box::new(move |at: BusTime, src: EndpointId, f: &ClassicFrame| {
+    bus.set_tap(Some(Box::new(move |at: BusTime, src: EndpointId, f: &CanFrame| {
         s2.borrow_mut().push((at, src, *f));
     })));
     bus.transmit(e[1], &sf(0x200, &[])).unwrap();
