@@ -69,6 +69,7 @@ pub mod id;
 pub mod message;
 pub mod receiver;
 pub mod signal_group;
+pub mod signals;
 pub mod slcan;
 pub mod tick_echo;
 pub mod wire_uint;

@@ -1,0 +1,293 @@
+//! The DBC view of a message: every signal of `sotl.dbc` that a frame carries, by name, with
+//! its raw (unscaled, unsigned) value, taken from the typed `Repr` fields, not from the bytes.
+//!
+//! Tests decode emitted frames by the DBC's bit positions and compare with this list; tools
+//! print it to show a frame the way `cantools` shows it.
+
+use embedded_can::Frame;
+
+use crate::frames::detector_counts::Bank;
+use crate::frames::loop_presence::{LoopBits, LoopKind};
+use crate::message::Message;
+use crate::signal_group::Group;
+
+/// Signal names of the four loops of each group, `[group][loop]`, presence then fault.
+const LOOP_NAMES: [[(&str, &str); 4]; 4] = [
+    [
+        ("A_Entry", "A_EntryFault"),
+        ("A_Near", "A_NearFault"),
+        ("A_Queue", "A_QueueFault"),
+        ("A_StopLine", "A_StopLineFault"),
+    ],
+    [
+        ("B_Entry", "B_EntryFault"),
+        ("B_Near", "B_NearFault"),
+        ("B_Queue", "B_QueueFault"),
+        ("B_StopLine", "B_StopLineFault"),
+    ],
+    [
+        ("C_Entry", "C_EntryFault"),
+        ("C_Near", "C_NearFault"),
+        ("C_Queue", "C_QueueFault"),
+        ("C_StopLine", "C_StopLineFault"),
+    ],
+    [
+        ("D_Entry", "D_EntryFault"),
+        ("D_Near", "D_NearFault"),
+        ("D_Queue", "D_QueueFault"),
+        ("D_StopLine", "D_StopLineFault"),
+    ],
+];
+
+/// Signal names of the zone counts `[group] = (approaching, near, stopped)`.
+const ZONE_NAMES: [(&str, &str, &str); 4] = [
+    ("A_Approaching", "A_Near", "A_Stopped"),
+    ("B_Approaching", "B_Near", "B_Stopped"),
+    ("C_Approaching", "C_Near", "C_Stopped"),
+    ("D_Approaching", "D_Near", "D_Stopped"),
+];
+
+/// Aspect signal names by group.
+const ASPECT_NAMES: [&str; 4] = ["AspectA", "AspectB", "AspectC", "AspectD"];
+
+impl Message {
+    /// Calls `f(name, raw)` for every DBC signal this message's frame carries (for the
+    /// multiplexed DetectorCounts, those of its bank), in `sotl.dbc` order.
+    pub fn for_each_signal(&self, mut f: impl FnMut(&'static str, u64)) {
+        let b = |v: bool| u64::from(v);
+        let counter = |f: &mut dyn FnMut(&'static str, u64), crc: u8, c: crate::AliveCounter| {
+            f("CRC", u64::from(crc));
+            f("AliveCounter", u64::from(c.get()));
+        };
+        let crc = self.emit().data().first().copied().unwrap_or(0);
+        match self {
+            Message::Sync(r) => {
+                counter(&mut f, crc, r.counter);
+                f("Reset", b(r.reset));
+                f("Flash", b(r.flash));
+                f("End", b(r.end));
+                f("Tick", u64::from(r.tick));
+                f("PeriodMs", u64::from(r.period_ms));
+            }
+            Message::FaultReport(r) => {
+                counter(&mut f, crc, r.counter);
+                f("Active", b(r.active));
+                f("Latched", b(r.latched));
+                f("Code", u64::from(r.code.code()));
+                f("Detail", u64::from(r.detail));
+                f("Tick", u64::from(r.tick));
+            }
+            Message::LampState(r) => {
+                counter(&mut f, crc, r.counter);
+                f("FailSafe", b(r.fail_safe));
+                f("Local", b(r.local));
+                for (name, aspect) in ASPECT_NAMES.iter().zip(r.aspects) {
+                    f(name, u64::from(aspect.code()));
+                }
+                f("TickEcho", u64::from(r.tick.0));
+                f("Kappa", u64::from(r.kappa.get()));
+                f("Phase", u64::from(r.phase.get()));
+            }
+            Message::DetectorCounts(r) => {
+                counter(&mut f, crc, r.counter);
+                f("Bank", r.bank as u64);
+                f("Degraded", b(r.degraded));
+                f("TickEcho", u64::from(r.tick.0));
+                let first = match r.bank {
+                    Bank::AB => 0,
+                    Bank::CD => 2,
+                };
+                for ((a, n, s), z) in ZONE_NAMES.iter().skip(first).zip(r.counts) {
+                    f(a, u64::from(z.approaching()));
+                    f(n, u64::from(z.near()));
+                    f(s, u64::from(z.stopped()));
+                }
+            }
+            Message::LoopPresence(r) => {
+                counter(&mut f, crc, r.counter);
+                f("CardFault", b(r.card_fault));
+                let each = |f: &mut dyn FnMut(&'static str, u64), bits: LoopBits, fault: bool| {
+                    for (group, names) in Group::ALL.into_iter().zip(LOOP_NAMES) {
+                        for (kind, (presence, faulty)) in LoopKind::ALL.into_iter().zip(names) {
+                            f(if fault { faulty } else { presence }, u64::from(bits.get(group, kind)));
+                        }
+                    }
+                };
+                each(&mut f, r.presence, false);
+                each(&mut f, r.loop_fault, true);
+                f("TickEcho", u64::from(r.tick.0));
+            }
+            Message::Status(r) => {
+                f("Method", u64::from(r.method.get().unwrap_or(15)));
+                f("Mode", u64::from(r.mode.code()));
+                let names = [
+                    "FaultConflict",
+                    "FaultDetector",
+                    "FaultSyncLost",
+                    "FaultDetectorFrames",
+                    "FaultLamp",
+                    "FaultConfig",
+                    "FaultE2e",
+                ];
+                for (i, name) in (0u8..).zip(names) {
+                    f(name, u64::from((r.faults.bits() >> i) & 1));
+                }
+                f("Uptime", u64::from(r.uptime.get()));
+                f("CrcErrors", u64::from(r.crc_errors));
+                f("SequenceErrors", u64::from(r.sequence_errors));
+                f("Malformed", u64::from(r.malformed));
+            }
+        }
+    }
+}
+
+/// `sotl.dbc` against the encoder: the DBC is parsed with `can-dbc`, emitted frames are decoded
+/// by the DBC's bit positions, factors, offsets and signedness, and must give the `Repr` values.
+#[cfg(test)]
+mod dbc_tests {
+    use can_dbc::{ByteOrder, Dbc, MessageId, MultiplexIndicator, Signal, ValueType};
+    use embedded_can::Frame;
+    use proptest::prelude::*;
+
+    use crate::frames::strategies;
+    use crate::id::{FUNCTION_MASK, Function, Node};
+    use crate::message::Message;
+
+    const DBC: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/sotl.dbc"));
+
+    fn dbc() -> Dbc {
+        Dbc::try_from(DBC).expect("sotl.dbc parses")
+    }
+
+    /// The raw value of `s` in `data` (Intel byte order), sign-extended when signed.
+    fn raw(s: &Signal, data: &[u8; 8]) -> i128 {
+        assert_eq!(s.byte_order, ByteOrder::LittleEndian, "{}: only Intel signals are used", s.name);
+        let word = u64::from_le_bytes(*data);
+        let bits = (word >> s.start_bit) & if s.size == 64 { u64::MAX } else { (1 << s.size) - 1 };
+        match s.value_type {
+            ValueType::Unsigned => i128::from(bits),
+            ValueType::Signed => {
+                let shift = 64 - s.size;
+                i128::from(((bits << shift) as i64) >> shift)
+            }
+        }
+    }
+
+    fn mask(s: &Signal) -> u64 {
+        (if s.size == 64 { u64::MAX } else { (1u64 << s.size) - 1 }) << s.start_bit
+    }
+
+    /// Decodes `frame` by the DBC alone: (signal name, physical value) of every active signal, and
+    /// the union of their bit masks.
+    fn decode_by_dbc(dbc: &Dbc, frame: &crate::CanFrame) -> (std::vec::Vec<(String, f64)>, u64) {
+        let id = frame.standard_id().unwrap().as_raw();
+        let msg = dbc
+            .messages
+            .iter()
+            .find(|m| m.id == MessageId::Standard(id & FUNCTION_MASK))
+            .unwrap_or_else(|| panic!("no DBC message for id {id:#x}"));
+        assert_eq!(msg.size, frame.dlc() as u64);
+        let data: [u8; 8] = frame.data().try_into().unwrap();
+        let switch = msg
+            .signals
+            .iter()
+            .find(|s| s.multiplexer_indicator == MultiplexIndicator::Multiplexor)
+            .map(|s| raw(s, &data));
+        let mut out = std::vec::Vec::new();
+        let mut covered = 0u64;
+        for s in &msg.signals {
+            let active = match s.multiplexer_indicator {
+                MultiplexIndicator::Plain | MultiplexIndicator::Multiplexor => true,
+                MultiplexIndicator::MultiplexedSignal(v) => switch == Some(i128::from(v)),
+                MultiplexIndicator::MultiplexorAndMultiplexedSignal(_) => panic!("no extended multiplexing"),
+            };
+            if active {
+                assert_eq!(covered & mask(s), 0, "{} overlaps another signal", s.name);
+                covered |= mask(s);
+                out.push((s.name.clone(), raw(s, &data) as f64 * s.factor + s.offset));
+            }
+        }
+        (out, covered)
+    }
+
+    fn check(dbc: &Dbc, m: &Message) {
+        let frame = m.emit();
+        let (by_dbc, covered) = decode_by_dbc(dbc, &frame);
+        let mut by_repr = std::vec::Vec::new();
+        m.for_each_signal(|name, v| by_repr.push((name.to_string(), v as f64)));
+        assert_eq!(by_dbc, by_repr, "{m:?}");
+        // Every bit the encoder may set is described: the rest is reserved and zero.
+        let word = u64::from_le_bytes(frame.data().try_into().unwrap());
+        assert_eq!(word & !covered, 0, "{m:?} sets bits the DBC does not describe");
+    }
+
+    #[test]
+    fn test_messages_match_catalogue() {
+        let dbc = dbc();
+        assert_eq!(dbc.messages.len(), Function::ALL.len());
+        for f in Function::ALL {
+            let msg = dbc
+                .messages
+                .iter()
+                .find(|m| m.id == MessageId::Standard(f.id(Node::MASTER).as_raw()))
+                .unwrap();
+            assert_eq!(msg.name, f.name());
+            assert_eq!(msg.size, u64::from(f.dlc()));
+        }
+    }
+
+    #[test]
+    fn test_value_tables() {
+        let dbc = dbc();
+        let names = |id: u16, sig: &str| -> std::vec::Vec<(i64, String)> {
+            let mut v: std::vec::Vec<_> = dbc
+                .value_descriptions_for_signal(MessageId::Standard(id), sig)
+                .unwrap_or_else(|| panic!("VAL_ {id} {sig}"))
+                .iter()
+                .map(|d| (d.id, d.description.clone()))
+                .collect();
+            v.sort();
+            v
+        };
+        let mut methods: std::vec::Vec<_> =
+            sotl_firmware::Method::ALL.iter().map(|m| (i64::from(m.code()), m.name().to_string())).collect();
+        methods.push((15, "none".into()));
+        assert_eq!(names(0x280, "Method"), methods);
+        for g in ["AspectA", "AspectB", "AspectC", "AspectD"] {
+            let aspects = names(0x100, g);
+            assert_eq!(aspects.len(), 4);
+            assert_eq!(aspects[crate::Aspect::Green.code() as usize].1, "green");
+            assert_eq!(aspects[crate::Aspect::FlashingRed.code() as usize].1, "flashing-red");
+        }
+        let codes = names(0x080, "Code");
+        assert_eq!(codes.len(), crate::FaultCode::ALL.len());
+        for (c, (id, _)) in crate::FaultCode::ALL.iter().zip(&codes) {
+            assert_eq!(i64::from(c.code()), *id);
+        }
+        assert_eq!(names(0x280, "Mode").len(), 5);
+    }
+
+    #[test]
+    fn test_static_vector() {
+        // The lamp-state vector of frames::lamp_state's tests, decoded by the DBC alone.
+        let f = crate::frames::test_util::raw(0x105, &[0x2e, 0x20, 0x02, 0x34, 0x12, 0x29, 0x40, 0x01]);
+        let (sigs, _) = decode_by_dbc(&dbc(), &f);
+        let get = |n: &str| sigs.iter().find(|(s, _)| s == n).unwrap().1;
+        assert_eq!((get("AspectA"), get("Kappa"), get("Phase"), get("TickEcho")), (2.0, 41.0, 20.0, 4660.0));
+        assert_eq!(get("Local"), 1.0);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+        #[test]
+        fn prop_dbc_agrees_with_encoder(m in strategies::message()) {
+            check(dbc_cached(), &m);
+        }
+    }
+
+    fn dbc_cached() -> &'static Dbc {
+        use std::sync::OnceLock;
+        static CELL: OnceLock<Dbc> = OnceLock::new();
+        CELL.get_or_init(dbc)
+    }
+}
