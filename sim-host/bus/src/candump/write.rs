@@ -106,6 +106,18 @@ impl<W: io::Write> CandumpTap<W> {
     }
 }
 
+impl CandumpTap<io::BufWriter<std::fs::File>> {
+    /// A tap writing to a new (truncated) file at `path`, buffered: the simulator's `--candump`.
+    pub fn create(
+        path: impl AsRef<std::path::Path>,
+        interface: impl Into<String>,
+        epoch: Timestamp,
+    ) -> io::Result<Self> {
+        let file = std::fs::File::create(path)?;
+        Ok(CandumpTap::new(io::BufWriter::new(file), interface, epoch))
+    }
+}
+
 impl<F: Frame, W: io::Write> Tap<F> for CandumpTap<W> {
     fn frame(&mut self, at: BusTime, _source: EndpointId, frame: &F) {
         if self.error.is_none()
@@ -168,6 +180,18 @@ mod tests {
         Tap::<CanFrame>::frame(&mut tap, BusTime::from_micros(1_500), EndpointId::first(), &f);
         Tap::<CanFrame>::finish(&mut tap).unwrap();
         assert_eq!(String::from_utf8(tap.into_inner()).unwrap(), "(0000000101.000500) sim 010#FF\n");
+    }
+
+    #[test]
+    fn test_tap_to_file() {
+        let path = std::env::temp_dir().join(format!("sotl-bus-tap-{}.log", std::process::id()));
+        let f = CanFrame::new(sid(0x7FF), &[1]).unwrap();
+        let mut tap = CandumpTap::create(&path, "vcan0", Timestamp::ZERO).unwrap();
+        Tap::<CanFrame>::frame(&mut tap, BusTime::from_micros(2), EndpointId::first(), &f);
+        Tap::<CanFrame>::finish(&mut tap).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(text, "(0000000000.000002) vcan0 7FF#01\n");
     }
 
     #[test]

@@ -116,7 +116,7 @@ struct Wire<F> {
     idle_at: u64,
     config: BusConfig,
     stats: BusStats,
-    tap: Option<Box<dyn Tap<F>>>,
+    tap: Option<Box<dyn Tap<F> + Send>>,
 }
 
 impl<F: Frame + Clone> Wire<F> {
@@ -309,7 +309,10 @@ impl<F: Frame + Clone> VirtualBus<F> {
     }
 
     /// Attaches a tap that sees every frame sent on the wire; returns the previous one.
-    pub fn set_tap(&mut self, tap: Option<Box<dyn Tap<F>>>) -> Option<Box<dyn Tap<F>>> {
+    /// (Taps are `Send` so that the bus is `Send` when its frames are: a run can move to a
+    /// worker thread.)
+    #[allow(clippy::type_complexity)]
+    pub fn set_tap(&mut self, tap: Option<Box<dyn Tap<F> + Send>>) -> Option<Box<dyn Tap<F> + Send>> {
         core::mem::replace(&mut self.wire.tap, tap)
     }
 

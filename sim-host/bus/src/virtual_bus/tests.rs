@@ -5,8 +5,7 @@ use crate::CanFrame;
 use crate::candump::{CandumpTap, Timestamp};
 use embedded_can::nb::Can;
 use embedded_can::{ExtendedId, Id, StandardId};
-use std::cell::RefCell;
-use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 
 fn sf(id: u16, data: &[u8]) -> CanFrame {
     CanFrame::new(StandardId::new(id).unwrap(), data).unwrap()
@@ -352,25 +351,25 @@ fn test_shared_endpoints_are_owned_nb_can() {
 #[test]
 fn test_tap_sees_wire_order_and_writes_candump() {
     let (mut bus, e) = bus_with(2, BusConfig::DEFAULT);
-    let seen = Rc::new(RefCell::new(Vec::new()));
-    let s2 = Rc::clone(&seen);
+    let seen = Arc::new(Mutex::new(Vec::new()));
+    let s2 = Arc::clone(&seen);
     bus.set_tap(Some(Box::new(move |at: BusTime, src: EndpointId, f: &CanFrame| {
-        s2.borrow_mut().push((at, src, *f));
+        s2.lock().unwrap().push((at, src, *f));
     })));
     bus.transmit(e[1], &sf(0x200, &[])).unwrap();
     bus.transmit(e[0], &sf(0x100, &[])).unwrap();
     bus.deliver();
-    let seen = seen.borrow().clone();
+    let seen = seen.lock().unwrap().clone();
     assert_eq!(seen.len(), 2);
     assert_eq!((seen[0].1, seen[0].2), (e[0], sf(0x100, &[])));
     assert_eq!(seen[1].0, BusTime::from_micros(220));
 
     // a candump tap: epoch + bus time, exact text
-    let out = Rc::new(RefCell::new(Vec::<u8>::new()));
-    struct Shared(Rc<RefCell<Vec<u8>>>);
+    let out = Arc::new(Mutex::new(Vec::<u8>::new()));
+    struct Shared(Arc<Mutex<Vec<u8>>>);
     impl std::io::Write for Shared {
         fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.0.borrow_mut().extend_from_slice(b);
+            self.0.lock().unwrap().extend_from_slice(b);
             Ok(b.len())
         }
         fn flush(&mut self) -> std::io::Result<()> {
@@ -378,7 +377,7 @@ fn test_tap_sees_wire_order_and_writes_candump() {
         }
     }
     let epoch = Timestamp::new(1_700_000_000, 0).unwrap();
-    bus.set_tap(Some(Box::new(CandumpTap::new(Shared(Rc::clone(&out)), "vcan0", epoch))));
+    bus.set_tap(Some(Box::new(CandumpTap::new(Shared(Arc::clone(&out)), "vcan0", epoch))));
     bus.transmit(e[0], &sf(0x123, &[0xDE, 0xAD, 0xBE, 0xEF])).unwrap();
     bus.transmit(e[0], &ef(0x1234_5678, &[1, 2, 3])).unwrap();
     bus.deliver();
@@ -386,7 +385,16 @@ fn test_tap_sees_wire_order_and_writes_candump() {
     // wire idle at 220 us; 4 bytes standard = 34+32+13+16 = 95 bits = 190 us; then
     // 3 bytes extended = 54+24+13+19 = 110 bits = 220 us
     assert_eq!(
-        String::from_utf8(out.borrow().clone()).unwrap(),
+        String::from_utf8(out.lock().unwrap().clone()).unwrap(),
         "(1700000000.000410) vcan0 123#DEADBEEF\n(1700000000.000630) vcan0 12345678#010203\n"
     );
+}
+
+#[test]
+fn test_bus_is_send() {
+    fn send<T: Send>(_: &T) {}
+    let bus = VirtualBus::<CanFrame>::new(BusConfig::DEFAULT);
+    send(&bus);
+    let moved = std::thread::spawn(move || bus.endpoint_count()).join().unwrap();
+    assert_eq!(moved, 0);
 }
