@@ -8,6 +8,7 @@
 //! - [`uart`]: polled CMSDK APB UART0 at `0x4000_4000` whose RX interrupt only wakes the core.
 //! - [`clock`]: SysTick as a millisecond clock (timeouts and heartbeat, never the control tick
 //!   of a lock-step run) and as a cycle counter for cost measurements.
+//! - [`node_args`]: the `node` binary's settings from its semihosting command line.
 //! - [`exit`]: semihosting exit codes, the HardFault handler that reports and exits, the
 //!   panic handler (`panic-probe` prints over defmt, then faults into the handler).
 //!
@@ -21,6 +22,7 @@
 pub mod clock;
 pub mod exit;
 mod interrupts;
+pub mod node_args;
 pub mod uart;
 
 // The defmt transport and the panic handler are linked into every binary through this crate.

@@ -9,7 +9,7 @@
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
 use sotl_firmware::safety::supervisor::MonitorSource;
 use sotl_firmware::safety::{MonitorConfig, StartupSequence, Supervisor, SupervisorError};
-use sotl_firmware::{Controller, Instant, Lamps, Method, Params, ParamsError, PerGroup, Site};
+use sotl_firmware::{Controller, Demand, Instant, Lamps, Method, Params, ParamsError, PerGroup, Site};
 
 use crate::loops::IntersectionLoops;
 use crate::rng::SplitMix64;
@@ -91,6 +91,15 @@ impl ControlCore {
         let demand = self.loops.sample(samples);
         let now = self.next;
         self.lamps = self.supervisor.step(now, &demand);
+        self.next = Instant(now.ticks().wrapping_add(1));
+        self.lamps
+    }
+
+    /// One control tick on zone counts that a counting detector card already derived (the
+    /// loops are not sampled on this tick).
+    pub fn tick_counts(&mut self, demand: &Demand) -> Lamps {
+        let now = self.next;
+        self.lamps = self.supervisor.step(now, demand);
         self.next = Instant(now.ticks().wrapping_add(1));
         self.lamps
     }

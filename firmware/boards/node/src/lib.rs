@@ -8,6 +8,8 @@
 //!   [`sotl_firmware::Demand`].
 //! - [`control`]: one intersection's control core: loop samples → zone counts → supervised
 //!   controller (start-up, conflict monitor, fail-safe) → lamps, once per tick.
+//! - [`node`]: the control core behind the sotl CAN protocol: lock-step on sync frames,
+//!   detector frames in, lamp-state / status / fault frames out, local mode on sync loss.
 //! - [`loop_inputs`], [`signal_head`]: loop-amplifier inputs and lamp outputs on `embedded-hal`
 //!   pins, for boards with real pins.
 //! - [`lamp_rules`]: the lamp-sequence rules, checked from lamps alone (a test oracle).
@@ -29,6 +31,7 @@ pub mod control;
 pub mod lamp_rules;
 pub mod loop_inputs;
 pub mod loops;
+pub mod node;
 pub mod rng;
 pub mod scenario;
 pub mod signal_head;

@@ -52,7 +52,9 @@ fn main() -> ! {
     let mut failed = 0u32;
     for s in scenario::ALL.iter().chain(extra) {
         match s.run(|_, _| ()) {
-            Ok(p) => defmt::info!("pass: {=str} ({=u32} ticks, {=u16} lamp changes)", s.name, p.ticks, p.changes),
+            Ok(p) => {
+                defmt::info!("pass: {=str} ({=u32} ticks, {=u16} lamp changes)", s.name, p.ticks, p.changes)
+            }
             Err(e) => {
                 failed += 1;
                 defmt::error!("FAIL: {=str}: {}", s.name, e);

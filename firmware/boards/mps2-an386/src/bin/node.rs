@@ -1,0 +1,118 @@
+//! A sotl controller node on the emulated board: the sotl protocol in SLCAN framing over UART0.
+//!
+//! Lock-step: each tick is triggered by the master's sync frame (and stepped when this node's
+//! detector frame for that tick arrives, see `sotl_board_node::node`); SysTick serves only the
+//! timeouts, the local-mode tick (100 ms) after the master is lost, and nothing else, so a
+//! lock-step run's frames depend on the received frames alone.
+//!
+//! SLCAN: frame lines (`t...`) in both directions; adapter commands (`S6`, `O`, `C`, `Z0`, ...)
+//! are answered with the adapter's OK (CR), so a host can talk to the node as to a USB-CAN
+//! adapter. Lines that fail to decode are counted and logged, never acted on.
+//!
+//! Ends (semihosting exit 0) after stepping a sync with the `end` flag and sending its frames.
+//! `tools/qemu-board.sh node` boots it with UART0 on a unix socket; see the board README.
+#![no_std]
+#![no_main]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
+
+use sotl_board_mps2_an386::exit::{ExitCode, exit};
+use sotl_board_mps2_an386::{clock, node_args, uart};
+use sotl_board_node::node::Node;
+use sotl_firmware::{Lamps, PerGroup};
+use sotl_protocol::slcan::{self, Decoder, Item};
+
+/// The local-mode control period, ms.
+const LOCAL_TICK_MS: u32 = 100;
+
+fn send_pending(node: &mut Node) {
+    while let Some(frame) = node.poll_transmit() {
+        uart::write_all(slcan::encode(&frame).as_bytes());
+    }
+}
+
+fn log_lamps(lamps: Lamps, last: &mut Option<Lamps>, tick: u32) {
+    if *last != Some(lamps) {
+        defmt::info!("tick {=u32}: A {} B {}", tick, lamps.a, lamps.b);
+        *last = Some(lamps);
+    }
+}
+
+#[cortex_m_rt::entry]
+fn main() -> ! {
+    let config = match node_args::read() {
+        Ok(c) => c,
+        Err(e) => {
+            defmt::error!("node: bad command line: {}", e);
+            exit(ExitCode::BadArgs)
+        }
+    };
+    let mut node = match Node::new(&config) {
+        Ok(n) => n,
+        Err(e) => {
+            defmt::error!("node: configuration refused: {}", e);
+            exit(ExitCode::BadArgs)
+        }
+    };
+    let Some(mut cp) = cortex_m::Peripherals::take() else { exit(ExitCode::Fault) };
+    uart::init();
+    uart::unmask_rx_interrupt();
+    clock::start_millis(&mut cp.SYST);
+    defmt::info!(
+        "node {=u8}: {=str}, detectors {}, SLCAN on UART0",
+        config.node.get(),
+        config.core.method.name(),
+        config.detectors
+    );
+
+    let mut decoder = Decoder::new();
+    let mut last_lamps = None;
+    let mut next_local = clock::millis().wrapping_add(LOCAL_TICK_MS);
+    let no_pins = PerGroup::default;
+    loop {
+        while let Some(byte) = uart::read_byte() {
+            match decoder.push(byte) {
+                None => {}
+                Some(Ok(Item::Frame { frame, .. })) => {
+                    if let Some(lamps) = node.receive(clock::millis(), &frame, no_pins) {
+                        log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
+                    }
+                }
+                Some(Ok(Item::Command(c))) => {
+                    defmt::debug!("SLCAN command {}", c);
+                    uart::write_all(slcan::ack().as_bytes());
+                }
+                Some(Ok(_)) => {}
+                Some(Err(e)) => defmt::warn!("SLCAN line dropped: {}", e),
+            }
+            send_pending(&mut node);
+        }
+        let now = clock::millis();
+        if let Some(lamps) = node.poll(now) {
+            log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
+        }
+        if now.wrapping_sub(next_local) < u32::MAX / 2 {
+            next_local = next_local.wrapping_add(LOCAL_TICK_MS);
+            if let Some(lamps) = node.local_tick(no_pins) {
+                log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
+            }
+        }
+        send_pending(&mut node);
+        if node.ended() {
+            let s = node.stats();
+            defmt::info!(
+                "node: run ended by the master; frames accepted {=u32}, dropped {=u32} (crc {=u32})",
+                s.accepted,
+                s.dropped(),
+                s.crc
+            );
+            exit(ExitCode::Pass);
+        }
+        // Sleep until a byte or SysTick arrives; the check and the sleep are one critical section,
+        // so a byte that lands in between still wakes `wfi`.
+        cortex_m::interrupt::free(|_| {
+            if !uart::rx_ready() {
+                cortex_m::asm::wfi();
+            }
+        });
+    }
+}

@@ -1,0 +1,211 @@
+//! Instructions per control step on the emulated board, for every method.
+//!
+//! Run under `-icount shift=0` (tools/qemu-board.sh step-cost does): QEMU's virtual clock then
+//! advances 1 ns per guest instruction, so SysTick, clocked at 25 MHz, counts one per 40
+//! instructions. Calibration loops of known length (2 instructions per iteration) confirm that
+//! ratio first, and the run refuses to report without it. Each figure is the SysTick counts of
+//! `N` steps minus those of the same loop doing nothing but reading its inputs, times the
+//! calibrated instructions per count, over `N`.
+//!
+//! Two figures per method: `Controller::step` alone (demand given), and the whole control tick of
+//! a node (both approaches' four loops sampled into zone counts, then the step). Inputs are
+//! pseudo-random loop presence (every loop toggles with probability 1/4 per tick, seeded), so
+//! greens change and every rule is exercised. Exits 1 when a control tick costs 5000 instructions
+//! or more (the footprint target), 2 without `-icount shift=0`.
+#![no_std]
+#![no_main]
+#![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
+
+use core::hint::black_box;
+
+use cortex_m::peripheral::Peripherals;
+use sotl_board_mps2_an386::clock::{CORE_HZ, CounterWrapped, CycleCounter};
+use sotl_board_mps2_an386::exit::{ExitCode, exit};
+use sotl_board_node::loops::IntersectionLoops;
+use sotl_board_node::rng::SplitMix64;
+use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
+use sotl_firmware::{Demand, Instant, Method, Params, PerGroup, Site};
+
+/// Steps per measurement (well inside SysTick's 2²⁴ counts at < 5000 instructions a step).
+const N: usize = 2048;
+/// Iterations of the calibration loop.
+const CAL_ITERS: u32 = 200_000;
+/// Instructions of one calibration iteration (`subs`, `bne`).
+const CAL_INSNS_PER_ITER: u64 = 2;
+/// The budget of one control tick of a two-group intersection, instructions.
+const BUDGET: u64 = 5000;
+
+static mut SAMPLES: [PerGroup<LoopSample>; N] = [PerGroup { a: NONE, b: NONE }; N];
+const NONE: LoopSample = LoopSample { entry: false, near: false, queue: false, stop: false };
+
+fn fill_samples(samples: &mut [PerGroup<LoopSample>; N]) {
+    let mut rng = SplitMix64::new(0x5071);
+    let mut state = 0u8;
+    for s in samples.iter_mut() {
+        let r = rng.next();
+        for bit in 0..8 {
+            // Each loop toggles with probability 1/4: two random bits both zero.
+            if (r >> (2 * bit)) & 0b11 == 0 {
+                state ^= 1 << bit;
+            }
+        }
+        let l = |base: u8| LoopSample {
+            entry: state & (1 << base) != 0,
+            near: state & (1 << (base + 1)) != 0,
+            queue: state & (1 << (base + 2)) != 0,
+            stop: state & (1 << (base + 3)) != 0,
+        };
+        *s = PerGroup::new(l(0), l(4));
+    }
+}
+
+/// Spins `iters` iterations of exactly two instructions.
+fn spin(iters: u32) {
+    // SAFETY: a register-only countdown loop; touches no memory and no stack.
+    unsafe {
+        core::arch::asm!("1:", "subs {0}, {0}, #1", "bne 1b", inout(reg) iters => _, options(nomem, nostack));
+    }
+}
+
+/// Instructions per SysTick count, as (instructions, counts) of the calibration loops.
+struct Calibration {
+    insns: u64,
+    counts: u64,
+}
+
+impl Calibration {
+    /// Instructions for `counts` SysTick counts spread over `steps` steps, in tenths.
+    fn tenths_per_step(&self, counts: u64, steps: u64) -> u64 {
+        (counts * self.insns * 10 + self.counts * steps / 2) / (self.counts * steps).max(1)
+    }
+}
+
+struct Tenths(u64);
+
+impl defmt::Format for Tenths {
+    fn format(&self, f: defmt::Formatter<'_>) {
+        defmt::write!(f, "{=u64}.{=u64}", self.0 / 10, self.0 % 10);
+    }
+}
+
+fn run() -> Result<bool, CounterWrapped> {
+    let Some(mut p) = Peripherals::take() else { exit(ExitCode::Fault) };
+    let mut cc = CycleCounter::new(&mut p.SYST);
+
+    // 1 ns per instruction at shift 0, SysTick at 25 MHz: 40 instructions per count. Under
+    // `-icount` the counts are exact; on host time they drift, so two loop lengths must both
+    // land within 2 counts of the exact figure before anything is reported.
+    let per_count = 1_000_000_000 / u64::from(CORE_HZ);
+    let mut cal = Calibration { insns: 0, counts: 0 };
+    for iters in [CAL_ITERS, CAL_ITERS / 4] {
+        let (counts, ()) = cc.measure(|| spin(iters))?;
+        let insns = u64::from(iters) * CAL_INSNS_PER_ITER;
+        defmt::info!("calibration: {=u64} instructions in {=u32} SysTick counts", insns, counts);
+        if u64::from(counts).abs_diff(insns / per_count) > 2 {
+            defmt::error!(
+                "step_cost: expected {=u64} counts ({=u64} instructions per count): run under `-icount shift=0` (tools/qemu-board.sh step-cost)",
+                insns / per_count,
+                per_count
+            );
+            exit(ExitCode::BadArgs);
+        }
+        cal.insns += insns;
+        cal.counts += u64::from(counts);
+    }
+    defmt::info!(
+        "calibration: {} instructions per SysTick count",
+        Tenths(cal.insns * 10 / cal.counts.max(1))
+    );
+
+    // SAFETY: the only access to SAMPLES; no interrupt touches it.
+    let samples: &mut [PerGroup<LoopSample>; N] = unsafe { &mut *core::ptr::addr_of_mut!(SAMPLES) };
+    fill_samples(samples);
+    let samples: &[PerGroup<LoopSample>; N] = samples;
+
+    // Zone counts of the same inputs, for the step-only figure.
+    let mut demands = [Demand::default(); N];
+    let mut loops = IntersectionLoops::new(LoopApproachConfig::simulation(Params::PAPER.lambda));
+    for (d, s) in demands.iter_mut().zip(samples) {
+        *d = loops.sample(*s);
+    }
+
+    let (base_samples, ()) = cc.measure(|| {
+        for s in samples {
+            black_box(s);
+        }
+    })?;
+    let (base_demands, ()) = cc.measure(|| {
+        for d in &demands {
+            black_box(d);
+        }
+    })?;
+
+    let mut worst = 0u64;
+    for method in Method::ALL {
+        let mut rng = SplitMix64::new(1);
+        let Ok(fresh) =
+            sotl_firmware::Controller::new(method, Params::PAPER, Site::default(), Instant(0), &mut rng)
+        else {
+            exit(ExitCode::Fault)
+        };
+
+        let mut c = fresh;
+        let (step_counts, switches) = cc.measure(|| {
+            let mut switches = 0u32;
+            let mut last = c.lamps();
+            for (t, d) in (0u32..).zip(&demands) {
+                let lamps = c.step(Instant(t), black_box(d));
+                switches += u32::from(lamps != last);
+                last = black_box(lamps);
+            }
+            switches
+        })?;
+
+        let mut c = fresh;
+        let mut loops = IntersectionLoops::new(LoopApproachConfig::simulation(Params::PAPER.lambda));
+        let (tick_counts, ()) = cc.measure(|| {
+            for (t, s) in (0u32..).zip(samples) {
+                let demand = loops.sample(*black_box(s));
+                black_box(c.step(Instant(t), &demand));
+            }
+        })?;
+
+        let step = cal.tenths_per_step(u64::from(step_counts.saturating_sub(base_demands)), N as u64);
+        let tick = cal.tenths_per_step(u64::from(tick_counts.saturating_sub(base_samples)), N as u64);
+        worst = worst.max(tick);
+        defmt::info!(
+            "{=str}: Controller::step {} instr/step, control tick (8 loops + step) {} instr/tick ({=u32} lamp changes in {=usize} ticks)",
+            method.name(),
+            Tenths(step),
+            Tenths(tick),
+            switches,
+            N
+        );
+    }
+    let ok = worst < BUDGET * 10;
+    if ok {
+        defmt::info!(
+            "step_cost: worst control tick {} instructions, budget {=u64}: ok",
+            Tenths(worst),
+            BUDGET
+        );
+    } else {
+        defmt::error!(
+            "step_cost: worst control tick {} instructions, over the budget of {=u64}",
+            Tenths(worst),
+            BUDGET
+        );
+    }
+    Ok(ok)
+}
+
+#[cortex_m_rt::entry]
+fn main() -> ! {
+    match run() {
+        Ok(ok) => sotl_board_mps2_an386::exit::exit_with(ok),
+        Err(CounterWrapped) => {
+            defmt::error!("step_cost: a measurement overflowed SysTick's 24 bits; lower N");
+            exit(ExitCode::Fault)
+        }
+    }
+}

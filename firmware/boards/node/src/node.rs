@@ -1,0 +1,701 @@
+//! A sotl controller node: the [`ControlCore`] behind the sotl CAN protocol, sans-IO.
+//!
+//! The board hands in received frames, its millisecond clock, its local ticks and (for a board
+//! with loop inputs on pins) a way to sample them; the node hands back the lamps to drive and the
+//! frames to send ([`Node::poll_transmit`]).
+//!
+//! ## Lock-step (the simulator or the HIL harness is the master)
+//! Every tick `t` the master sends [`sync`](sotl_protocol::frames::sync) for `t`, then this node's
+//! detector frame for `t` ([`loop_presence`] or [`detector_counts`], per
+//! [`DetectorSource`]); the node steps tick `t` when that detector frame arrives (at once on
+//! the sync when its loops are on local pins) and answers with its [`lamp_state`] for `t` before
+//! the master's next sync. Every [`NodeConfig::heartbeat_ticks`] ticks it also sends its
+//! [`status`]. A detector frame that does not come within [`NodeConfig::detector_timeout_ms`]
+//! of the sync lets the node step without it (empty zones, fault flag raised). The steps depend
+//! only on the frames, never on timing, so a run is deterministic.
+//!
+//! ## Local mode
+//! Without a sync for [`NodeConfig::sync_timeout_ms`] (3 periods when the sync states its
+//! period) the node runs on the board's own tick ([`Node::local_tick`]): the lamp frames carry
+//! `local`, the status says [`Mode::Local`] and [`FaultFlags::SYNC_LOST`], a
+//! [`FaultCode::SyncLost`] report goes out once. With [`LocalStart::AtBoot`] it also runs
+//! locally until the first sync (a stand-alone cabinet); with [`LocalStart::AfterSyncLoss`] it
+//! waits for the master (an emulated board in a lock-step test). A sync brings it back: its tick
+//! becomes the node's tick.
+//!
+//! ## Frames dropped
+//! Every received frame is decoded and E2E-checked ([`sotl_protocol::Message::parse`], an
+//! [`E2eChecker`] per stream this node listens to); bad CRC, repeated or stale counters and
+//! malformed frames are counted in [`RxStats`] (the status frame reports them) and never acted on.
+
+use embedded_can::Frame;
+use heapless::Deque;
+use sotl_firmware::detector::LoopSample;
+use sotl_firmware::safety::{MonitorFault, SupervisorMode};
+use sotl_firmware::{ApproachDemand, Demand, Lamps, PerGroup};
+#[allow(unused_imports)] // `loop_presence` is named by the docs.
+use sotl_protocol::frames::{detector_counts, fault_report, lamp_state, loop_presence, status, sync};
+use sotl_protocol::{
+    AliveCounter, Aspect as WireAspect, Bank, CanFrame, E2eChecker, E2eConfig, FaultCode, FaultFlags,
+    Freshness, Group, LoopBits, LoopKind, Message, MethodCode, Mode, Node as NodeId, Received, RxError,
+    RxStats, SequenceError, TickEcho, U12, U24,
+};
+
+use crate::control::{ControlCore, CoreConfig, CoreError};
+
+/// Where the node's loop samples or zone counts come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum DetectorSource {
+    /// Loop inputs on the board's own pins, sampled when the node steps.
+    Pins,
+    /// [`loop_presence`] frames from a loop-detector card (or the simulator).
+    LoopPresence,
+    /// [`detector_counts`] frames from a zone-counting card (or the simulator's ideal counts).
+    DetectorCounts,
+}
+
+/// Whether the node runs on its own tick before the first sync.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum LocalStart {
+    /// Run locally from power-on until a master appears (a stand-alone cabinet).
+    AtBoot,
+    /// Wait for the first sync; run locally only after losing the master.
+    AfterSyncLoss,
+}
+
+/// A node's configuration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct NodeConfig {
+    /// This intersection's node address (1..=127).
+    pub node: NodeId,
+    /// The control core.
+    pub core: CoreConfig,
+    /// Where detector data comes from.
+    pub detectors: DetectorSource,
+    /// Local running before the first sync.
+    pub local_start: LocalStart,
+    /// No sync for this long means the master is lost, when syncs state no period (untimed).
+    pub sync_timeout_ms: u32,
+    /// After a sync, how long to wait for this tick's detector frame before stepping without it.
+    pub detector_timeout_ms: u32,
+    /// A status frame every this many steps (≥ 1; the protocol's nominal period is 10).
+    pub heartbeat_ticks: u32,
+}
+
+/// A synced tick waiting for its detector frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+struct Pending {
+    tick: u32,
+    since_ms: u32,
+    flash: bool,
+    end: bool,
+}
+
+/// What a step was fed.
+enum Input {
+    Samples(PerGroup<LoopSample>),
+    Counts(Demand),
+    Missing,
+}
+
+/// Frames queued for sending; a board drains them every loop turn.
+pub const TX_QUEUE: usize = 8;
+
+/// One intersection's controller node.
+#[derive(Clone, Debug)]
+pub struct Node {
+    config: NodeConfig,
+    core: ControlCore,
+    sync_rx: E2eChecker,
+    detector_rx: E2eChecker,
+    stats: RxStats,
+    pending: Option<Pending>,
+    /// Time of the last valid sync; `None` before the first one.
+    last_sync_ms: Option<u32>,
+    /// The master's control period from its last sync (0 = untimed).
+    period_ms: u16,
+    local: bool,
+    lamp_counter: AliveCounter,
+    fault_counter: AliveCounter,
+    last_lamps: Option<Lamps>,
+    last_change_tick: u32,
+    faults: FaultFlags,
+    reported_trip: bool,
+    steps: u32,
+    ended: bool,
+    tx: Deque<CanFrame, TX_QUEUE>,
+    tx_overflows: u32,
+}
+
+impl Node {
+    /// A node that has seen no frame; `now_ms` is the board's clock.
+    ///
+    /// # Errors
+    /// [`CoreError`] when the controller or monitor refuse the configuration.
+    pub fn new(config: &NodeConfig) -> Result<Node, CoreError> {
+        Ok(Node {
+            config: *config,
+            core: ControlCore::new(&config.core)?,
+            sync_rx: E2eChecker::new(E2eConfig::DEFAULT),
+            detector_rx: E2eChecker::new(E2eConfig::DEFAULT),
+            stats: RxStats::default(),
+            pending: None,
+            last_sync_ms: None,
+            period_ms: 0,
+            local: config.local_start == LocalStart::AtBoot,
+            lamp_counter: AliveCounter::ZERO,
+            fault_counter: AliveCounter::ZERO,
+            last_lamps: None,
+            last_change_tick: 0,
+            faults: FaultFlags::NONE,
+            reported_trip: false,
+            steps: 0,
+            ended: false,
+            tx: Deque::new(),
+            tx_overflows: 0,
+        })
+    }
+
+    /// Handles one received frame at `now_ms`; returns the lamps to drive when it completed a
+    /// tick. `pins` samples the board's loop inputs ([`DetectorSource::Pins`] only).
+    pub fn receive(
+        &mut self,
+        now_ms: u32,
+        frame: &impl Frame,
+        pins: impl FnOnce() -> PerGroup<LoopSample>,
+    ) -> Option<Lamps> {
+        let message = match self.check(frame) {
+            Ok(Some(message)) => {
+                let accepted = Ok(Received { message, freshness: Freshness::Unprotected });
+                self.stats.record(&accepted);
+                message
+            }
+            Ok(None) => return None,
+            Err(e) => {
+                self.stats.record(&Err(e));
+                return None;
+            }
+        };
+        match message {
+            Message::Sync(s) => self.on_sync(now_ms, &s, pins),
+            Message::LoopPresence(p) => {
+                let pending = self.take_pending_for(p.tick)?;
+                Some(self.step(pending, Input::Samples(samples_of(p.presence))))
+            }
+            Message::DetectorCounts(c) => {
+                let pending = self.take_pending_for(c.tick)?;
+                Some(self.step(pending, Input::Counts(demand_of(&c))))
+            }
+            _ => None,
+        }
+    }
+
+    /// A tick of the board's own clock: steps (and returns the lamps) only in local mode.
+    pub fn local_tick(&mut self, pins: impl FnOnce() -> PerGroup<LoopSample>) -> Option<Lamps> {
+        if !self.local {
+            return None;
+        }
+        let tick = self.core.next_tick().ticks();
+        let input = match self.config.detectors {
+            DetectorSource::Pins => Input::Samples(pins()),
+            // Detector frames belong to the master's ticks: without it, zones read empty.
+            DetectorSource::LoopPresence | DetectorSource::DetectorCounts => Input::Missing,
+        };
+        Some(self.step(Pending { tick, since_ms: 0, flash: false, end: false }, input))
+    }
+
+    /// Timeouts at `now_ms`: a pending tick whose detector frame is late steps without it; a
+    /// master silent past its timeout sends the node into local mode. Returns the lamps when a
+    /// tick was stepped.
+    pub fn poll(&mut self, now_ms: u32) -> Option<Lamps> {
+        if let (Some(last), false) = (self.last_sync_ms, self.local)
+            && now_ms.wrapping_sub(last) > self.sync_timeout_ms()
+        {
+            self.local = true;
+            self.pending = None;
+            self.faults.insert(FaultFlags::SYNC_LOST);
+            self.report(FaultCode::SyncLost, 0xFF, true, false);
+        }
+        let pending = self.pending?;
+        if now_ms.wrapping_sub(pending.since_ms) <= self.config.detector_timeout_ms {
+            return None;
+        }
+        self.pending = None;
+        self.faults.insert(FaultFlags::DETECTOR_FRAMES_MISSING);
+        Some(self.step(pending, Input::Missing))
+    }
+
+    /// The next frame to send, oldest first.
+    pub fn poll_transmit(&mut self) -> Option<CanFrame> {
+        self.tx.pop_front()
+    }
+
+    /// True once a sync with the `end` flag was stepped (the master's run is over).
+    #[must_use]
+    pub const fn ended(&self) -> bool {
+        self.ended
+    }
+
+    /// True while the node runs on its own tick.
+    #[must_use]
+    pub const fn is_local(&self) -> bool {
+        self.local
+    }
+
+    /// Received-frame counts, dropped frames by reason.
+    #[must_use]
+    pub const fn stats(&self) -> &RxStats {
+        &self.stats
+    }
+
+    /// The control core (lamps, supervisor, loops).
+    #[must_use]
+    pub const fn core(&self) -> &ControlCore {
+        &self.core
+    }
+
+    /// The control core, for lamp read-back.
+    pub const fn core_mut(&mut self) -> &mut ControlCore {
+        &mut self.core
+    }
+
+    /// Frames dropped because the transmit queue was full, wrapping.
+    #[must_use]
+    pub const fn tx_overflows(&self) -> u32 {
+        self.tx_overflows
+    }
+
+    fn sync_timeout_ms(&self) -> u32 {
+        if self.period_ms > 0 { 3 * u32::from(self.period_ms) } else { self.config.sync_timeout_ms }
+    }
+
+    /// Decodes a frame and, when it is meant for this node, checks its stream's alive counter;
+    /// `Ok(None)` for valid traffic of other nodes or functions.
+    fn check(&mut self, frame: &impl Frame) -> Result<Option<Message>, RxError> {
+        let message = Message::parse(frame)?;
+        let ours = |node: NodeId, source: DetectorSource| {
+            node == self.config.node && self.config.detectors == source
+        };
+        let checker = match message {
+            Message::Sync(_) => &mut self.sync_rx,
+            Message::LoopPresence(p) if ours(p.node, DetectorSource::LoopPresence) => &mut self.detector_rx,
+            Message::DetectorCounts(c) if ours(c.node, DetectorSource::DetectorCounts) => {
+                &mut self.detector_rx
+            }
+            _ => return Ok(None),
+        };
+        let (function, node) = (message.function(), message.node());
+        let Some(counter) = message.counter() else { return Ok(Some(message)) };
+        match checker.check(counter) {
+            Ok(_) => Ok(Some(message)),
+            Err(SequenceError::Repeated { counter }) => Err(RxError::Repeated { function, node, counter }),
+            Err(SequenceError::Stale { expected, received }) => {
+                Err(RxError::Stale { function, node, expected, received })
+            }
+            // A sequence error of a later protocol revision: out of sequence, never acted on.
+            Err(_) => Err(RxError::Repeated { function, node, counter }),
+        }
+    }
+
+    fn on_sync(
+        &mut self,
+        now_ms: u32,
+        s: &sync::Repr,
+        pins: impl FnOnce() -> PerGroup<LoopSample>,
+    ) -> Option<Lamps> {
+        self.last_sync_ms = Some(now_ms);
+        self.period_ms = s.period_ms;
+        if self.local {
+            self.local = false;
+            self.faults.remove(FaultFlags::SYNC_LOST);
+            self.report(FaultCode::SyncLost, 0xFF, false, false);
+        }
+        let pending = Pending { tick: s.tick, since_ms: now_ms, flash: s.flash, end: s.end };
+        if let Some(late) = self.pending.replace(pending) {
+            // The previous tick's detector frame never came: step it without, then wait anew.
+            self.pending = Some(pending);
+            self.faults.insert(FaultFlags::DETECTOR_FRAMES_MISSING);
+            let _ = self.step(late, Input::Missing);
+        }
+        match self.config.detectors {
+            DetectorSource::Pins => {
+                self.pending = None;
+                Some(self.step(pending, Input::Samples(pins())))
+            }
+            DetectorSource::LoopPresence | DetectorSource::DetectorCounts => None,
+        }
+    }
+
+    fn take_pending_for(&mut self, echo: TickEcho) -> Option<Pending> {
+        let pending = self.pending?;
+        if !echo.matches(pending.tick) {
+            return None;
+        }
+        self.pending = None;
+        self.faults.remove(FaultFlags::DETECTOR_FRAMES_MISSING);
+        Some(pending)
+    }
+
+    fn step(&mut self, pending: Pending, input: Input) -> Lamps {
+        self.core.set_next_tick(sotl_firmware::Instant(pending.tick));
+        let mut lamps = match input {
+            Input::Samples(s) => self.core.tick(s),
+            Input::Counts(d) => self.core.tick_counts(&d),
+            Input::Missing => self.core.tick(PerGroup::default()),
+        };
+        if pending.flash {
+            lamps = PerGroup::splat(sotl_firmware::Aspect::FlashingRed);
+        }
+        if self.last_lamps != Some(lamps) {
+            self.last_change_tick = pending.tick;
+            self.last_lamps = Some(lamps);
+        }
+        let mode = self.core.supervisor().mode();
+        if let SupervisorMode::FailSafe(fault) = mode {
+            self.faults.insert(FaultFlags::CONFLICT);
+            if !self.reported_trip {
+                self.reported_trip = true;
+                let (code, detail) = fault_code(fault);
+                self.report(code, detail, true, true);
+            }
+        }
+        let detectors_faulty = [sotl_firmware::Group::A, sotl_firmware::Group::B]
+            .iter()
+            .any(|&g| self.core.loops().approach(g).diagnostics().any());
+        if detectors_faulty {
+            self.faults.insert(FaultFlags::DETECTOR);
+        } else {
+            self.faults.remove(FaultFlags::DETECTOR);
+        }
+        self.lamp_counter = self.lamp_counter.next();
+        let lamp = lamp_state::Repr {
+            node: self.config.node,
+            counter: self.lamp_counter,
+            aspects: [wire(lamps.a), wire(lamps.b), WireAspect::Red, WireAspect::Red],
+            tick: TickEcho::of(pending.tick),
+            kappa: U12::saturating(self.core.supervisor().controller().kappa()),
+            phase: U12::saturating(pending.tick.wrapping_sub(self.last_change_tick)),
+            fail_safe: matches!(mode, SupervisorMode::FailSafe(_)),
+            local: self.local,
+        };
+        self.send(lamp.emit());
+        self.steps = self.steps.wrapping_add(1);
+        if self.steps.is_multiple_of(self.config.heartbeat_ticks.max(1)) {
+            let status = self.status_repr(mode);
+            self.send(status.emit());
+        }
+        if pending.end {
+            self.ended = true;
+        }
+        lamps
+    }
+
+    /// The status frame this node would send now.
+    #[must_use]
+    pub fn status(&self) -> status::Repr {
+        self.status_repr(self.core.supervisor().mode())
+    }
+
+    fn status_repr(&self, mode: SupervisorMode) -> status::Repr {
+        let wire_mode = match mode {
+            SupervisorMode::StartupFlash { .. } | SupervisorMode::StartupAllRed { .. } => Mode::Startup,
+            SupervisorMode::FailSafe(_) => Mode::FailSafe,
+            SupervisorMode::Running if self.local => Mode::Local,
+            SupervisorMode::Running => Mode::Normal,
+        };
+        let low = |v: u32| (v & 0xFF) as u8;
+        status::Repr {
+            node: self.config.node,
+            method: MethodCode::new(self.config.core.method.code()).unwrap_or(MethodCode::NONE),
+            mode: wire_mode,
+            faults: self.faults,
+            uptime: U24::wrapping(self.steps),
+            crc_errors: low(self.stats.crc),
+            sequence_errors: low(self.stats.sequence_errors()),
+            malformed: low(self.stats.malformed()),
+        }
+    }
+
+    fn report(&mut self, code: FaultCode, detail: u8, active: bool, latched: bool) {
+        self.fault_counter = self.fault_counter.next();
+        let r = fault_report::Repr {
+            node: self.config.node,
+            counter: self.fault_counter,
+            code,
+            detail,
+            active,
+            latched,
+            tick: self.core.next_tick().ticks(),
+        };
+        self.send(r.emit());
+    }
+
+    fn send(&mut self, frame: CanFrame) {
+        if self.tx.is_full() {
+            // Drop the oldest: the newest lamp state supersedes it.
+            let _ = self.tx.pop_front();
+            self.tx_overflows = self.tx_overflows.wrapping_add(1);
+        }
+        let _ = self.tx.push_back(frame);
+    }
+}
+
+fn wire(a: sotl_firmware::Aspect) -> WireAspect {
+    WireAspect::from_code(a.code()).unwrap_or(WireAspect::FlashingRed)
+}
+
+fn fault_code(f: MonitorFault) -> (FaultCode, u8) {
+    let g = |group: sotl_firmware::Group| group.index();
+    match f {
+        MonitorFault::Conflict => (FaultCode::ConflictingGreens, 0b11),
+        MonitorFault::ShortYellow { group, .. } => (FaultCode::ShortYellow, g(group)),
+        MonitorFault::MissingRed { group } | MonitorFault::MultipleLamps { group } => {
+            (FaultCode::MissingRed, g(group))
+        }
+        _ => (FaultCode::ConflictingGreens, 0xFF),
+    }
+}
+
+/// The two groups' loop samples from a presence frame's bits.
+#[must_use]
+pub fn samples_of(bits: LoopBits) -> PerGroup<LoopSample> {
+    let approach = |g: Group| LoopSample {
+        entry: bits.get(g, LoopKind::Entry),
+        near: bits.get(g, LoopKind::Near),
+        queue: bits.get(g, LoopKind::Queue),
+        stop: bits.get(g, LoopKind::StopLine),
+    };
+    PerGroup::new(approach(Group::A), approach(Group::B))
+}
+
+/// The presence bits of two groups' loop samples (what a loop card or the harness sends).
+#[must_use]
+pub fn bits_of(samples: PerGroup<LoopSample>) -> LoopBits {
+    let mut bits = LoopBits::default();
+    for (g, s) in [(Group::A, samples.a), (Group::B, samples.b)] {
+        bits.set(g, LoopKind::Entry, s.entry);
+        bits.set(g, LoopKind::Near, s.near);
+        bits.set(g, LoopKind::Queue, s.queue);
+        bits.set(g, LoopKind::StopLine, s.stop);
+    }
+    bits
+}
+
+fn demand_of(c: &detector_counts::Repr) -> Demand {
+    let d = |z: sotl_protocol::ZoneCounts| ApproachDemand {
+        approaching: z.approaching(),
+        near: z.near(),
+        stopped: z.stopped(),
+    };
+    let [first, second] = c.counts;
+    match c.bank {
+        Bank::AB => PerGroup::new(d(first), d(second)),
+        // A two-group intersection has no C and D: their counts change nothing.
+        Bank::CD => PerGroup::default(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::SOTL_REQUEST;
+    use sotl_firmware::detector::LoopApproachConfig;
+    use sotl_firmware::safety::supervisor::MonitorSource;
+    use sotl_firmware::safety::{MonitorConfig, StartupSequence};
+    use sotl_firmware::{Method, Params, Site};
+
+    fn config(detectors: DetectorSource, local_start: LocalStart) -> NodeConfig {
+        NodeConfig {
+            node: NodeId::new(7).unwrap(),
+            core: CoreConfig {
+                method: Method::SotlRequest,
+                params: Params::PAPER,
+                site: Site::default(),
+                monitor: MonitorConfig::PAPER,
+                source: MonitorSource::Commanded,
+                startup: StartupSequence::NONE,
+                loops: LoopApproachConfig::simulation(Params::PAPER.lambda),
+                seed: 7,
+            },
+            detectors,
+            local_start,
+            sync_timeout_ms: 1000,
+            detector_timeout_ms: 100,
+            heartbeat_ticks: 10,
+        }
+    }
+
+    /// The master's side of a lock-step run.
+    struct Master {
+        sync: AliveCounter,
+        card: AliveCounter,
+    }
+
+    impl Master {
+        fn new() -> Master {
+            Master { sync: AliveCounter::ZERO, card: AliveCounter::ZERO }
+        }
+        fn sync(&mut self, tick: u32, end: bool) -> CanFrame {
+            self.sync = self.sync.next();
+            sync::Repr { counter: self.sync, tick, period_ms: 0, reset: false, flash: false, end }.emit()
+        }
+        fn presence(&mut self, tick: u32, samples: PerGroup<LoopSample>) -> CanFrame {
+            self.card = self.card.next();
+            loop_presence::Repr {
+                node: NodeId::new(7).unwrap(),
+                counter: self.card,
+                presence: bits_of(samples),
+                tick: TickEcho::of(tick),
+                ..Default::default()
+            }
+            .emit()
+        }
+    }
+
+    fn no_pins() -> PerGroup<LoopSample> {
+        PerGroup::default()
+    }
+
+    fn drain(node: &mut Node) -> (Vec<lamp_state::Repr>, Vec<Message>) {
+        let mut lamps = Vec::new();
+        let mut other = Vec::new();
+        while let Some(f) = node.poll_transmit() {
+            match Message::parse(&f).unwrap() {
+                Message::LampState(l) => lamps.push(l),
+                m => other.push(m),
+            }
+        }
+        (lamps, other)
+    }
+
+    #[test]
+    fn lock_step_over_the_protocol_matches_the_scenario_tick_for_tick() {
+        let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        assert_eq!(node.local_tick(no_pins), None, "waits for the master");
+        let mut changes = Vec::new();
+        let mut statuses = 0;
+        for t in 0..30u32 {
+            let now = t * 5;
+            assert_eq!(
+                node.receive(now, &m.sync(t, t == 29), no_pins),
+                None,
+                "steps only with its detector frame"
+            );
+            let lamps = node.receive(now + 1, &m.presence(t, SOTL_REQUEST.sample(t)), no_pins).unwrap();
+            let (sent, other) = drain(&mut node);
+            assert_eq!(sent.len(), 1);
+            assert_eq!(sent[0].tick, TickEcho::of(t));
+            assert_eq!(sent[0].aspect(Group::A).code(), lamps.a.code());
+            assert_eq!(sent[0].aspect(Group::B).code(), lamps.b.code());
+            assert!(!sent[0].local && !sent[0].fail_safe);
+            statuses += other.iter().filter(|m| matches!(m, Message::Status(_))).count();
+            if changes.last().map(|&(_, l)| l) != Some(lamps) {
+                changes.push((t, lamps));
+            }
+        }
+        let expected: Vec<(u32, Lamps)> =
+            SOTL_REQUEST.expected.iter().map(|&(t, a, b)| (t, PerGroup::new(a, b))).collect();
+        assert_eq!(changes, expected);
+        assert_eq!(statuses, 3, "a status every 10 ticks");
+        assert!(node.ended());
+        assert_eq!(node.stats().accepted, 60);
+    }
+
+    #[test]
+    fn corrupted_repeated_and_foreign_frames_are_dropped_and_counted() {
+        let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        let sync = m.sync(0, false);
+        let mut bad = [0u8; 8];
+        bad.copy_from_slice(sync.data());
+        bad[3] ^= 0x10;
+        let corrupted = CanFrame::new(sync.id(), &bad).unwrap();
+        assert_eq!(node.receive(0, &corrupted, no_pins), None);
+        assert_eq!(node.stats().crc, 1);
+        node.receive(0, &sync, no_pins);
+        node.receive(0, &sync, no_pins);
+        assert_eq!(node.stats().repeated, 1);
+        // Another node's presence frame: valid traffic, not ours, not counted.
+        let other = loop_presence::Repr { node: NodeId::new(8).unwrap(), ..Default::default() }.emit();
+        assert_eq!(node.receive(0, &other, no_pins), None);
+        assert_eq!(node.stats().dropped(), 2);
+        assert!(node.receive(1, &m.presence(0, no_pins()), no_pins).is_some());
+    }
+
+    #[test]
+    fn a_missing_detector_frame_times_out_and_a_lost_master_means_local_mode() {
+        let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        node.receive(0, &m.sync(0, false), no_pins);
+        assert_eq!(node.poll(100), None, "within the detector timeout");
+        assert!(node.poll(101).is_some(), "steps without the late frame");
+        assert!(node.status().faults.contains(FaultFlags::DETECTOR_FRAMES_MISSING));
+        drain(&mut node);
+        assert_eq!(node.poll(1001), None);
+        assert!(node.is_local());
+        let (_, other) = drain(&mut node);
+        assert!(
+            other
+                .iter()
+                .any(|m| matches!(m, Message::FaultReport(r) if r.code == FaultCode::SyncLost && r.active))
+        );
+        assert!(node.local_tick(no_pins).is_some());
+        let (lamps, _) = drain(&mut node);
+        assert!(lamps[0].local);
+        assert_eq!(node.status().mode, Mode::Local);
+        // The master comes back: its tick becomes the node's.
+        node.receive(2000, &m.sync(50, false), no_pins);
+        assert!(!node.is_local());
+        node.receive(2001, &m.presence(50, no_pins()), no_pins).unwrap();
+        let (lamps, _) = drain(&mut node);
+        assert_eq!(lamps.last().unwrap().tick, TickEcho::of(50));
+    }
+
+    #[test]
+    fn a_node_with_local_pins_steps_on_the_sync_and_stands_alone_at_boot() {
+        let mut node = Node::new(&config(DetectorSource::Pins, LocalStart::AtBoot)).unwrap();
+        let sampled = core::cell::Cell::new(0);
+        let pins = || {
+            sampled.set(sampled.get() + 1);
+            PerGroup::default()
+        };
+        assert!(node.local_tick(pins).is_some(), "stand-alone before any master");
+        let mut m = Master::new();
+        assert!(node.receive(0, &m.sync(5, false), pins).is_some());
+        assert_eq!(sampled.get(), 2);
+        assert!(node.local_tick(pins).is_none(), "synced: the local tick is ignored");
+    }
+
+    #[test]
+    fn zone_counts_frames_feed_the_controller_directly() {
+        let mut node = Node::new(&config(DetectorSource::DetectorCounts, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        let mut card = AliveCounter::ZERO;
+        let mut yellow_at = None;
+        for t in 0..20u32 {
+            node.receive(t, &m.sync(t, false), no_pins);
+            card = card.next();
+            let counts = detector_counts::Repr {
+                node: NodeId::new(7).unwrap(),
+                counter: card,
+                tick: TickEcho::of(t),
+                counts: [
+                    sotl_protocol::ZoneCounts::saturating(0, 0, 0),
+                    sotl_protocol::ZoneCounts::saturating(10, 0, 0),
+                ],
+                ..Default::default()
+            };
+            let lamps = node.receive(t, &counts.emit(), no_pins).unwrap();
+            if lamps.a == sotl_firmware::Aspect::Yellow && yellow_at.is_none() {
+                yellow_at = Some(t);
+            }
+        }
+        // Ten cars at B's red: κ = 10 (t + 1) ≥ 41 first on tick 4.
+        assert_eq!(yellow_at, Some(4));
+    }
+}
