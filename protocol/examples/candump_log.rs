@@ -1,0 +1,195 @@
+//! Writes a candump `-L` log of protocol traffic made by the encoder, and beside it the signal
+//! values the encoder put in every frame, for `tools/check_dbc.py` to compare with what python
+//! `cantools` decodes from the same log with `sotl.dbc`.
+//!
+//! ```text
+//! cargo run -p sotl-protocol --example candump_log -- --ticks 50 --nodes 4 --seed 7 \
+//!     --out /tmp/sotl.log --expect /tmp/sotl.expect
+//! python3 protocol/tools/check_dbc.py /tmp/sotl.log --expect /tmp/sotl.expect
+//! ```
+//!
+//! Traffic per tick: a sync, then per node detector counts (bank AB, and bank CD for every
+//! fourth node), loop presence, and the lamp state; every 10 ticks a status per node, and now
+//! and then a fault report. Field values come from a seeded xorshift generator, over their whole
+//! wire ranges.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+
+use embedded_can::Frame;
+use sotl_protocol::frames::{detector_counts, fault_report, lamp_state, loop_presence, status, sync};
+use sotl_protocol::{
+    AliveCounter, Aspect, Bank, CanFrame, FaultCode, FaultFlags, LoopBits, Message, MethodCode, Mode, Node,
+    TickEcho, U12, U24, ZoneCounts,
+};
+
+/// xorshift64*: a small seeded generator, enough to spread values over their ranges.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
+    }
+    fn below(&mut self, n: u64) -> u64 {
+        self.next() % n
+    }
+    fn flag(&mut self) -> bool {
+        self.next() & 1 == 1
+    }
+}
+
+struct Args {
+    ticks: u32,
+    nodes: u8,
+    seed: u64,
+    out: String,
+    expect: Option<String>,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut a = Args { ticks: 20, nodes: 3, seed: 1, out: "-".into(), expect: None };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || it.next().ok_or(format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--ticks" => a.ticks = value()?.parse().map_err(|e| format!("--ticks: {e}"))?,
+            "--nodes" => a.nodes = value()?.parse().map_err(|e| format!("--nodes: {e}"))?,
+            "--seed" => a.seed = value()?.parse().map_err(|e| format!("--seed: {e}"))?,
+            "--out" => a.out = value()?,
+            "--expect" => a.expect = Some(value()?),
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    if a.nodes == 0 || a.nodes > 127 {
+        return Err("--nodes must be 1..=127".into());
+    }
+    Ok(a)
+}
+
+/// Per-id alive counters, as a sender keeps them.
+struct Counters([[AliveCounter; 128]; 5]);
+
+impl Counters {
+    fn next(&mut self, function: usize, node: Node) -> AliveCounter {
+        let c = &mut self.0[function][usize::from(node.get())];
+        let now = *c;
+        *c = c.next();
+        now
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = parse_args()?;
+    let mut rng = Rng(args.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    let mut counters = Counters([[AliveCounter::ZERO; 128]; 5]);
+    let mut frames: Vec<(u32, Message)> = Vec::new();
+    for tick in 0..args.ticks {
+        let sync = sync::Repr {
+            counter: counters.next(0, Node::MASTER),
+            tick,
+            period_ms: 100,
+            reset: tick == 7,
+            flash: false,
+            end: tick + 1 == args.ticks,
+        };
+        frames.push((tick, sync.into()));
+        for n in 1..=args.nodes {
+            let node = Node::new(n).ok_or("node")?;
+            let zone = |rng: &mut Rng| {
+                ZoneCounts::saturating(rng.below(80) as u16, rng.below(20) as u16, rng.below(80) as u16)
+            };
+            let banks: &[Bank] = if n % 4 == 0 { &[Bank::AB, Bank::CD] } else { &[Bank::AB] };
+            for &bank in banks {
+                let counts = detector_counts::Repr {
+                    node,
+                    counter: counters.next(3, node),
+                    bank,
+                    degraded: rng.below(10) == 0,
+                    tick: TickEcho::of(tick),
+                    counts: [zone(&mut rng), zone(&mut rng)],
+                };
+                frames.push((tick, counts.into()));
+            }
+            let presence = loop_presence::Repr {
+                node,
+                counter: counters.next(4, node),
+                presence: LoopBits(rng.next() as u16),
+                loop_fault: LoopBits(if rng.below(8) == 0 { rng.next() as u16 } else { 0 }),
+                card_fault: rng.below(20) == 0,
+                tick: TickEcho::of(tick),
+            };
+            frames.push((tick, presence.into()));
+            let aspect = |rng: &mut Rng| Aspect::from_bits(rng.next() as u8);
+            let lamp = lamp_state::Repr {
+                node,
+                counter: counters.next(2, node),
+                aspects: [aspect(&mut rng), aspect(&mut rng), Aspect::Red, Aspect::Red],
+                tick: TickEcho::of(tick),
+                kappa: U12::saturating(rng.below(5000) as u32),
+                phase: U12::saturating(rng.below(5000) as u32),
+                fail_safe: rng.below(30) == 0,
+                local: rng.below(30) == 0,
+            };
+            frames.push((tick, lamp.into()));
+            if tick % 10 == 0 {
+                let st = status::Repr {
+                    node,
+                    method: MethodCode::new(rng.below(7) as u8).ok_or("method")?,
+                    mode: Mode::from_code(rng.below(5) as u8).ok_or("mode")?,
+                    faults: FaultFlags::from_bits(rng.below(128) as u8).ok_or("flags")?,
+                    uptime: U24::wrapping(tick),
+                    crc_errors: rng.next() as u8,
+                    sequence_errors: rng.next() as u8,
+                    malformed: rng.next() as u8,
+                };
+                frames.push((tick, st.into()));
+            }
+            if rng.below(25) == 0 {
+                let code = FaultCode::ALL[rng.below(FaultCode::ALL.len() as u64) as usize];
+                let fault = fault_report::Repr {
+                    node,
+                    counter: counters.next(1, node),
+                    code,
+                    detail: rng.next() as u8,
+                    active: rng.flag(),
+                    latched: rng.flag(),
+                    tick,
+                };
+                frames.push((tick, fault.into()));
+            }
+        }
+    }
+
+    let mut log = String::new();
+    let mut expect = String::new();
+    for (i, (tick, m)) in frames.iter().enumerate() {
+        let frame: CanFrame = m.emit();
+        let micros = u64::from(*tick) * 100_000 + i as u64 % 1000;
+        let data: String = frame.data().iter().map(|b| format!("{b:02X}")).collect();
+        writeln!(
+            log,
+            "({}.{:06}) vcan0 {:03X}#{data}",
+            1_700_000_000 + micros / 1_000_000,
+            micros % 1_000_000,
+            frame.raw_id()
+        )?;
+        write!(expect, "{:03X}#{data} {} node={}", frame.raw_id(), m.function().name(), m.node().get())?;
+        m.for_each_signal(|name, v| {
+            let _ = write!(expect, " {name}={v}");
+        });
+        expect.push('\n');
+    }
+    if args.out == "-" {
+        std::io::stdout().write_all(log.as_bytes())?;
+    } else {
+        std::fs::write(&args.out, log)?;
+    }
+    if let Some(path) = args.expect {
+        std::fs::write(path, expect)?;
+    }
+    eprintln!("{} frames, {} ticks, {} nodes", frames.len(), args.ticks, args.nodes);
+    Ok(())
+}
