@@ -24,7 +24,17 @@ rc=0; wait $rx || rc=$?
 cat /out/rx.txt
 [ $rc = 0 ] || fail "rx exited $rc"
 
-echo "== 3. $C sends, candump -L captures"
+echo "== 3. cansend injects catalogue messages, $C decodes them with sotl-protocol"
+rm -f /tmp/rxp.ready
+$C rx-protocol vcan0 /tmp/rxp.ready >/out/rx-protocol.txt 2>&1 &
+rx=$!
+i=0; while [ ! -f /tmp/rxp.ready ]; do sleep 0.02; i=$((i+1)); [ $i -lt 250 ] || fail "rx-protocol never got ready"; done
+for f in $($C protocol-frames); do cansend vcan0 "$f"; done
+rc=0; wait $rx || rc=$?
+cat /out/rx-protocol.txt
+[ $rc = 0 ] || fail "rx-protocol exited $rc"
+
+echo "== 4. $C sends, candump -L captures"
 n=$($C frames | wc -l)
 candump -L -n "$n" -T 10000 vcan0 >/out/candump.log &
 cd_pid=$!

@@ -8,6 +8,9 @@
 //! sotl-bus-vcan-check verify CANDUMP OWN_LOG   parse candump's log; it must hold the interop set, and match OWN_LOG
 //!                                              line for line once the timestamps are set aside
 //! sotl-bus-vcan-check frames                   print the interop set, one cansend text per line
+//! sotl-bus-vcan-check protocol-frames          print catalogue messages (sotl-protocol) as cansend text
+//! sotl-bus-vcan-check rx-protocol IFACE READY  open, touch READY, receive those messages and decode them
+//!                                              with sotl_protocol::Message::parse
 //! ```
 //! Exit status 0 iff the check passed.
 
@@ -15,6 +18,8 @@ use anyhow::{Context, Result, bail, ensure};
 use embedded_can::{Frame, blocking, nb::Can as _};
 use sotl_bus::candump::{CandumpWriter, Timestamp, format_frame, parse_frame, parse_log};
 use sotl_bus::{CanFrame, Filter, SocketCan};
+use sotl_protocol::frames::{detector_counts, lamp_state, sync};
+use sotl_protocol::{AliveCounter, Message, Node, TickEcho, ZoneCounts};
 use std::time::{Duration, Instant, SystemTime};
 
 /// The frames `tx` sends and `verify` expects: every DLC, both id formats, remote frames.
@@ -39,6 +44,43 @@ const INTEROP: &[&str] = &[
 
 fn interop() -> Result<Vec<CanFrame>> {
     INTEROP.iter().map(|t| parse_frame(t).with_context(|| format!("interop frame {t}"))).collect()
+}
+
+/// Catalogue messages the VM injects with `cansend` and the binary decodes: a sync, the zone
+/// counts of a detector card and a controller's lamp command.
+fn protocol_messages() -> Result<Vec<Message>> {
+    let node = |n| Node::new(n).context("node id");
+    Ok(vec![
+        Message::Sync(sync::Repr { tick: 1234, period_ms: 100, ..Default::default() }),
+        Message::DetectorCounts(detector_counts::Repr {
+            node: node(7)?,
+            counter: AliveCounter::ZERO,
+            tick: TickEcho::of(1234),
+            counts: [ZoneCounts::saturating(10, 2, 4), ZoneCounts::saturating(0, 0, 0)],
+            ..Default::default()
+        }),
+        Message::LampState(lamp_state::Repr {
+            node: node(99)?,
+            tick: TickEcho::of(1234),
+            ..Default::default()
+        }),
+    ])
+}
+
+fn rx_protocol(iface: &str, ready: &str) -> Result<()> {
+    let mut s = open(iface)?;
+    std::fs::write(ready, b"ready\n").with_context(|| format!("write {ready}"))?;
+    let want = protocol_messages()?;
+    for w in &want {
+        let frame = recv(&mut s, "catalogue message")?;
+        let got = Message::parse(&frame)
+            .map_err(|e| anyhow::anyhow!("{}: decode error {e:?}", format_frame(&frame)))?;
+        println!("decoded {} -> {got:?}", format_frame(&frame));
+        ensure!(got == *w, "decoded {got:?}, cansend sent {w:?}");
+    }
+    expect_nothing(&mut s, "after the catalogue messages")?;
+    println!("ok: decoded {} catalogue messages injected by cansend", want.len());
+    Ok(())
 }
 
 fn open(iface: &str) -> Result<SocketCan<CanFrame>> {
@@ -201,13 +243,20 @@ fn main() -> Result<()> {
         Some("rx") => rx(arg(1)?, arg(2)?, args.get(3..).unwrap_or(&[])),
         Some("tx") => tx(arg(1)?, arg(2)?),
         Some("verify") => verify(arg(1)?, arg(2)?),
+        Some("rx-protocol") => rx_protocol(arg(1)?, arg(2)?),
+        Some("protocol-frames") => {
+            for m in protocol_messages()? {
+                println!("{}", format_frame(&m.emit()));
+            }
+            Ok(())
+        }
         Some("frames") => {
             INTEROP.iter().for_each(|t| println!("{t}"));
             Ok(())
         }
         _ => {
             println!(
-                "usage: sotl-bus-vcan-check selftest IFACE | rx IFACE READY FRAME... | tx IFACE OWN_LOG | verify CANDUMP OWN_LOG | frames"
+                "usage: sotl-bus-vcan-check selftest IFACE | rx IFACE READY FRAME... | tx IFACE OWN_LOG | verify CANDUMP OWN_LOG | frames | protocol-frames | rx-protocol IFACE READY"
             );
             bail!("no command")
         }
