@@ -20,9 +20,9 @@ cargo build --release --locked -q -p sotl-bus --features _vcan-check --bin sotl-
 BIN=$TARGET_DIR/x86_64-unknown-linux-musl/release/sotl-bus-vcan-check
 echo "test-vcan: built $(basename "$BIN") in $(( $(date +%s) - t0 ))s"
 
-OUT=$VM_WORK/bus-check
+OUT=$VM_WORK/results
 tools/vcan-vm.sh -b "$BIN" -s tools/vm/bus-check.sh -o "$OUT"
 
 # On the host: our parser reads what can-utils' candump wrote in the VM.
-"$BIN" verify "$OUT/candump.log" "$OUT/own.log"
+"$BIN" verify "$OUT/bus-check/candump.log" "$OUT/bus-check/own.log"
 echo "test-vcan: 1 passed, 0 failed (SocketCAN on vcan0 in the VM, $(( $(date +%s) - t0 ))s)"

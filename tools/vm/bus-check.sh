@@ -1,5 +1,6 @@
 # Runs inside the vcan VM (busybox sh; tools/vcan-vm.sh puts it at /t/run.sh): the SocketCAN
-# backend of sotl-bus against vcan0 and can-utils. Leaves its logs in /out for the host.
+# backend of sotl-bus against vcan0 and can-utils. Leaves its logs in $OUT (/out/bus-check) for
+# the host.
 # Exit status 0 iff every step passed.
 set -e
 fail() { echo "BUS-CHECK FAIL: $*"; exit 1; }
@@ -16,33 +17,33 @@ $C selftest vcan0 || fail "selftest"
 echo "== 2. cansend injects, $C receives and decodes"
 FRAMES="123#DEADBEEF 12345678#0102 7FF#R 456#R3 000# 1FFFFFFF#1122334455667788 0AB#de.ad"
 rm -f /tmp/rx.ready
-$C rx vcan0 /tmp/rx.ready $FRAMES >/out/rx.txt 2>&1 &
+$C rx vcan0 /tmp/rx.ready $FRAMES >"$OUT/rx.txt" 2>&1 &
 rx=$!
 i=0; while [ ! -f /tmp/rx.ready ]; do sleep 0.02; i=$((i+1)); [ $i -lt 250 ] || fail "rx never got ready"; done
 for f in $FRAMES; do cansend vcan0 "$f"; done
 rc=0; wait $rx || rc=$?
-cat /out/rx.txt
+cat "$OUT/rx.txt"
 [ $rc = 0 ] || fail "rx exited $rc"
 
 echo "== 3. cansend injects catalogue messages, $C decodes them with sotl-protocol"
 rm -f /tmp/rxp.ready
-$C rx-protocol vcan0 /tmp/rxp.ready >/out/rx-protocol.txt 2>&1 &
+$C rx-protocol vcan0 /tmp/rxp.ready >"$OUT/rx-protocol.txt" 2>&1 &
 rx=$!
 i=0; while [ ! -f /tmp/rxp.ready ]; do sleep 0.02; i=$((i+1)); [ $i -lt 250 ] || fail "rx-protocol never got ready"; done
 for f in $($C protocol-frames); do cansend vcan0 "$f"; done
 rc=0; wait $rx || rc=$?
-cat /out/rx-protocol.txt
+cat "$OUT/rx-protocol.txt"
 [ $rc = 0 ] || fail "rx-protocol exited $rc"
 
 echo "== 4. $C sends, candump -L captures"
 n=$($C frames | wc -l)
-candump -L -n "$n" -T 10000 vcan0 >/out/candump.log &
+candump -L -n "$n" -T 10000 vcan0 >"$OUT/candump.log" &
 cd_pid=$!
 wait_receivers 1
-$C tx vcan0 /out/own.log
+$C tx vcan0 "$OUT/own.log"
 rc=0; wait $cd_pid || rc=$?
 [ $rc = 0 ] || fail "candump exited $rc"
-echo "candump captured $(wc -l </out/candump.log) of $n frames:"
-cat /out/candump.log
-$C verify /out/candump.log /out/own.log || fail "verify in the VM"
+echo "candump captured $(wc -l <"$OUT/candump.log") of $n frames:"
+cat "$OUT/candump.log"
+$C verify "$OUT/candump.log" "$OUT/own.log" || fail "verify in the VM"
 echo "BUS-CHECK PASS"
