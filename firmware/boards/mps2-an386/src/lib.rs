@@ -9,6 +9,7 @@
 //! - [`clock`]: SysTick as a millisecond clock (timeouts and heartbeat, never the control tick
 //!   of a lock-step run) and as a cycle counter for cost measurements.
 //! - [`node_args`]: the `node` binary's settings from its semihosting command line.
+//! - [`stack`]: peak stack use, by painting.
 //! - [`exit`]: semihosting exit codes, the HardFault handler that reports and exits, the
 //!   panic handler (`panic-probe` prints over defmt, then faults into the handler).
 //!
@@ -23,6 +24,7 @@ pub mod clock;
 pub mod exit;
 mod interrupts;
 pub mod node_args;
+pub mod stack;
 pub mod uart;
 
 // The defmt transport and the panic handler are linked into every binary through this crate.

@@ -7,10 +7,12 @@
 //! values and `φ_min` stays 20 ticks (10 s at the default 500 ms tick).
 
 use sotl_board_node::control::CoreConfig;
+use sotl_board_node::node::{LocalStart, NodeConfig};
 use sotl_firmware::detector::{LoopApproachConfig, LoopConfig};
 use sotl_firmware::safety::supervisor::MonitorSource;
 use sotl_firmware::safety::{MonitorConfig, StartupSequence};
 use sotl_firmware::{Params, Site, Ticks};
+use sotl_protocol::Node;
 
 include!(concat!(env!("OUT_DIR"), "/config.rs"));
 
@@ -72,5 +74,26 @@ pub const fn core_config() -> CoreConfig {
             ..LoopApproachConfig::simulation(Params::PAPER.lambda)
         },
         seed: NODE as u64,
+    }
+}
+
+/// Without a sync for this long (untimed syncs) the node runs on its own tick: 3 periods.
+pub const SYNC_TIMEOUT_MS: u32 = 3 * TICK_MS;
+
+/// The node configuration: stand-alone from power-on on TIM2, joining a master's lock-step when
+/// sync frames arrive (then each sync is a tick), back to local on sync loss.
+#[must_use]
+pub const fn node_config() -> NodeConfig {
+    NodeConfig {
+        node: match Node::new(NODE) {
+            Some(n) => n,
+            None => Node::MAX,
+        },
+        core: core_config(),
+        detectors: DETECTORS,
+        local_start: LocalStart::AtBoot,
+        sync_timeout_ms: SYNC_TIMEOUT_MS,
+        detector_timeout_ms: TICK_MS / 2,
+        heartbeat_ticks: sotl_protocol::frames::status::HEARTBEAT_PERIOD_TICKS,
     }
 }

@@ -10,16 +10,21 @@ use core::sync::atomic::{AtomicU32, Ordering};
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::exception;
+use fugit::TimerDurationU32;
 use stm32f4xx_hal::pac::{self, TIM2, interrupt};
 use stm32f4xx_hal::prelude::*;
 use stm32f4xx_hal::rcc::{Clocks, Rcc};
-use stm32f4xx_hal::timer::{CounterMs, Event, Flag};
+use stm32f4xx_hal::timer::{Counter, Event, Flag};
 
 static DUE: AtomicU32 = AtomicU32::new(0);
 static MILLIS: AtomicU32 = AtomicU32::new(0);
 
 /// Timer interrupt state: the counter, handed to the interrupt once.
-static TIMER: critical_section::Mutex<core::cell::RefCell<Option<CounterMs<TIM2>>>> =
+/// TIM2 counts at 10 kHz: the prescaler (TIM2 clock 84 MHz / 10 kHz = 8400) fits its 16 bits,
+/// and the 32-bit counter holds any period up to days.
+const TIMER_HZ: u32 = 10_000;
+
+static TIMER: critical_section::Mutex<core::cell::RefCell<Option<Counter<TIM2, TIMER_HZ>>>> =
     critical_section::Mutex::new(core::cell::RefCell::new(None));
 
 /// Why the tick timer did not start.
@@ -31,8 +36,9 @@ pub struct TickTimerError;
 /// # Errors
 /// [`TickTimerError`] when the timer cannot produce the period.
 pub fn start_control_tick(tim2: TIM2, rcc: &mut Rcc, period_ms: u32) -> Result<(), TickTimerError> {
-    let mut timer = tim2.counter_ms(rcc);
-    timer.start(period_ms.millis()).map_err(|_| TickTimerError)?;
+    let mut timer = tim2.counter::<TIMER_HZ>(rcc);
+    let ticks = period_ms.checked_mul(TIMER_HZ / 1000).ok_or(TickTimerError)?;
+    timer.start(TimerDurationU32::<TIMER_HZ>::from_ticks(ticks)).map_err(|_| TickTimerError)?;
     timer.listen(Event::Update);
     critical_section::with(|cs| TIMER.borrow(cs).replace(Some(timer)));
     // SAFETY: the TIM2 handler below only touches TIMER (behind the critical section) and DUE.

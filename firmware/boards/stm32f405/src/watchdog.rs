@@ -1,9 +1,11 @@
 //! The independent watchdog (IWDG, clocked by the 32 kHz LSI): fed only by a healthy control loop.
 //!
-//! "Healthy" means: a control tick completed, on time (no tick was skipped since the last one),
-//! with its lamps written. A loop that hangs, starves (ticks pile up) or stops ticking lets the
-//! IWDG reset the chip after [`HealthWatchdog::timeout_ms`]; after the reset the start-up sequence
-//! (flashing red, all-red) runs again. The IWDG is frozen while a debugger halts the core.
+//! "Healthy" means: the main loop runs, and the last control step (lamps written) is no older
+//! than the longest gap the tick source allows ([`HealthWatchdog::service`]'s `max_gap_ms`: two
+//! local periods, or the sync timeout plus one period while a master drives the ticks), and no
+//! local tick was lost. A loop that hangs, or runs but no longer steps, stops feeding it, and the
+//! IWDG resets the chip after [`HealthWatchdog::timeout_ms`]; after the reset the start-up
+//! sequence (flashing red, all-red) runs again. The IWDG is frozen while a debugger halts the core.
 
 use stm32f4xx_hal::pac::{DBGMCU, IWDG};
 use stm32f4xx_hal::prelude::*;
@@ -25,11 +27,14 @@ impl HealthWatchdog {
         HealthWatchdog { iwdg, timeout_ms }
     }
 
-    /// Reports one completed control tick; feeds the IWDG only when it was on time.
-    pub fn tick_completed(&mut self, on_time: bool) {
-        if on_time {
+    /// Called every main-loop turn: feeds the IWDG when the last step at `last_step_ms` is at
+    /// most `max_gap_ms` old at `now_ms` and no tick was lost (`ticks_lost`). Returns whether it fed.
+    pub fn service(&mut self, now_ms: u32, last_step_ms: u32, max_gap_ms: u32, ticks_lost: bool) -> bool {
+        let healthy = !ticks_lost && now_ms.wrapping_sub(last_step_ms) <= max_gap_ms;
+        if healthy {
             self.iwdg.feed();
         }
+        healthy
     }
 
     /// The reset timeout, ms.

@@ -39,6 +39,7 @@ fn log_lamps(lamps: Lamps, last: &mut Option<Lamps>, tick: u32) {
 
 #[cortex_m_rt::entry]
 fn main() -> ! {
+    sotl_board_mps2_an386::stack::paint();
     let config = match node_args::read() {
         Ok(c) => c,
         Err(e) => {
@@ -105,6 +106,7 @@ fn main() -> ! {
                 s.dropped(),
                 s.crc
             );
+            defmt::info!("node: peak stack {=usize} bytes", sotl_board_mps2_an386::stack::peak());
             exit(ExitCode::Pass);
         }
         // Sleep until a byte or SysTick arrives; the check and the sleep are one critical section,

@@ -45,6 +45,7 @@ fn mode() -> Result<Mode, ExitCode> {
 
 #[cortex_m_rt::entry]
 fn main() -> ! {
+    sotl_board_mps2_an386::stack::paint();
     let mode = mode().unwrap_or_else(|code| exit(code));
     let extra: &[Scenario] = if mode == Mode::WrongExpectation { &[WRONG] } else { &[] };
     let total = scenario::ALL.len() + extra.len();
@@ -68,6 +69,7 @@ fn main() -> ! {
             panic!("selftest: deliberate panic");
         }
     }
+    defmt::info!("selftest: peak stack {=usize} bytes", sotl_board_mps2_an386::stack::peak());
     if failed == 0 {
         defmt::info!("selftest: all {=usize} scenarios passed", total);
     } else {

@@ -1,19 +1,47 @@
-//! The signal controller: lamps, loops, CAN, watchdog, on the control tick.
+//! The signal controller: lamps, loops, the sotl protocol on CAN1, the health-gated watchdog.
 //!
+//! Stand-alone from power-on: TIM2 ticks, the loop inputs feed the controller. When a master's
+//! sync frames arrive, each sync is the tick instead (lock-step), with loop samples from the pins
+//! or from detector frames (`SOTL_DETECTORS`); on sync loss TIM2 takes over again. Every step
+//! drives the lamps and sends this node's lamp-state frame; every 10 steps a status frame.
 //! `cargo run --release` flashes it with probe-rs (see the board README).
 #![no_std]
 #![no_main]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
-use sotl_board_node::control::ControlCore;
-use sotl_board_stm32f4::config::{self, NODE, TICK_MS};
-use sotl_board_stm32f4::pins::Board;
+use embedded_can::Frame as _;
+use sotl_board_node::loop_inputs::LoopInputs;
+use sotl_board_node::node::Node;
+use sotl_board_stm32f4::config::{self, NODE, SYNC_TIMEOUT_MS, TICK_MS};
+use sotl_board_stm32f4::pins::{Board, SensePin};
 use sotl_board_stm32f4::watchdog::HealthWatchdog;
 use sotl_board_stm32f4::{can_bus, tick};
-use sotl_firmware::PerGroup;
+use sotl_firmware::detector::LoopSample;
+use sotl_firmware::{Lamps, PerGroup};
+use sotl_protocol::{Function, Node as NodeId};
 use stm32f4xx_hal::pac;
 use stm32f4xx_hal::prelude::*;
 use stm32f4xx_hal::rcc::Config;
+
+fn sample(loops: &mut LoopInputs<SensePin>) -> PerGroup<LoopSample> {
+    match loops.sample() {
+        Ok(s) => s,
+        Err(e) => match e {},
+    }
+}
+
+/// The acceptance filter's four ids: sync, this node's presence and counts frames (sync twice:
+/// a 16-bit list bank holds exactly four).
+fn accepted_ids(node: NodeId) -> [bxcan::StandardId; 4] {
+    let raw = |f: Function, n: NodeId| f.id(n).as_raw();
+    let ids = [
+        raw(Function::Sync, NodeId::MASTER),
+        raw(Function::LoopPresence, node),
+        raw(Function::DetectorCounts, node),
+        raw(Function::Sync, NodeId::MASTER),
+    ];
+    ids.map(|id| bxcan::StandardId::new(id).unwrap_or(bxcan::StandardId::ZERO))
+}
 
 #[cortex_m_rt::entry]
 fn main() -> ! {
@@ -24,19 +52,21 @@ fn main() -> ! {
         Config::hse(config::HSE_HZ.Hz()).sysclk(168.MHz()).hclk(168.MHz()).pclk1(42.MHz()).pclk2(84.MHz()),
     );
     defmt::info!(
-        "sotl controller: node {=u8}, {=str}, tick {=u32} ms, sysclk {=u32} Hz, pclk1 {=u32} Hz",
+        "sotl controller: node {=u8}, {=str}, detectors {}, tick {=u32} ms, sysclk {=u32} Hz, pclk1 {=u32} Hz",
         NODE,
         config::METHOD.name(),
+        config::DETECTORS,
         TICK_MS,
         rcc.clocks.sysclk().raw(),
         rcc.clocks.pclk1().raw()
     );
-    let mut board = Board::new(dp.GPIOA, dp.GPIOB, dp.GPIOC, &mut rcc);
-    let mut core = match ControlCore::new(&config::core_config()) {
-        Ok(c) => c,
+    let node_config = config::node_config();
+    let mut node = match Node::new(&node_config) {
+        Ok(n) => n,
         Err(e) => defmt::panic!("configuration refused: {}", e),
     };
-    let _can = can_bus::start(dp.CAN1, board.can, &mut rcc, [StandardIdZero::ID; 4]);
+    let mut board = Board::new(dp.GPIOA, dp.GPIOB, dp.GPIOC, &mut rcc);
+    let mut can = can_bus::start(dp.CAN1, board.can, &mut rcc, accepted_ids(node_config.node));
     tick::start_millis(cp.SYST, &rcc.clocks);
     if tick::start_control_tick(dp.TIM2, &mut rcc, TICK_MS).is_err() {
         defmt::panic!("TIM2 cannot tick every {=u32} ms", TICK_MS);
@@ -45,42 +75,71 @@ fn main() -> ! {
     defmt::info!("watchdog: {=u32} ms", watchdog.timeout_ms());
 
     let mut flash_on = false;
+    let mut last_lamps: Option<Lamps> = None;
+    let mut last_step_ms = tick::millis();
+    let mut ticks_lost = false;
     loop {
+        let now = tick::millis();
+        let mut stepped: Option<Lamps> = None;
         while let Some(frame) = can_bus::receive() {
-            defmt::debug!("rx id {}", defmt::Debug2Format(&frame.id()));
+            if let Some(l) = node.receive(now, &frame, || sample(&mut board.loops)) {
+                stepped = Some(l);
+            }
         }
         let due = tick::take_due();
-        if due > 0 {
-            if due > 1 {
-                defmt::warn!("control loop late: {=u32} ticks fell due at once", due);
-            }
-            let samples = match board.loops.sample() {
-                Ok(s) => s,
-                Err(e) => match e {},
-            };
-            let lamps = core.tick(samples);
+        if due > 1 {
+            defmt::warn!("control loop late: {=u32} ticks fell due at once", due);
+            ticks_lost = true;
+        }
+        if due > 0
+            && let Some(l) = node.local_tick(|| sample(&mut board.loops))
+        {
+            stepped = Some(l);
+        }
+        if let Some(l) = node.poll(now) {
+            stepped = Some(l);
+        }
+        if let Some(lamps) = stepped {
             flash_on = !flash_on;
-            let shown =
-                PerGroup::new(board.heads.0.show(lamps.a, flash_on), board.heads.1.show(lamps.b, flash_on));
+            let shown = (board.heads.0.show(lamps.a, flash_on), board.heads.1.show(lamps.b, flash_on));
+            if let (Err(e), _) | (_, Err(e)) = shown {
+                match e {}
+            }
             if cfg!(feature = "lamp-readback") {
                 let read = PerGroup::new(board.readback.0.read(), board.readback.1.read());
-                if let Some(fault) = core.supervisor_mut().observe_readback(read) {
-                    defmt::error!("conflict monitor tripped on read-back: {}", fault);
+                if let Some(fault) = node.core_mut().supervisor_mut().observe_readback(read) {
+                    defmt::error!("conflict monitor tripped on lamp read-back: {}", fault);
                 }
             }
-            let _ = shown;
-            watchdog.tick_completed(due == 1);
+            if last_lamps != Some(lamps) {
+                defmt::info!(
+                    "lamps: A {} B {}{=str}",
+                    lamps.a,
+                    lamps.b,
+                    if node.is_local() { "" } else { " (synced)" }
+                );
+                last_lamps = Some(lamps);
+            }
+            last_step_ms = now;
+            ticks_lost = false;
         }
+        while let Some(frame) = node.poll_transmit() {
+            let Some(out) = <bxcan::Frame as embedded_can::Frame>::new(frame.id(), frame.data()) else {
+                continue;
+            };
+            if can.transmit(&out).is_err() {
+                // All three mailboxes busy: the bus is saturated or down. Drop the frame; the
+                // next tick's frames supersede it, and the lamps do not depend on the bus.
+                defmt::warn!("CAN transmit mailboxes full: frame dropped");
+                break;
+            }
+        }
+        let max_gap = if node.is_local() { 2 * TICK_MS } else { SYNC_TIMEOUT_MS + TICK_MS };
+        watchdog.service(now, last_step_ms, max_gap, ticks_lost);
         cortex_m::interrupt::free(|_| {
             if !tick::is_due() && !can_bus::has_received() {
                 cortex_m::asm::wfi();
             }
         });
     }
-}
-
-/// Placeholder id until the protocol's filters are wired.
-struct StandardIdZero;
-impl StandardIdZero {
-    const ID: bxcan::StandardId = bxcan::StandardId::ZERO;
 }

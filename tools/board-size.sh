@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Flash and static RAM of every board binary, and the real board's budget check.
+#
+#   tools/board-size.sh            build both boards (release) and report
+#   tools/board-size.sh --no-build report the binaries already built
+#
+# flash      = .vector_table + .text + .rodata + .data (the initialisers of .data live in flash)
+# static RAM = .data + .bss + .uninit (defmt's RTT buffer is in .uninit)
+# The STM32F405 budget: flash < 64 KiB, static RAM + the stack reservation < 16 KiB, no heap
+# (no allocator symbol in the image). The stack reservation is STACK_RESERVE below: about three
+# times the peak measured on the emulated node (tools/qemu-board.sh smoke prints it); with
+# flip-link the real board's stack is all RAM below the statics (~127 KiB), so the reservation
+# is a budget figure, not a limit the linker sets.
+# llvm-size comes from the rustup component llvm-tools (tools/board-deps.sh adds it).
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+STACK_RESERVE=8192
+FLASH_BUDGET=65536
+RAM_BUDGET=16384
+
+bash "$ROOT/tools/board-deps.sh" llvm-tools flip-link
+host=$(cd "$ROOT" && rustc -vV | sed -n 's/^host: //p')
+SIZE=$(cd "$ROOT" && rustc --print sysroot)/lib/rustlib/$host/bin/llvm-size
+NM=$(dirname "$SIZE")/llvm-nm
+[ -x "$SIZE" ] || { echo "board-size: no llvm-size at $SIZE" >&2; exit 2; }
+
+STM=$ROOT/firmware/boards/stm32f405
+MPS=$ROOT/firmware/boards/mps2-an386
+if [ "${1:-}" != --no-build ]; then
+  (cd "$STM" && cargo build --release --locked --quiet)
+  (cd "$STM" && cargo build --release --locked --quiet --features lamp-readback \
+     --target-dir target/lamp-readback)
+  (cd "$MPS" && cargo build --release --locked --quiet)
+fi
+
+# sizes ELF -> "flash ram"
+sizes() {
+  "$SIZE" -A "$1" | awk '
+    $1==".vector_table"||$1==".text"||$1==".rodata"||$1==".gnu.sgstubs" {flash+=$2}
+    $1==".data" {flash+=$2; ram+=$2}
+    $1==".bss"||$1==".uninit" {ram+=$2}
+    END {printf "%d %d\n", flash, ram}'
+}
+
+fail=0
+printf '%-44s %10s %12s\n' "binary" "flash (B)" "static RAM (B)"
+report() { # report LABEL ELF [budget]
+  local label=$1 elf=$2 budget=${3:-} flash ram
+  [ -f "$elf" ] || { echo "board-size: missing $elf (build first)" >&2; fail=1; return; }
+  read -r flash ram < <(sizes "$elf")
+  printf '%-44s %10d %12d\n' "$label" "$flash" "$ram"
+  if "$NM" "$elf" | grep -qE ' (__rust_alloc|__rg_alloc|__rust_alloc_zeroed)$'; then
+    echo "board-size: $label links an allocator: the firmware must not use a heap" >&2; fail=1
+  fi
+  if [ -n "$budget" ]; then
+    local total=$((ram + STACK_RESERVE))
+    printf '%-44s %10s %12d  (static %d + stack reservation %d)\n' "  budget check" \
+      "$((flash * 100 / FLASH_BUDGET))% of 64K" "$total" "$ram" "$STACK_RESERVE"
+    if [ "$flash" -ge "$FLASH_BUDGET" ]; then echo "board-size: $label flash $flash B >= 64 KiB" >&2; fail=1; fi
+    if [ "$total" -ge "$RAM_BUDGET" ]; then echo "board-size: $label RAM $total B >= 16 KiB" >&2; fail=1; fi
+  fi
+}
+report "stm32f405 controller" "$STM/target/thumbv7em-none-eabihf/release/controller" budget
+report "stm32f405 controller (lamp-readback)" \
+  "$STM/target/lamp-readback/thumbv7em-none-eabihf/release/controller" budget
+for bin in node selftest step_cost; do
+  report "mps2-an386 $bin (emulated)" "$MPS/target/thumbv7em-none-eabihf/release/$bin"
+done
+[ "$fail" = 0 ] && echo "board-size: STM32F405 within 64 KiB flash / 16 KiB RAM, no heap" || exit 1
