@@ -298,4 +298,57 @@ mod tests {
         }
         assert_eq!(frame("123#..").unwrap().dlc(), 0);
     }
+
+    mod props {
+        use super::super::*;
+        use crate::CanFrame;
+        use crate::candump::{CandumpLine, Timestamp};
+        use proptest::prelude::*;
+
+        fn frame_strategy() -> impl Strategy<Value = CanFrame> {
+            let id = prop_oneof![
+                (0u16..=0x7FF).prop_map(|r| Id::Standard(StandardId::new(r).unwrap())),
+                (0u32..=0x1FFF_FFFF).prop_map(|r| Id::Extended(ExtendedId::new(r).unwrap())),
+            ];
+            (id, prop::collection::vec(any::<u8>(), 0..=8), any::<bool>()).prop_map(|(id, data, remote)| {
+                if remote {
+                    CanFrame::new_remote(id, data.len()).unwrap()
+                } else {
+                    CanFrame::new(id, &data).unwrap()
+                }
+            })
+        }
+
+        proptest! {
+            #[test]
+            fn prop_line_round_trip(
+                frame in frame_strategy(),
+                secs in any::<u64>(),
+                micros in 0u32..1_000_000,
+                iface in "[a-z][a-z0-9_.-]{0,14}",
+            ) {
+                let timestamp = Timestamp::new(secs, micros).unwrap();
+                let text = CandumpLine { timestamp, interface: &iface, frame: &frame }.to_string();
+                let r = parse_line::<CanFrame>(&text).unwrap();
+                prop_assert_eq!(r.frame, frame);
+                prop_assert_eq!(r.timestamp, timestamp);
+                prop_assert_eq!(r.interface, iface.as_str());
+            }
+
+            #[test]
+            fn prop_never_panics(s in any::<String>()) {
+                let _ = parse_line::<CanFrame>(&s);
+                let _ = parse_frame::<CanFrame>(&s);
+            }
+
+            #[test]
+            fn prop_never_panics_on_near_misses(s in r"\([0-9.]{0,22}\)[ \t]{0,2}[a-z0-9]{0,6}[ ]{0,2}[0-9A-Fa-fRr#._]{0,24}") {
+                if let Ok(r) = parse_line::<CanFrame>(&s) {
+                    // whatever parses formats back to a line that parses to the same record
+                    let again = CandumpLine { timestamp: r.timestamp, interface: r.interface, frame: &r.frame }.to_string();
+                    prop_assert_eq!(parse_line::<CanFrame>(&again).unwrap(), r);
+                }
+            }
+        }
+    }
 }

@@ -461,3 +461,6 @@ impl<F: Frame + Clone> VirtualBus<F> {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod proptests;
