@@ -31,8 +31,13 @@ fn frame_strategy() -> impl Strategy<Value = CanFrame> {
         .prop_map(|(id, ext, remote, len)| make(id, ext, remote, len))
 }
 
-/// (sender, frame) transmissions, and per-endpoint filters (masked on the low id bits).
-fn scenario() -> impl Strategy<Value = (Vec<Vec<(u32, u32)>>, Vec<(usize, CanFrame)>)> {
+/// Per-endpoint filters as raw (id, mask) pairs.
+type Filters = Vec<Vec<(u32, u32)>>;
+/// (sender index, frame) transmissions.
+type Transmissions = Vec<(usize, CanFrame)>;
+
+/// Per-endpoint filters (masked on the low id bits) and transmissions from those endpoints.
+fn scenario() -> impl Strategy<Value = (Filters, Transmissions)> {
     let filters = prop::collection::vec(
         prop::collection::vec((0u32..0x800, prop::sample::select(vec![0u32, 0x700, 0x7F0, 0x7FF])), 0..3),
         2..6,
