@@ -46,4 +46,17 @@ rc=0; wait $cd_pid || rc=$?
 echo "candump captured $(wc -l <"$OUT/candump.log") of $n frames:"
 cat "$OUT/candump.log"
 $C verify "$OUT/candump.log" "$OUT/own.log" || fail "verify in the VM"
+
+if [ -f /t/protocol.log ]; then
+  echo "== 5. $C replays catalogue traffic (sotl-protocol encoder), candump -L captures"
+  n=$(grep -c . /t/protocol.log)
+  candump -L -n "$n" -T 10000 vcan0 >"$OUT/candump-protocol.log" &
+  cd_pid=$!
+  wait_receivers 1
+  $C replay vcan0 /t/protocol.log
+  rc=0; wait $cd_pid || rc=$?
+  echo "candump captured $(wc -l <"$OUT/candump-protocol.log") of $n frames"
+  [ $rc = 0 ] || fail "candump exited $rc"
+  $C decode-protocol /t/protocol.log "$OUT/candump-protocol.log" /tmp/decoded.expect || fail "decode in the VM"
+fi
 echo "BUS-CHECK PASS"

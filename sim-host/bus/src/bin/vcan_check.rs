@@ -11,6 +11,11 @@
 //! sotl-bus-vcan-check protocol-frames          print catalogue messages (sotl-protocol) as cansend text
 //! sotl-bus-vcan-check rx-protocol IFACE READY  open, touch READY, receive those messages and decode them
 //!                                              with sotl_protocol::Message::parse
+//! sotl-bus-vcan-check replay IFACE LOG         send every frame of a candump -L log (paced)
+//! sotl-bus-vcan-check decode-protocol SENT CAPTURED EXPECT_OUT
+//!                                              CAPTURED must hold SENT's frames in order; decode each
+//!                                              with Message::parse (and re-emit it identically), write
+//!                                              the decoded signals as tools/check_dbc.py --expect lines
 //! ```
 //! Exit status 0 iff the check passed.
 
@@ -80,6 +85,52 @@ fn rx_protocol(iface: &str, ready: &str) -> Result<()> {
     }
     expect_nothing(&mut s, "after the catalogue messages")?;
     println!("ok: decoded {} catalogue messages injected by cansend", want.len());
+    Ok(())
+}
+
+fn read_frames(path: &str) -> Result<Vec<CanFrame>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("read {path}"))?;
+    parse_log::<CanFrame>(&text)
+        .map(|r| r.map(|r| r.frame))
+        .collect::<Result<Vec<_>, _>>()
+        .with_context(|| format!("parse {path}"))
+}
+
+fn replay(iface: &str, log: &str) -> Result<()> {
+    let frames = read_frames(log)?;
+    let mut s = open(iface)?;
+    for (i, f) in frames.iter().enumerate() {
+        blocking::Can::transmit(&mut s, f)?;
+        // give slow receivers under TCG (candump) time to drain their socket queues
+        if i % 32 == 31 {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+    println!("ok: replayed {} frames from {log}", frames.len());
+    Ok(())
+}
+
+fn decode_protocol(sent: &str, captured: &str, expect_out: &str) -> Result<()> {
+    use std::fmt::Write as _;
+    let sent = read_frames(sent)?;
+    let got = read_frames(captured)?;
+    ensure!(got == sent, "captured {} frames differ from the {} sent", got.len(), sent.len());
+    let mut expect = String::new();
+    for f in &got {
+        let m = Message::parse(f).map_err(|e| anyhow::anyhow!("{}: {e:?}", format_frame(f)))?;
+        ensure!(m.emit() == *f, "{}: re-emitted differently", format_frame(f));
+        let data: String = f.data().iter().map(|b| format!("{b:02X}")).collect();
+        write!(expect, "{:03X}#{data} {} node={}", f.raw_id(), m.function().name(), m.node().get())?;
+        m.for_each_signal(|name, v| {
+            let _ = write!(expect, " {name}={v}");
+        });
+        expect.push('\n');
+    }
+    std::fs::write(expect_out, expect).with_context(|| format!("write {expect_out}"))?;
+    println!(
+        "ok: {} captured frames = sent; all decode with sotl-protocol; signals in {expect_out}",
+        got.len()
+    );
     Ok(())
 }
 
@@ -243,6 +294,8 @@ fn main() -> Result<()> {
         Some("rx") => rx(arg(1)?, arg(2)?, args.get(3..).unwrap_or(&[])),
         Some("tx") => tx(arg(1)?, arg(2)?),
         Some("verify") => verify(arg(1)?, arg(2)?),
+        Some("replay") => replay(arg(1)?, arg(2)?),
+        Some("decode-protocol") => decode_protocol(arg(1)?, arg(2)?, arg(3)?),
         Some("rx-protocol") => rx_protocol(arg(1)?, arg(2)?),
         Some("protocol-frames") => {
             for m in protocol_messages()? {
@@ -256,7 +309,7 @@ fn main() -> Result<()> {
         }
         _ => {
             println!(
-                "usage: sotl-bus-vcan-check selftest IFACE | rx IFACE READY FRAME... | tx IFACE OWN_LOG | verify CANDUMP OWN_LOG | frames | protocol-frames | rx-protocol IFACE READY"
+                "usage: sotl-bus-vcan-check selftest IFACE | rx IFACE READY FRAME... | tx IFACE OWN_LOG | verify CANDUMP OWN_LOG | frames | protocol-frames | rx-protocol IFACE READY | replay IFACE LOG | decode-protocol SENT CAPTURED EXPECT_OUT"
             );
             bail!("no command")
         }
