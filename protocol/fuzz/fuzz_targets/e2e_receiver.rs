@@ -15,9 +15,9 @@ fuzz_target!(|input: &[u8]| {
     while let Some((record, tail)) = next_record(rest) {
         rest = tail;
         let frame = if record.seal { sealed(&record.frame) } else { record.frame };
-        let before = Message::parse(&frame).ok().and_then(|m| {
-            m.counter().map(|_| rx.checker(m.function(), m.node()).and_then(|c| c.last()))
-        });
+        let before = Message::parse(&frame)
+            .ok()
+            .and_then(|m| m.counter().map(|_| rx.checker(m.function(), m.node()).and_then(|c| c.last())));
         let outcome = rx.receive(&frame);
         fed += 1;
         match outcome {
