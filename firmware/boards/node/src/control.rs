@@ -138,6 +138,11 @@ impl ControlCore {
     pub const fn loops(&self) -> &IntersectionLoops {
         &self.loops
     }
+
+    /// The detector front end, to set the faults a detector card reports.
+    pub const fn loops_mut(&mut self) -> &mut IntersectionLoops {
+        &mut self.loops
+    }
 }
 
 #[cfg(test)]

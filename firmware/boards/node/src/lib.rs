@@ -15,6 +15,8 @@
 //! - [`lamp_rules`]: the lamp-sequence rules, checked from lamps alone (a test oracle).
 //! - [`scenario`]: scripted detector timelines with their exact expected lamp changes, run by
 //!   the emulated board's selftest on the target and by this crate's tests on the host.
+//! - [`args`]: a node's configuration from `key=value` arguments (the emulated board's command
+//!   line, the HIL harness's scenarios).
 //! - [`rng`]: the seeded random source a controller draws its no-corr offset from.
 //!
 //! ## Cargo features
@@ -27,6 +29,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)
 )]
 
+pub mod args;
 pub mod control;
 pub mod lamp_rules;
 pub mod loop_inputs;

@@ -40,6 +40,12 @@ impl IntersectionLoops {
         self.approaches.get(group)
     }
 
+    /// Sets the fault `group`'s detector card reports for its loops (open or shorted loop, card
+    /// failure): the approach places its recall demand while it is set.
+    pub const fn set_card_fault(&mut self, group: Group, fault: bool) {
+        self.approaches.get_mut(group).set_card_fault(fault);
+    }
+
     /// Empties both zones' counts (after a controller reset).
     pub const fn clear(&mut self) {
         self.approaches.a.clear();

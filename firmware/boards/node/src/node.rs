@@ -10,7 +10,8 @@
 //! [`DetectorSource`]); the node steps tick `t` when that detector frame arrives (at once on
 //! the sync when its loops are on local pins) and answers with its [`lamp_state`] for `t` before
 //! the master's next sync. Every [`NodeConfig::heartbeat_ticks`] ticks it also sends its
-//! [`status`]. A detector frame that does not come within [`NodeConfig::detector_timeout_ms`]
+//! [`status`]. The lamp state is the last frame of a step (status and fault reports of that step
+//! come before it), so a master that received it has every frame of the tick. A detector frame that does not come within [`NodeConfig::detector_timeout_ms`]
 //! of the sync lets the node step without it (empty zones, fault flag raised). The steps depend
 //! only on the frames, never on timing, so a run is deterministic.
 //!
@@ -23,6 +24,15 @@
 //! waits for the master (an emulated board in a lock-step test). A sync brings it back: its tick
 //! becomes the node's tick.
 //!
+//! ## Detector faults
+//! A [`loop_presence`] frame's `card_fault` bit and per-loop `loop_fault` bits put the group's
+//! approach on recall (`LoopApproach::set_card_fault`) while they are set. Every detector fault
+//! raised or cleared goes out as a [`FaultReport`](fault_report) once: a loop diagnostic of the
+//! control core (stuck on, no activity, chatter; detail = loop index `4 * group + loop`), a card
+//! fault (detail = loop index, `0xFF` for the whole card), detector frames missing (detail = the
+//! missing message's function code); the status's [`FaultFlags::DETECTOR`] and
+//! [`FaultFlags::DETECTOR_FRAMES_MISSING`] stay set while they last.
+//!
 //! ## Frames dropped
 //! Every received frame is decoded and E2E-checked ([`sotl_protocol::Message::parse`], an
 //! [`E2eChecker`] per stream this node listens to); bad CRC, repeated or stale counters and
@@ -30,7 +40,7 @@
 
 use embedded_can::Frame;
 use heapless::Deque;
-use sotl_firmware::detector::LoopSample;
+use sotl_firmware::detector::{LoopDiagnostics, LoopSample};
 use sotl_firmware::safety::{MonitorFault, SupervisorMode};
 use sotl_firmware::{ApproachDemand, Demand, Lamps, PerGroup};
 #[allow(unused_imports)] // `loop_presence` is named by the docs.
@@ -125,6 +135,10 @@ pub struct Node {
     last_change_tick: u32,
     faults: FaultFlags,
     reported_trip: bool,
+    /// Loop diagnostics of the last step, per group and loop (reported on change).
+    loop_diagnostics: [[LoopDiagnostics; 4]; 2],
+    /// The card-reported loop faults of the last presence frame, and its card-fault bit.
+    card_faults: (LoopBits, bool),
     steps: u32,
     ended: bool,
     tx: Deque<CanFrame, TX_QUEUE>,
@@ -153,6 +167,8 @@ impl Node {
             last_change_tick: 0,
             faults: FaultFlags::NONE,
             reported_trip: false,
+            loop_diagnostics: [[LoopDiagnostics::default(); 4]; 2],
+            card_faults: (LoopBits::default(), false),
             steps: 0,
             ended: false,
             tx: Deque::new(),
@@ -184,6 +200,8 @@ impl Node {
             Message::Sync(s) => self.on_sync(now_ms, &s, pins),
             Message::LoopPresence(p) => {
                 let pending = self.take_pending_for(p.tick)?;
+                self.core.set_next_tick(sotl_firmware::Instant(pending.tick));
+                self.card_fault(p.loop_fault, p.card_fault);
                 Some(self.step(pending, Input::Samples(samples_of(p.presence))))
             }
             Message::DetectorCounts(c) => {
@@ -225,7 +243,7 @@ impl Node {
             return None;
         }
         self.pending = None;
-        self.faults.insert(FaultFlags::DETECTOR_FRAMES_MISSING);
+        self.frames_missing();
         Some(self.step(pending, Input::Missing))
     }
 
@@ -318,7 +336,7 @@ impl Node {
         if let Some(late) = self.pending.replace(pending) {
             // The previous tick's detector frame never came: step it without, then wait anew.
             self.pending = Some(pending);
-            self.faults.insert(FaultFlags::DETECTOR_FRAMES_MISSING);
+            self.frames_missing();
             let _ = self.step(late, Input::Missing);
         }
         match self.config.detectors {
@@ -336,8 +354,74 @@ impl Node {
             return None;
         }
         self.pending = None;
-        self.faults.remove(FaultFlags::DETECTOR_FRAMES_MISSING);
+        if self.faults.contains(FaultFlags::DETECTOR_FRAMES_MISSING) {
+            self.faults.remove(FaultFlags::DETECTOR_FRAMES_MISSING);
+            self.report(FaultCode::DetectorFramesMissing, self.detector_function(), false, false);
+        }
         Some(pending)
+    }
+
+    /// The function code of the detector frames this node listens to (a fault report's detail).
+    fn detector_function(&self) -> u8 {
+        match self.config.detectors {
+            DetectorSource::DetectorCounts => detector_counts::Repr::FUNCTION.code(),
+            DetectorSource::LoopPresence | DetectorSource::Pins => loop_presence::Repr::FUNCTION.code(),
+        }
+    }
+
+    /// This tick's detector frame did not come: flag it, and report it when it starts.
+    fn frames_missing(&mut self) {
+        if !self.faults.contains(FaultFlags::DETECTOR_FRAMES_MISSING) {
+            self.faults.insert(FaultFlags::DETECTOR_FRAMES_MISSING);
+            self.report(FaultCode::DetectorFramesMissing, self.detector_function(), true, false);
+        }
+    }
+
+    /// Applies the card-reported faults of a presence frame (recall on a faulty group's
+    /// approach) and reports each one raised or cleared.
+    fn card_fault(&mut self, loop_fault: LoopBits, card: bool) {
+        for g in [Group::A, Group::B] {
+            let group = if g == Group::A { sotl_firmware::Group::A } else { sotl_firmware::Group::B };
+            self.core.loops_mut().set_card_fault(group, card || loop_fault.group(g) != 0);
+        }
+        let (was_bits, was_card) = self.card_faults;
+        self.card_faults = (loop_fault, card);
+        if was_card != card {
+            self.report(FaultCode::DetectorCardFault, 0xFF, card, false);
+        }
+        for g in [Group::A, Group::B] {
+            for kind in LoopKind::ALL {
+                let (was, now) = (was_bits.get(g, kind), loop_fault.get(g, kind));
+                if was != now {
+                    self.report(FaultCode::DetectorCardFault, LoopBits::index(g, kind), now, false);
+                }
+            }
+        }
+    }
+
+    /// Reports every loop diagnostic raised or cleared since the last step.
+    fn report_loop_diagnostics(&mut self, tick: u32) {
+        for (gi, g) in [sotl_firmware::Group::A, sotl_firmware::Group::B].into_iter().enumerate() {
+            let d = self.core.loops().approach(g).diagnostics();
+            let now = [d.entry, d.near, d.queue, d.stop];
+            let was = self.loop_diagnostics.get(gi).copied().unwrap_or_default();
+            for (li, (n, w)) in now.iter().zip(was.iter()).enumerate() {
+                // gi < 2, li < 4: the loop index fits in a u8.
+                let detail = (4 * gi + li) as u8;
+                for (code, n, w) in [
+                    (FaultCode::DetectorStuckOn, n.max_presence, w.max_presence),
+                    (FaultCode::DetectorNoActivity, n.no_activity, w.no_activity),
+                    (FaultCode::DetectorChatter, n.erratic, w.erratic),
+                ] {
+                    if n != w {
+                        self.report_at(tick, code, detail, n, false);
+                    }
+                }
+            }
+            if let Some(slot) = self.loop_diagnostics.get_mut(gi) {
+                *slot = now;
+            }
+        }
     }
 
     fn step(&mut self, pending: Pending, input: Input) -> Lamps {
@@ -365,12 +449,19 @@ impl Node {
         }
         let detectors_faulty = [sotl_firmware::Group::A, sotl_firmware::Group::B]
             .iter()
-            .any(|&g| self.core.loops().approach(g).diagnostics().any());
+            .any(|&g| self.core.loops().approach(g).failed());
         if detectors_faulty {
             self.faults.insert(FaultFlags::DETECTOR);
         } else {
             self.faults.remove(FaultFlags::DETECTOR);
         }
+        self.steps = self.steps.wrapping_add(1);
+        if self.steps.is_multiple_of(self.config.heartbeat_ticks.max(1)) {
+            let status = self.status_repr(mode);
+            self.send(status.emit());
+        }
+        self.report_loop_diagnostics(pending.tick);
+        // The lamp state goes last: a master that has it has every frame of this step.
         self.lamp_counter = self.lamp_counter.next();
         let lamp = lamp_state::Repr {
             node: self.config.node,
@@ -383,11 +474,6 @@ impl Node {
             local: self.local,
         };
         self.send(lamp.emit());
-        self.steps = self.steps.wrapping_add(1);
-        if self.steps.is_multiple_of(self.config.heartbeat_ticks.max(1)) {
-            let status = self.status_repr(mode);
-            self.send(status.emit());
-        }
         if pending.end {
             self.ended = true;
         }
@@ -421,6 +507,10 @@ impl Node {
     }
 
     fn report(&mut self, code: FaultCode, detail: u8, active: bool, latched: bool) {
+        self.report_at(self.core.next_tick().ticks(), code, detail, active, latched);
+    }
+
+    fn report_at(&mut self, tick: u32, code: FaultCode, detail: u8, active: bool, latched: bool) {
         self.fault_counter = self.fault_counter.next();
         let r = fault_report::Repr {
             node: self.config.node,
@@ -429,7 +519,7 @@ impl Node {
             detail,
             active,
             latched,
-            tick: self.core.next_tick().ticks(),
+            tick,
         };
         self.send(r.emit());
     }
@@ -669,6 +759,48 @@ mod tests {
         assert!(node.receive(0, &m.sync(5, false), pins).is_some());
         assert_eq!(sampled.get(), 2);
         assert!(node.local_tick(pins).is_none(), "synced: the local tick is ignored");
+    }
+
+    #[test]
+    fn card_faults_put_the_approach_on_recall_and_faults_are_reported_before_the_lamps() {
+        let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        let mut yellow_at = None;
+        let mut reports = Vec::new();
+        for t in 0..40u32 {
+            node.receive(t, &m.sync(t, false), no_pins);
+            m.card = m.card.next();
+            let mut loop_fault = LoopBits::default();
+            // B's stop-line loop reported open from tick 5 to 29, no vehicle anywhere.
+            loop_fault.set(Group::B, LoopKind::StopLine, (5..30).contains(&t));
+            let p = loop_presence::Repr {
+                node: NodeId::new(7).unwrap(),
+                counter: m.card,
+                loop_fault,
+                tick: TickEcho::of(t),
+                ..Default::default()
+            };
+            let lamps = node.receive(t, &p.emit(), no_pins).unwrap();
+            if lamps.a == sotl_firmware::Aspect::Yellow && yellow_at.is_none() {
+                yellow_at = Some(t);
+            }
+            let mut frames = Vec::new();
+            while let Some(f) = node.poll_transmit() {
+                frames.push(Message::parse(&f).unwrap());
+            }
+            assert!(matches!(frames.last(), Some(Message::LampState(_))), "lamp state last");
+            reports.extend(frames.iter().filter_map(|m| match m {
+                Message::FaultReport(r) => Some((t, r.code, r.detail, r.active)),
+                _ => None,
+            }));
+        }
+        // Recall on B: ⌈41 / 20⌉ = 3 vehicles approaching, so κ grows by 3 per tick from tick 5
+        // and reaches θ = 41 on tick 18 (14 ticks: 42).
+        assert_eq!(yellow_at, Some(18));
+        assert_eq!(
+            reports,
+            vec![(5, FaultCode::DetectorCardFault, 7, true), (30, FaultCode::DetectorCardFault, 7, false)]
+        );
     }
 
     #[test]

@@ -7,10 +7,13 @@
 //! `N` steps minus those of the same loop doing nothing but reading its inputs, times the
 //! calibrated instructions per count, over `N`.
 //!
-//! Two figures per method: `Controller::step` alone (demand given), and the whole control tick of
-//! a node (both approaches' four loops sampled into zone counts, then the step). Inputs are
+//! Three figures per method: `Controller::step` alone (demand given); the control tick (both
+//! approaches' four loops sampled into zone counts, then `Controller::step`); and the node's
+//! whole lock-step tick over the protocol (decode and E2E-check the sync and the loop-presence
+//! frame, the tick, emit the lamp-state frame, and every 10th tick the status, SLCAN-encode
+//! what goes out; only the UART's byte moves are left out). Inputs are
 //! pseudo-random loop presence (every loop toggles with probability 1/4 per tick, seeded), so
-//! greens change and every rule is exercised. Exits 1 when a control tick costs 5000 instructions
+//! greens change and every rule is exercised. Exits 1 when a node tick costs 5000 instructions
 //! or more (the footprint target), 2 without `-icount shift=0`.
 #![no_std]
 #![no_main]
@@ -22,9 +25,12 @@ use cortex_m::peripheral::Peripherals;
 use sotl_board_mps2_an386::clock::{CORE_HZ, CounterWrapped, CycleCounter};
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
 use sotl_board_node::loops::IntersectionLoops;
+use sotl_board_node::node::{Node, bits_of};
 use sotl_board_node::rng::SplitMix64;
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
 use sotl_firmware::{Demand, Instant, Method, Params, PerGroup, Site};
+use sotl_protocol::frames::{loop_presence, sync};
+use sotl_protocol::{AliveCounter, CanFrame, TickEcho};
 
 /// Steps per measurement (well inside SysTick's 2²⁴ counts at < 5000 instructions a step).
 const N: usize = 2048;
@@ -36,6 +42,9 @@ const CAL_INSNS_PER_ITER: u64 = 2;
 const BUDGET: u64 = 5000;
 
 static mut SAMPLES: [PerGroup<LoopSample>; N] = [PerGroup { a: NONE, b: NONE }; N];
+/// The master's frames of every tick: sync, then loop presence.
+static mut FRAMES: [[CanFrame; 2]; N] = [[EMPTY; 2]; N];
+const EMPTY: CanFrame = CanFrame::from_array(embedded_can::StandardId::ZERO, [0; 8]);
 const NONE: LoopSample = LoopSample { entry: false, near: false, queue: false, stop: false };
 
 fn fill_samples(samples: &mut [PerGroup<LoopSample>; N]) {
@@ -140,6 +149,29 @@ fn run() -> Result<bool, CounterWrapped> {
         }
     })?;
 
+    // SAFETY: the only access to FRAMES; no interrupt touches it.
+    let frames: &mut [[CanFrame; 2]; N] = unsafe { &mut *core::ptr::addr_of_mut!(FRAMES) };
+    let (mut sc, mut pc) = (AliveCounter::ZERO, AliveCounter::ZERO);
+    let node_id = sotl_protocol::Node::new(7).unwrap_or(sotl_protocol::Node::MAX);
+    for ((t, f), s) in (0u32..).zip(frames.iter_mut()).zip(samples) {
+        sc = sc.next();
+        pc = pc.next();
+        let presence = loop_presence::Repr {
+            node: node_id,
+            counter: pc,
+            presence: bits_of(*s),
+            tick: TickEcho::of(t),
+            ..Default::default()
+        };
+        *f = [sync::Repr { counter: sc, tick: t, ..Default::default() }.emit(), presence.emit()];
+    }
+    let frames: &[[CanFrame; 2]; N] = frames;
+    let (base_frames, ()) = cc.measure(|| {
+        for f in frames {
+            black_box(f);
+        }
+    })?;
+
     let mut worst = 0u64;
     for method in Method::ALL {
         let mut rng = SplitMix64::new(1);
@@ -170,7 +202,27 @@ fn run() -> Result<bool, CounterWrapped> {
             }
         })?;
 
+        let mut config = sotl_board_mps2_an386::node_args::paper_node(node_id, method);
+        config.core.seed = 1;
+        let Ok(mut node) = Node::new(&config) else { exit(ExitCode::Fault) };
+        let (node_counts, bytes) = cc.measure(|| {
+            let mut bytes = 0usize;
+            for [s, p] in frames {
+                black_box(node.receive(0, black_box(s), PerGroup::default));
+                black_box(node.receive(0, black_box(p), PerGroup::default));
+                while let Some(out) = node.poll_transmit() {
+                    bytes += black_box(sotl_protocol::slcan::encode(&out)).as_bytes().len();
+                }
+            }
+            bytes
+        })?;
+        if node.stats().dropped() != 0 || node.stats().accepted != 2 * N as u32 {
+            defmt::error!("step_cost: the node dropped frames: {}", node.stats());
+            exit(ExitCode::Fault);
+        }
+
         let step = cal.tenths_per_step(u64::from(step_counts.saturating_sub(base_demands)), N as u64);
+        let node_tick = cal.tenths_per_step(u64::from(node_counts.saturating_sub(base_frames)), N as u64);
         let tick = cal.tenths_per_step(u64::from(tick_counts.saturating_sub(base_samples)), N as u64);
         worst = worst.max(tick);
         defmt::info!(
@@ -181,17 +233,20 @@ fn run() -> Result<bool, CounterWrapped> {
             switches,
             N
         );
+        defmt::info!(
+            "{=str}: node lock-step tick over the protocol (2 frames in, E2E, tick, lamp/status out, SLCAN) {} instr/tick ({=usize} SLCAN bytes out)",
+            method.name(),
+            Tenths(node_tick),
+            bytes
+        );
+        worst = worst.max(node_tick);
     }
     let ok = worst < BUDGET * 10;
     if ok {
-        defmt::info!(
-            "step_cost: worst control tick {} instructions, budget {=u64}: ok",
-            Tenths(worst),
-            BUDGET
-        );
+        defmt::info!("step_cost: worst node tick {} instructions, budget {=u64}: ok", Tenths(worst), BUDGET);
     } else {
         defmt::error!(
-            "step_cost: worst control tick {} instructions, over the budget of {=u64}",
+            "step_cost: worst node tick {} instructions, over the budget of {=u64}",
             Tenths(worst),
             BUDGET
         );
