@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SIZE="$(rustc --print sysroot)/lib/rustlib/$(rustc -vV | sed -n 's/^host: //p')/bin/llvm-size"
 [ -x "$SIZE" ] || { echo "llvm-size missing: rust-toolchain.toml lists the llvm-tools component" >&2; exit 3; }
-for crate in "$@" sotl-firmware; do
+for crate in sotl-firmware "$@"; do
   CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 \
     cargo build -q --release --locked -p "$crate" --target thumbv7em-none-eabihf --target-dir target/size
   rlib="target/size/thumbv7em-none-eabihf/release/lib${crate//-/_}.rlib"

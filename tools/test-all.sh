@@ -46,13 +46,26 @@ host_tests() {
 }
 
 thumb_builds() {
-  cargo build --release --locked -p sotl-firmware --target thumbv7em-none-eabihf
-  bash tools/firmware-size.sh
+  cargo build --release --locked -p sotl-firmware -p sotl-protocol --target thumbv7em-none-eabihf
+  cargo build --release --locked -p sotl-protocol --features defmt --target thumbv7em-none-eabihf
+  bash tools/firmware-size.sh sotl-protocol
+}
+
+dbc_interop() {
+  # the encoder and python cantools (reading protocol/sotl.dbc) agree on ~34 000 frames
+  bash protocol/tools/dbc_roundtrip.sh
+}
+
+fuzz_smoke() {
+  # every cargo-fuzz target for a fixed time, from the committed seed corpus (nightly toolchain)
+  bash protocol/fuzz/smoke.sh "${SOTL_FUZZ_SECONDS:-15}"
 }
 
 tier "setup (toolchain targets, Debian packages)" setup
 tier "fmt, clippy -D warnings, rustdoc -D warnings" host_checks
 tier "host tests (workspace)" host_tests
 tier "thumbv7em-none-eabihf builds and sizes" thumb_builds
+tier "DBC interop with python cantools" dbc_interop
+tier "fuzz smoke runs" fuzz_smoke
 
 printf '\nALL TIERS PASSED in %ss\n' "$(( $(date +%s) - t_all ))"
