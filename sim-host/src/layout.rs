@@ -76,6 +76,18 @@ fn to_i32(v: i64) -> i32 {
     i32::try_from(v).unwrap_or(i32::MAX)
 }
 
+/// Everything the car update reads about a cell, in one 12-byte record (one cache access).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CellRec {
+    /// What the cell is.
+    pub info: CellInfo,
+    /// The following cell ([`EXIT`] past an open end).
+    pub next: u32,
+    /// The following cell's patch slot; at [`EXIT`], [`Layout::road_patches`]: one slot past
+    /// the last, which the simulator keeps free forever.
+    pub next_slot: u32,
+}
+
 /// One road.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Road {
@@ -138,6 +150,8 @@ pub struct Layout {
     pub intersections: Vec<Intersection>,
     /// Approaches, id = `2 · intersection + group index` (A = 0, B = 1).
     pub approaches: Vec<Approach>,
+    /// Global cell → `info`, `next`, `slot` and the next cell's slot, packed for the hot loop.
+    pub recs: Vec<CellRec>,
 }
 
 impl Layout {
@@ -271,7 +285,19 @@ impl Layout {
             }
         }
 
+        let recs: Vec<CellRec> = (0..n_cells)
+            .map(|g| CellRec {
+                info: info[g],
+                next: next[g],
+                next_slot: if next[g] == EXIT {
+                    u32::try_from(slot_cells.len()).unwrap_or(u32::MAX)
+                } else {
+                    slot[next[g] as usize]
+                },
+            })
+            .collect();
         Ok(Layout {
+            recs,
             rx: grid.rx,
             ry: grid.ry,
             roads,

@@ -37,14 +37,35 @@ use crate::cell_info::{CellInfo, NONE};
 use crate::config::{Boundary, Detectors, RunConfig, SCALE};
 use crate::control::{Readings, SignalControl};
 use crate::error::SimError;
-use crate::layout::{EXIT, Layout};
+use crate::layout::{CellRec, EXIT, Layout};
 use crate::metrics::{TickMetrics, TickSums};
 use crate::seed::{self, Pcg64Mcg, Stream};
 
-/// Marks a free slot in the occupancy grid.
-const EMPTY: u32 = u32::MAX;
-/// Marks a car that left the world during this tick.
+/// `cell` of a free slot in the occupancy grid (distinct from [`EXIT`]).
+const FREE: u32 = u32::MAX - 1;
+/// `cell` of the wall slot: what a car at a red light sees ahead (like a crossing car: stop).
+const WALL: u32 = u32::MAX - 2;
+/// `cell` of a car that left the world during this tick.
 const GONE: u32 = u32::MAX;
+/// Size of the tables indexed by approach id: every id below 0xFFFF, and [`NONE`] for "no zone".
+const APPROACH_TABLE: usize = NONE as usize + 1;
+
+/// What the occupancy grid holds per patch: the cell of the car there (which tells its road)
+/// and its speed, so that a follower reads its leader without touching the car table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Occ {
+    cell: u32,
+    speed: u16,
+}
+
+impl Occ {
+    const FREE: Occ = Occ { cell: FREE, speed: 0 };
+    const WALL: Occ = Occ { cell: WALL, speed: 0 };
+
+    const fn is_free(self) -> bool {
+        self.cell == FREE
+    }
+}
 /// Position of a new or placed car within its patch: the centre.
 const CENTRE: u16 = (SCALE / 2) as u16;
 
@@ -53,6 +74,8 @@ const CENTRE: u16 = (SCALE / 2) as u16;
 pub struct Car {
     /// Global cell index (see [`Layout`]).
     pub cell: u32,
+    /// Its patch slot (`Layout::slot[cell]`, kept here to save a lookup).
+    pub slot: u32,
     /// Position inside the patch, in `[0, SCALE)`, in the direction of travel.
     pub frac: u16,
     /// Speed in `[0, SCALE]` thousandths of a patch per tick.
@@ -68,12 +91,19 @@ pub struct Sim<C: SignalControl> {
     config: RunConfig,
     control: C,
     cars: Vec<Car>,
-    occ: Vec<u32>,
+    occ: Vec<Occ>,
     order: Vec<u32>,
+    zones: Vec<u64>,
     demands: Vec<Demand>,
     samples: Vec<PerGroup<LoopSample>>,
     loop_slots: Vec<[u32; 4]>,
     blocked: Vec<bool>,
+    /// This run's copy of the cell records: a stop-line cell's `next_slot` points at the wall
+    /// slot while its light is red or yellow, at the intersection while green.
+    recs: Vec<CellRec>,
+    /// Per approach: its stop-line cell and the intersection's slot ([`NONE`] without a zone).
+    stop_lines: Vec<(u32, u32)>,
+    wall_slot: u32,
     gates: Vec<(u32, u64)>,
     order_rng: Pcg64Mcg,
     turn_rng: Pcg64Mcg,
@@ -120,6 +150,11 @@ impl<C: SignalControl> Sim<C> {
                 [at(len), at(omega), at(lambda), at(1)]
             })
             .collect();
+        let stop_lines = layout
+            .approaches
+            .iter()
+            .map(|a| a.zone.first().map_or((NONE, NONE), |&c| (c, layout.recs[c as usize].next_slot)))
+            .collect();
         let gates = if config.grid.inflow && config.grid.boundary == Boundary::Open {
             layout
                 .roads
@@ -130,13 +165,22 @@ impl<C: SignalControl> Sim<C> {
             Vec::new()
         };
         let mut sim = Sim {
-            occ: vec![EMPTY; patches as usize],
+            occ: {
+                // Slot `patches` is the open edge (always free), `patches + 1` the wall.
+                let mut occ = vec![Occ::FREE; patches as usize + 2];
+                occ[patches as usize + 1] = Occ::WALL;
+                occ
+            },
+            zones: vec![0; APPROACH_TABLE],
             cars: Vec::with_capacity(config.cars as usize),
             order: Vec::with_capacity(config.cars as usize),
             demands: vec![Demand::default(); n],
             samples: vec![PerGroup::default(); n],
             loop_slots,
             blocked: vec![true; 2 * n],
+            recs: layout.recs.clone(),
+            stop_lines,
+            wall_slot: patches + 1,
             gates,
             order_rng: seed::stream(config.seed, config.cars, Stream::Order),
             turn_rng: seed::stream(config.seed, config.cars, Stream::Turning),
@@ -163,14 +207,15 @@ impl<C: SignalControl> Sim<C> {
             slots.swap(k, j);
             let cells = self.layout.slot_cells[slots[k] as usize];
             let cell = if cells[1] != NONE && rng.next_u32_bit() { cells[1] } else { cells[0] };
-            self.add_car(Car { cell, frac: CENTRE, speed: 0, wait: 0 });
+            self.add_car(Car { cell, slot: slots[k], frac: CENTRE, speed: 0, wait: 0 });
         }
     }
 
     fn add_car(&mut self, car: Car) {
         let id = u32::try_from(self.cars.len()).unwrap_or(u32::MAX);
-        self.occ[self.layout.slot[car.cell as usize] as usize] = id;
-        zone_enter(&mut self.demands, self.layout.info[car.cell as usize], car.speed == 0, self.omega);
+        self.occ[car.slot as usize] = Occ { cell: car.cell, speed: car.speed };
+        let info = self.layout.info[car.cell as usize];
+        self.zones[info.approach() as usize] += zone_delta(info, car.speed == 0, self.omega);
         self.cars.push(car);
         self.order.push(id);
     }
@@ -187,6 +232,10 @@ impl<C: SignalControl> Sim<C> {
             && self.tick.is_multiple_of(every)
         {
             self.control.reset(now).map_err(|e| SimError::Control(e.to_string()))?;
+        }
+        for (d, z) in self.demands.iter_mut().zip(self.zones.chunks_exact(2)) {
+            // Each count is a 16-bit lane of the packed u64.
+            *d = Demand::new(demand_of(z[0]), demand_of(z[1]));
         }
         let readings = match self.config.detectors {
             Detectors::Ideal => Readings::Counts(&self.demands),
@@ -207,6 +256,11 @@ impl<C: SignalControl> Sim<C> {
             b[0] = l.a != Aspect::Green;
             b[1] = l.b != Aspect::Green;
         }
+        for (&(cell, slot), &stop) in self.stop_lines.iter().zip(&self.blocked) {
+            if let Some(rec) = self.recs.get_mut(cell as usize) {
+                rec.next_slot = if stop { self.wall_slot } else { slot };
+            }
+        }
         shuffle(&mut self.order, &mut self.order_rng);
         let sums = self.move_cars();
         if sums.left > 0 {
@@ -220,7 +274,7 @@ impl<C: SignalControl> Sim<C> {
 
     fn sample_loops(&mut self) {
         let occ = &self.occ;
-        let present = |s: u32| s != NONE && occ[s as usize] != EMPTY;
+        let present = |s: u32| s != NONE && !occ[s as usize].is_free();
         for (sample, slots) in self.samples.iter_mut().zip(self.loop_slots.chunks_exact(2)) {
             for (s, l) in [&mut sample.a, &mut sample.b].into_iter().zip(slots) {
                 *s = LoopSample {
@@ -233,80 +287,42 @@ impl<C: SignalControl> Sim<C> {
         }
     }
 
-    /// The car procedure for every car, in this tick's order.
+    /// The car procedure for every car, in this tick's order; then the tick's sums.
     fn move_cars(&mut self) -> TickSums {
-        let mut sums = TickSums::default();
-        let a = self.accel;
-        let max = SCALE as u16;
-        let layout = &self.layout;
-        let (next_of, slot_of, info_of) = (&layout.next[..], &layout.slot[..], &layout.info[..]);
-        let cars = &mut self.cars[..];
-        let occ = &mut self.occ[..];
-        let demands = &mut self.demands[..];
-        let blocked = &self.blocked[..];
-        let omega = self.omega;
-        for &k in &self.order {
-            let mut car = cars[k as usize];
-            let mut info = info_of[car.cell as usize];
-            if self.p_turn > 0 && info.is_intersection() && seed::chance(&mut self.turn_rng, self.p_turn) {
-                let x = &layout.intersections[info.id() as usize];
-                car.cell = if car.cell == x.h_cell { x.v_cell } else { x.h_cell };
-                car.frac = CENTRE;
-                car.speed = (u32::from(car.speed) * self.turn_keep / SCALE) as u16;
-                info = info_of[car.cell as usize];
-            }
-            let was_stopped = car.speed == 0;
-            let next = next_of[car.cell as usize];
-            let mut room = max;
-            let speed = if info.is_stop_line() && blocked[info.id() as usize] {
-                0
-            } else if next == EXIT {
-                (car.speed + a).min(max)
-            } else {
-                let o = occ[slot_of[next as usize] as usize];
-                if o == EMPTY {
-                    (car.speed + a).min(max)
-                } else {
-                    let leader = cars[o as usize];
-                    if leader.cell != next {
-                        0 // a car of the crossing road
-                    } else {
-                        room = max - 1 - car.frac;
-                        leader.speed.saturating_sub(a)
-                    }
-                }
-            };
-            let moved = speed.min(room);
-            let frac = u32::from(car.frac) + u32::from(moved);
-            sums.lost += u64::from(max - moved);
-            car.speed = speed;
-            let stopped = speed == 0;
-            if frac >= SCALE {
-                occ[slot_of[car.cell as usize] as usize] = EMPTY;
-                zone_leave(demands, info, was_stopped, omega);
-                if next == EXIT {
-                    cars[k as usize] = Car { cell: GONE, ..car };
-                    sums.left += 1;
-                    continue;
-                }
-                car.cell = next;
-                car.frac = (frac - SCALE) as u16;
-                occ[slot_of[next as usize] as usize] = k;
-                zone_enter(demands, info_of[next as usize], stopped, omega);
-            } else {
-                car.frac = frac as u16;
-                if was_stopped != stopped && info.in_zone() {
-                    let s = &mut approach_mut(demands, info.id()).stopped;
-                    *s = if stopped { s.wrapping_add(1) } else { s.wrapping_sub(1) };
-                }
-            }
-            car.wait = if stopped { car.wait.saturating_add(1) } else { 0 };
+        let step = Step {
+            recs: &self.recs,
+            intersections: &self.layout.intersections,
+            a: u32::from(self.accel),
+            omega: self.omega,
+            p_turn: self.p_turn,
+            turn_keep: self.turn_keep,
+        };
+        let (moved, left) = if self.p_turn > 0 {
+            step.drive::<true>(
+                &self.order,
+                &mut self.cars,
+                &mut self.occ,
+                &mut self.zones,
+                &mut self.turn_rng,
+            )
+        } else {
+            step.drive::<false>(
+                &self.order,
+                &mut self.cars,
+                &mut self.occ,
+                &mut self.zones,
+                &mut self.turn_rng,
+            )
+        };
+        let mut sums = TickSums { left, ..TickSums::default() };
+        for car in self.cars.iter().filter(|c| c.cell != GONE) {
             sums.cars += 1;
-            sums.speed += u64::from(speed);
-            sums.stopped += u32::from(stopped);
+            sums.speed += u64::from(car.speed);
+            sums.stopped += u32::from(car.speed == 0);
             sums.wait += u64::from(car.wait);
-            cars[k as usize] = car;
         }
+        let updated = u64::from(sums.cars) + u64::from(left);
+        sums.lost = updated * u64::from(SCALE) - moved;
         sums
     }
 
@@ -319,8 +335,7 @@ impl<C: SignalControl> Sim<C> {
                 if let Some(moved) = self.cars.get(i)
                     && moved.cell != GONE
                 {
-                    self.occ[self.layout.slot[moved.cell as usize] as usize] =
-                        u32::try_from(i).unwrap_or(EMPTY);
+                    // The occupancy grid holds cells, not car ids: nothing to renumber.
                 }
             } else {
                 i += 1;
@@ -340,12 +355,13 @@ impl<C: SignalControl> Sim<C> {
             if !seed::chance(&mut self.inflow_rng, share) {
                 continue;
             }
-            if self.occ[self.layout.slot[cell as usize] as usize] != EMPTY {
+            if !self.occ[self.layout.slot[cell as usize] as usize].is_free() {
                 continue;
             }
             let c = self.car_count();
             if seed::below(&mut self.inflow_rng, c_max) >= c {
-                self.add_car(Car { cell, frac: CENTRE, speed: 0, wait: 0 });
+                let slot = self.layout.slot[cell as usize];
+                self.add_car(Car { cell, slot, frac: CENTRE, speed: 0, wait: 0 });
                 entered += 1;
             }
         }
@@ -382,10 +398,14 @@ impl<C: SignalControl> Sim<C> {
         self.tick
     }
 
-    /// The exact zone counts of every intersection (what ideal detectors report).
+    /// The exact zone counts of every intersection now (what ideal detectors report).
     #[must_use]
-    pub fn demands(&self) -> &[Demand] {
-        &self.demands
+    pub fn demands(&self) -> Vec<Demand> {
+        self.zones
+            .chunks_exact(2)
+            .take(self.demands.len())
+            .map(|z| Demand::new(demand_of(z[0]), demand_of(z[1])))
+            .collect()
     }
 
     /// The loop presence sampled for the last tick (loop detectors only).
@@ -420,59 +440,163 @@ impl<C: SignalControl> Sim<C> {
         }
         let target = self.layout.slot[cell as usize] as usize;
         let own = self.layout.slot[old.cell as usize] as usize;
-        if target != own && self.occ[target] != EMPTY {
+        if target != own && !self.occ[target].is_free() {
             return Err(SimError::Config("target patch is occupied".into()));
         }
-        zone_leave(&mut self.demands, self.layout.info[old.cell as usize], old.speed == 0, self.omega);
-        self.occ[own] = EMPTY;
-        self.occ[target] = u32::try_from(id).unwrap_or(EMPTY);
-        zone_enter(&mut self.demands, self.layout.info[cell as usize], speed == 0, self.omega);
-        self.cars[id] = Car { cell, frac, speed, wait: old.wait };
+        let (old_info, info) = (self.layout.info[old.cell as usize], self.layout.info[cell as usize]);
+        self.zones[old_info.approach() as usize] -= zone_delta(old_info, old.speed == 0, self.omega);
+        self.occ[own] = Occ::FREE;
+        self.occ[target] = Occ { cell, speed };
+        self.zones[info.approach() as usize] += zone_delta(info, speed == 0, self.omega);
+        self.cars[id] = Car { cell, slot: self.layout.slot[cell as usize], frac, speed, wait: old.wait };
         Ok(())
+    }
+
+    /// True when the occupancy grid the car update reads agrees with the car table: every car's
+    /// slot holds its cell and speed, and no other slot is taken.
+    #[must_use]
+    pub fn occupancy_agrees(&self) -> bool {
+        let mut taken = 0usize;
+        for car in &self.cars {
+            let o = self.occ[car.slot as usize];
+            if o.cell != car.cell || o.speed != car.speed || self.layout.slot[car.cell as usize] != car.slot {
+                return false;
+            }
+            taken += 1;
+        }
+        let n = self.occ.len() - 2;
+        let edge_free = self.occ[n].is_free() && self.occ[n + 1] == Occ::WALL;
+        edge_free && self.occ[..n].iter().filter(|o| !o.is_free()).count() == taken
     }
 
     /// Recounts every approach zone from the cars (a check of the incremental counts).
     #[must_use]
     pub fn recount(&self) -> Vec<Demand> {
-        let mut d = vec![Demand::default(); self.demands.len()];
+        let mut z = vec![0u64; APPROACH_TABLE];
         for car in &self.cars {
-            zone_enter(&mut d, self.layout.info[car.cell as usize], car.speed == 0, self.omega);
+            let info = self.layout.info[car.cell as usize];
+            z[info.approach() as usize] += zone_delta(info, car.speed == 0, self.omega);
         }
-        d
+        z.chunks_exact(2)
+            .take(self.demands.len())
+            .map(|z| Demand::new(demand_of(z[0]), demand_of(z[1])))
+            .collect()
     }
 
-    /// Which car stands on each road patch (`None`: free), by slot.
+    /// Which car stands on each road patch (`None`: free), by slot, from the car table; see
+    /// [`Sim::occupancy_agrees`] for the grid the cars read.
     #[must_use]
     pub fn occupancy(&self) -> Vec<Option<u32>> {
-        self.occ.iter().map(|&o| (o != EMPTY).then_some(o)).collect()
+        let mut out = vec![None; self.occ.len() - 2];
+        for (id, car) in self.cars.iter().enumerate() {
+            if let Some(o) = out.get_mut(car.slot as usize) {
+                *o = Some(u32::try_from(id).unwrap_or(u32::MAX));
+            }
+        }
+        out
     }
 }
 
-/// The zone counts of approach `id` (`2 · intersection + group index`).
-#[inline]
-fn approach_mut(demands: &mut [Demand], id: u32) -> &mut ApproachDemand {
-    let d = &mut demands[(id >> 1) as usize];
-    if id & 1 == 0 { &mut d.a } else { &mut d.b }
+/// What the car update reads that does not change during a tick.
+struct Step<'a> {
+    recs: &'a [CellRec],
+    intersections: &'a [crate::layout::Intersection],
+    a: u32,
+    omega: u32,
+    p_turn: u64,
+    turn_keep: u32,
 }
 
-#[inline]
-fn zone_enter(demands: &mut [Demand], info: CellInfo, stopped: bool, omega: u32) {
-    if info.in_zone() {
-        let z = approach_mut(demands, info.id());
-        z.approaching = z.approaching.wrapping_add(1);
-        z.near = z.near.wrapping_add(u16::from(info.dist() <= omega));
-        z.stopped = z.stopped.wrapping_add(u16::from(stopped));
+impl Step<'_> {
+    /// Runs the car procedure for every car of `order`; returns the distance moved by all cars
+    /// (in [`SCALE`] units) and the number that left the world (marked [`GONE`]).
+    ///
+    /// Written without data-dependent branches (masks instead of `if`s): with cars in random
+    /// order, branches on the speed rule or on crossing into the next patch would be
+    /// mispredicted often. A red light is the wall slot ahead (see [`Sim::step`]), so the rule
+    /// has two cases, not three. Zone counts are 16-bit lanes of a `u64`, so a car's whole
+    /// contribution is one add and one subtract (lanes never borrow: every count stays ≥ 0).
+    #[inline(never)]
+    fn drive<const TURN: bool>(
+        &self,
+        order: &[u32],
+        cars: &mut [Car],
+        occ: &mut [Occ],
+        zones: &mut [u64],
+        turn_rng: &mut Pcg64Mcg,
+    ) -> (u64, u32) {
+        let (a, max, omega) = (self.a, SCALE, self.omega);
+        let mut moved_sum = 0u64;
+        let mut left = 0u32;
+        for &k in order {
+            let Some(car) = cars.get_mut(k as usize) else { continue };
+            let mut rec = self.recs[car.cell as usize];
+            if TURN && rec.info.is_intersection() && seed::chance(turn_rng, self.p_turn) {
+                let id = rec.info.intersection_id().unwrap_or(0);
+                let x = &self.intersections[id as usize];
+                car.cell = if car.cell == x.h_cell { x.v_cell } else { x.h_cell };
+                car.frac = CENTRE;
+                car.speed = (u32::from(car.speed) * self.turn_keep / SCALE) as u16;
+                rec = self.recs[car.cell as usize];
+            }
+            let info = rec.info;
+            let v = u32::from(car.speed);
+            let frac0 = u32::from(car.frac);
+            let ahead = occ[rec.next_slot as usize];
+            // Own road ahead: follow; crossing road (or red light) ahead: stop; free (or the
+            // open edge): speed up.
+            let own = mask(ahead.cell == rec.next);
+            let free = mask(ahead.is_free());
+            let speed = (u32::from(ahead.speed).saturating_sub(a) & own) | ((v + a).min(max) & free);
+            // Never into an occupied patch: a follower stops at the end of its own.
+            let moved = speed.min(max - ((frac0 + 1) & own));
+            let frac = frac0 + moved;
+            let cross = frac >= max;
+            moved_sum += u64::from(moved);
+            let old = zone_delta(info, v == 0, omega);
+            if cross && rec.next == EXIT {
+                occ[car.slot as usize] = Occ::FREE;
+                zones[info.approach() as usize] -= old;
+                car.cell = GONE;
+                left += 1;
+                continue;
+            }
+            let c = mask(cross);
+            let cell = (rec.next & c) | (car.cell & !c);
+            let slot = (rec.next_slot & c) | (car.slot & !c);
+            let new_info = self.recs[cell as usize].info;
+            let stopped = speed == 0;
+            occ[car.slot as usize] = Occ::FREE;
+            occ[slot as usize] = Occ { cell, speed: speed as u16 };
+            zones[info.approach() as usize] -= old;
+            zones[new_info.approach() as usize] += zone_delta(new_info, stopped, omega);
+            car.cell = cell;
+            car.slot = slot;
+            car.frac = (frac - (max & c)) as u16;
+            car.speed = speed as u16;
+            car.wait = (car.wait + 1) & mask(stopped);
+        }
+        (moved_sum, left)
     }
 }
 
+/// The packed counts (16-bit lanes: approaching, near, stopped) as firmware demand.
 #[inline]
-fn zone_leave(demands: &mut [Demand], info: CellInfo, stopped: bool, omega: u32) {
-    if info.in_zone() {
-        let z = approach_mut(demands, info.id());
-        z.approaching = z.approaching.wrapping_sub(1);
-        z.near = z.near.wrapping_sub(u16::from(info.dist() <= omega));
-        z.stopped = z.stopped.wrapping_sub(u16::from(stopped));
-    }
+const fn demand_of(z: u64) -> ApproachDemand {
+    ApproachDemand { approaching: z as u16, near: (z >> 16) as u16, stopped: (z >> 32) as u16 }
+}
+
+/// A car's contribution to its cell's zone counts, packed as in [`demand_of`]. Outside zones it
+/// goes to the table's [`NONE`] entry, which nobody reads.
+#[inline]
+fn zone_delta(info: CellInfo, stopped: bool, omega: u32) -> u64 {
+    1 | (u64::from(info.is_near(omega)) << 16) | (u64::from(stopped) << 32)
+}
+
+/// All ones when `b`, else zero: selects without a branch.
+#[inline]
+const fn mask(b: bool) -> u32 {
+    0u32.wrapping_sub(b as u32)
 }
 
 /// A uniform Fisher–Yates shuffle; two 32-bit draws from each 64-bit output, each mapped to its
