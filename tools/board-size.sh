@@ -7,7 +7,7 @@
 # flash      = .vector_table + .text + .rodata + .data (the initialisers of .data live in flash)
 # static RAM = .data + .bss + .uninit (defmt's RTT buffer is in .uninit)
 # The STM32F405 budget: flash < 64 KiB, static RAM + the stack reservation < 16 KiB, no heap
-# (no allocator symbol in the image). The stack reservation is STACK_RESERVE below: about three
+# (no allocator symbol in the image). The stack reservation is STACK_RESERVE below: about two
 # times the peak measured on the emulated node (tools/qemu-board.sh smoke prints it); with
 # flip-link the real board's stack is all RAM below the statics (~127 KiB), so the reservation
 # is a budget figure, not a limit the linker sets.
