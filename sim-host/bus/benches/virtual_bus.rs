@@ -6,9 +6,11 @@
 //! endpoints (filtered to the sync id and its own detector id) receives its frames and sends one
 //! lamp frame, a second round delivers the 100 lamp frames to the simulator, which receives them.
 //! 201 frames per tick. The direct path copies the same frames into per-node slots and back.
+//! Each figure is the best of 3 runs.
 //!
 //!     cargo bench -p sotl-bus --bench virtual_bus            (release profile)
 //!     cargo bench -p sotl-bus --bench virtual_bus -- --quick (fewer ticks, for a smoke run)
+//!     cargo bench -p sotl-bus --bench virtual_bus -- --no-faults (skip the fault-injection run)
 
 use embedded_can::nb::Can;
 use embedded_can::{Frame, StandardId};
@@ -90,11 +92,16 @@ fn direct(ticks: u64) -> u64 {
     sum
 }
 
+/// Best of 3 timed runs after a warm-up (the machine is shared: the minimum is the least noisy).
 fn measure(name: &str, ticks: u64, run: impl Fn(u64) -> u64) -> f64 {
     black_box(run(ticks / 10 + 1)); // warm-up
-    let t0 = Instant::now();
-    let sum = black_box(run(ticks));
-    let s = t0.elapsed().as_secs_f64();
+    let mut s = f64::INFINITY;
+    let mut sum = 0;
+    for _ in 0..3 {
+        let t0 = Instant::now();
+        sum = black_box(run(ticks));
+        s = s.min(t0.elapsed().as_secs_f64());
+    }
     let frames = ticks as f64 * (2.0 * f64::from(NODES) + 1.0);
     println!(
         "{name:<34} {ticks:>6} ticks {:>9.1} us/tick {:>8.1} ns/frame {:>6.2} Mframes/s (checksum {sum})",
@@ -115,6 +122,9 @@ fn main() {
         .with_seed(1)
         .with_loss(Probability::new(0.01).unwrap_or(Probability::NEVER))
         .with_latency(Latency::uniform(0, 50_000));
+    if std::env::args().any(|a| a == "--no-faults") {
+        return;
+    }
     let f = measure("virtual bus, 1% loss, 0-50us jitter", ticks, |t| over_bus(faults, t));
     println!("bus cost per tick: {:.1} us over direct ({:.1} us with faults)", (b - d) * 1e6, (f - d) * 1e6);
 }
