@@ -8,7 +8,7 @@
 
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
 use sotl_firmware::safety::supervisor::MonitorSource;
-use sotl_firmware::safety::{MonitorConfig, StartupSequence, Supervisor, SupervisorError};
+use sotl_firmware::safety::{MonitorConfig, StartupSequence, Supervisor, SupervisorError, SupervisorMode};
 use sotl_firmware::{Controller, Demand, Instant, Lamps, Method, Params, ParamsError, PerGroup, Site};
 
 use crate::loops::IntersectionLoops;
@@ -102,6 +102,26 @@ impl ControlCore {
         self.lamps = self.supervisor.step(now, demand);
         self.next = Instant(now.ticks().wrapping_add(1));
         self.lamps
+    }
+
+    /// The paper's reset experiment at tick `now`: the controller restarts its lights and
+    /// counters ([`Controller::reset`]) and the monitor starts watching afresh (the lamps jump).
+    /// Refused (returns `false`) unless the supervisor is running: a reset never clears a
+    /// latched fail-safe or cuts the start-up sequence short. `config` is this core's own.
+    pub fn reset(&mut self, config: &CoreConfig, now: Instant) -> bool {
+        if self.supervisor.mode() != SupervisorMode::Running {
+            return false;
+        }
+        let mut controller = *self.supervisor.controller();
+        controller.reset(now);
+        match Supervisor::new(controller, config.monitor, StartupSequence::NONE, config.source) {
+            Ok(s) => {
+                self.supervisor = s;
+                self.next = now;
+                true
+            }
+            Err(_) => false,
+        }
     }
 
     /// The tick the next [`tick`](Self::tick) will be.

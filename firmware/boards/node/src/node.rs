@@ -15,6 +15,10 @@
 //! of the sync lets the node step without it (empty zones, fault flag raised). The steps depend
 //! only on the frames, never on timing, so a run is deterministic.
 //!
+//! A sync with `reset` restarts the controller at its tick before that tick is stepped (the
+//! paper's reset experiment, [`ControlCore::reset`]); with `flash` the tick's lamps are
+//! flashing red; with `end` the node reports [`Node::ended`] after stepping it.
+//!
 //! ## Local mode
 //! Without a sync for [`NodeConfig::sync_timeout_ms`] (3 periods when the sync states its
 //! period) the node runs on the board's own tick ([`Node::local_tick`]): the lamp frames carry
@@ -140,6 +144,8 @@ pub struct Node {
     /// The card-reported loop faults of the last presence frame, and its card-fault bit.
     card_faults: (LoopBits, bool),
     steps: u32,
+    /// Reset orders refused (start-up or fail-safe), wrapping.
+    refused_resets: u32,
     ended: bool,
     tx: Deque<CanFrame, TX_QUEUE>,
     tx_overflows: u32,
@@ -170,6 +176,7 @@ impl Node {
             loop_diagnostics: [[LoopDiagnostics::default(); 4]; 2],
             card_faults: (LoopBits::default(), false),
             steps: 0,
+            refused_resets: 0,
             ended: false,
             tx: Deque::new(),
             tx_overflows: 0,
@@ -258,6 +265,12 @@ impl Node {
         self.ended
     }
 
+    /// Sync reset orders refused because the supervisor was not running, wrapping.
+    #[must_use]
+    pub const fn refused_resets(&self) -> u32 {
+        self.refused_resets
+    }
+
     /// True while the node runs on its own tick.
     #[must_use]
     pub const fn is_local(&self) -> bool {
@@ -338,6 +351,13 @@ impl Node {
             self.pending = Some(pending);
             self.frames_missing();
             let _ = self.step(late, Input::Missing);
+        }
+        if s.reset {
+            // The paper's reset experiment: the controller restarts at this sync's tick.
+            let core = self.config.core;
+            if !self.core.reset(&core, sotl_firmware::Instant(s.tick)) {
+                self.refused_resets = self.refused_resets.wrapping_add(1);
+            }
         }
         match self.config.detectors {
             DetectorSource::Pins => {
@@ -630,8 +650,11 @@ mod tests {
             Master { sync: AliveCounter::ZERO, card: AliveCounter::ZERO }
         }
         fn sync(&mut self, tick: u32, end: bool) -> CanFrame {
+            self.sync_with(tick, end, false)
+        }
+        fn sync_with(&mut self, tick: u32, end: bool, reset: bool) -> CanFrame {
             self.sync = self.sync.next();
-            sync::Repr { counter: self.sync, tick, period_ms: 0, reset: false, flash: false, end }.emit()
+            sync::Repr { counter: self.sync, tick, period_ms: 0, reset, flash: false, end }.emit()
         }
         fn presence(&mut self, tick: u32, samples: PerGroup<LoopSample>) -> CanFrame {
             self.card = self.card.next();
@@ -829,5 +852,23 @@ mod tests {
         }
         // Ten cars at B's red: κ = 10 (t + 1) ≥ 41 first on tick 4.
         assert_eq!(yellow_at, Some(4));
+    }
+
+    #[test]
+    fn a_reset_sync_restarts_kappa_at_its_tick() {
+        // sotl-request scenario, reset at tick 5: κ restarts from n(5) = 3 and reaches θ = 41
+        // on tick 13 (3, 7, 11, 16, 21, 26, 31, 36, 41) instead of 12.
+        let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        let mut yellow_at = None;
+        for t in 0..20u32 {
+            node.receive(t, &m.sync_with(t, false, t == 5), no_pins);
+            let lamps = node.receive(t, &m.presence(t, SOTL_REQUEST.sample(t)), no_pins).unwrap();
+            if lamps.a == sotl_firmware::Aspect::Yellow && yellow_at.is_none() {
+                yellow_at = Some(t);
+            }
+        }
+        assert_eq!(yellow_at, Some(13));
+        assert_eq!(node.refused_resets(), 0);
     }
 }
