@@ -13,6 +13,8 @@ pub enum BusError {
     UnknownEndpoint,
     /// A shared handle was used while the bus was already borrowed (for instance from a tap).
     Busy,
+    /// The bus already has the most endpoints it can address (65 535).
+    TooManyEndpoints,
 }
 
 impl fmt::Display for BusError {
@@ -21,6 +23,7 @@ impl fmt::Display for BusError {
             BusError::Overrun => "receive queue overrun: frames were dropped",
             BusError::UnknownEndpoint => "unknown endpoint",
             BusError::Busy => "virtual bus already borrowed",
+            BusError::TooManyEndpoints => "too many endpoints on one virtual bus",
         })
     }
 }
@@ -31,7 +34,9 @@ impl embedded_can::Error for BusError {
     fn kind(&self) -> embedded_can::ErrorKind {
         match self {
             BusError::Overrun => embedded_can::ErrorKind::Overrun,
-            BusError::UnknownEndpoint | BusError::Busy => embedded_can::ErrorKind::Other,
+            BusError::UnknownEndpoint | BusError::Busy | BusError::TooManyEndpoints => {
+                embedded_can::ErrorKind::Other
+            }
         }
     }
 }

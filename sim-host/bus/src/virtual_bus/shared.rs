@@ -32,7 +32,7 @@ impl<F: Frame + Clone> SharedBus<F> {
             .try_borrow_mut()
             .map_err(|_| BusError::Busy)?
             .add_endpoint(config)
-            .ok_or(BusError::UnknownEndpoint)?;
+            .ok_or(BusError::TooManyEndpoints)?;
         Ok(SharedEndpoint { bus: Rc::clone(&self.bus), ep })
     }
 
