@@ -31,6 +31,8 @@ setup() {
 host_checks() {
   cargo fmt --all --check
   cargo clippy --workspace --all-targets --locked -- -D warnings
+  # the in-VM test binary sits behind a private feature the workspace run never builds
+  cargo clippy -p sotl-bus --all-targets --features _vcan-check --locked -- -D warnings
   RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked -q
 }
 
@@ -56,6 +58,12 @@ dbc_interop() {
   bash protocol/tools/dbc_roundtrip.sh
 }
 
+vcan_vm() {
+  # real SocketCAN: Debian's kernel in a QEMU VM (TCG), vcan0, static musl test binaries,
+  # can-utils interop, the captured log decoded by python cantools on the host
+  bash tools/test-vcan.sh
+}
+
 fuzz_smoke() {
   # every cargo-fuzz target for a fixed time, from the committed seed corpus (nightly toolchain)
   bash protocol/fuzz/smoke.sh "${SOTL_FUZZ_SECONDS:-15}"
@@ -66,6 +74,7 @@ tier "fmt, clippy -D warnings, rustdoc -D warnings" host_checks
 tier "host tests (workspace)" host_tests
 tier "thumbv7em-none-eabihf builds and sizes" thumb_builds
 tier "DBC interop with python cantools" dbc_interop
+tier "SocketCAN on vcan0 in a VM" vcan_vm
 tier "fuzz smoke runs" fuzz_smoke
 
 printf '\nALL TIERS PASSED in %ss\n' "$(( $(date +%s) - t_all ))"
