@@ -1,14 +1,16 @@
 //! What a road cell is, packed in one word for the car update's hot loop.
 
 /// The approach id of a cell outside every approach zone.
-pub const NONE: u32 = 0xFFFF;
+pub const NONE: u32 = 0x7FFF;
 
 const INTERSECTION: u32 = 1 << 31;
+const LAST: u32 = 1 << 15;
 const DIST_MAX: u32 = 0x7FFF;
 
 /// One road cell: an intersection, a cell of an approach zone, or plain road.
 ///
-/// Bits 0–15 hold the approach id in an approach zone, else [`NONE`]; bits 16–30 the
+/// Bits 0–14 hold the approach id in an approach zone, else [`NONE`]; bit 15 marks a road's last
+/// cell (whose successor is not the next index); bits 16–30 the
 /// distance `d` to the stop line in a zone (1 on the patch just before the intersection, where
 /// the light stands), the intersection id on an intersection, 0 elsewhere; bit 31 marks an
 /// intersection. Tables indexed by approach id have an entry at [`NONE`] that stands for "no
@@ -20,13 +22,26 @@ impl CellInfo {
     /// Road that is neither an intersection nor in an approach zone.
     pub const PLAIN: CellInfo = CellInfo(NONE);
 
+    /// The same cell marked as its road's last one.
+    #[must_use]
+    pub const fn with_last(self) -> CellInfo {
+        CellInfo(self.0 | LAST)
+    }
+
+    /// True on a road's last cell.
+    #[inline]
+    #[must_use]
+    pub const fn is_last(self) -> bool {
+        self.0 & LAST != 0
+    }
+
     /// The intersection with id `id` (< 32768).
     #[must_use]
     pub const fn intersection(id: u32) -> CellInfo {
         CellInfo(INTERSECTION | ((id & DIST_MAX) << 16) | NONE)
     }
 
-    /// Cell `dist` patches upstream of the stop line of approach `approach` (< 0xFFFF).
+    /// Cell `dist` patches upstream of the stop line of approach `approach` (< 0x7FFF).
     #[must_use]
     pub const fn zone(approach: u32, dist: u32) -> CellInfo {
         let d = if dist > DIST_MAX { DIST_MAX } else { dist };
@@ -51,7 +66,7 @@ impl CellInfo {
     #[inline]
     #[must_use]
     pub const fn is_stop_line(self) -> bool {
-        self.0 >> 16 == 1
+        (self.0 >> 16) == 1
     }
 
     /// True in an approach zone.

@@ -107,8 +107,8 @@ impl GridConfig {
         {
             return bad("more roads than patches across the world");
         }
-        if u32::from(self.vertical_roads) * u32::from(self.horizontal_roads) > 30_000 {
-            return bad("at most 30000 intersections");
+        if u32::from(self.vertical_roads) * u32::from(self.horizontal_roads) > 16_000 {
+            return bad("at most 16000 intersections");
         }
         if self.acceleration == 0 || u32::from(self.acceleration) > SCALE {
             return bad("acceleration must be in (0, 1] patch/tick²");

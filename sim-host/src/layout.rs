@@ -15,6 +15,9 @@ use crate::error::SimError;
 /// `next` value of a road's last cell on an open boundary: the car leaves the world.
 pub const EXIT: u32 = u32::MAX;
 
+/// Most road cells a layout may have (cell ids fit 22 bits in the simulator's occupancy grid).
+pub const MAX_CELLS: usize = (1 << 22) - 4;
+
 /// Travel direction of a road.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Heading {
@@ -74,18 +77,6 @@ pub fn horizontal_road_ys(r: u16, n: u16) -> Vec<i32> {
 fn to_i32(v: i64) -> i32 {
     // |v| ≤ 4000 by GridConfig::validate.
     i32::try_from(v).unwrap_or(i32::MAX)
-}
-
-/// Everything the car update reads about a cell, in one 12-byte record (one cache access).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct CellRec {
-    /// What the cell is.
-    pub info: CellInfo,
-    /// The following cell ([`EXIT`] past an open end).
-    pub next: u32,
-    /// The following cell's patch slot; at [`EXIT`], [`Layout::road_patches`]: one slot past
-    /// the last, which the simulator keeps free forever.
-    pub next_slot: u32,
 }
 
 /// One road.
@@ -150,8 +141,8 @@ pub struct Layout {
     pub intersections: Vec<Intersection>,
     /// Approaches, id = `2 · intersection + group index` (A = 0, B = 1).
     pub approaches: Vec<Approach>,
-    /// Global cell → `info`, `next`, `slot` and the next cell's slot, packed for the hot loop.
-    pub recs: Vec<CellRec>,
+    /// Global cell → the same patch's cell on the crossing road (itself off intersections).
+    pub twin: Vec<u32>,
 }
 
 impl Layout {
@@ -199,6 +190,9 @@ impl Layout {
             add_road(heading, x, cells, &mut roads);
         }
         let n_cells = cell_xy.len();
+        if n_cells > MAX_CELLS {
+            return Err(SimError::Config(format!("{n_cells} road cells; at most {MAX_CELLS}")));
+        }
 
         // Slots: one per physical road patch, in order of first appearance.
         let mut slot_of_patch = vec![NONE; usize::try_from(width * (2 * ry + 1)).unwrap_or(0)];
@@ -285,19 +279,17 @@ impl Layout {
             }
         }
 
-        let recs: Vec<CellRec> = (0..n_cells)
-            .map(|g| CellRec {
-                info: info[g],
-                next: next[g],
-                next_slot: if next[g] == EXIT {
-                    u32::try_from(slot_cells.len()).unwrap_or(u32::MAX)
-                } else {
-                    slot[next[g] as usize]
-                },
-            })
-            .collect();
+        for road in &roads {
+            let last = (road.first + road.len - 1) as usize;
+            info[last] = info[last].with_last();
+        }
+        let mut twin: Vec<u32> = (0..u32::try_from(n_cells).unwrap_or(u32::MAX)).collect();
+        for x in &intersections {
+            twin[x.h_cell as usize] = x.v_cell;
+            twin[x.v_cell as usize] = x.h_cell;
+        }
         Ok(Layout {
-            recs,
+            twin,
             rx: grid.rx,
             ry: grid.ry,
             roads,

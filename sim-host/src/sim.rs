@@ -37,45 +37,34 @@ use crate::cell_info::{CellInfo, NONE};
 use crate::config::{Boundary, Detectors, RunConfig, SCALE};
 use crate::control::{Readings, SignalControl};
 use crate::error::SimError;
-use crate::layout::{CellRec, EXIT, Layout};
+use crate::layout::{EXIT, Layout};
 use crate::metrics::{TickMetrics, TickSums};
 use crate::seed::{self, Pcg64Mcg, Stream};
 
-/// `cell` of a free slot in the occupancy grid (distinct from [`EXIT`]).
-const FREE: u32 = u32::MAX - 1;
-/// `cell` of the wall slot: what a car at a red light sees ahead (like a crossing car: stop).
-const WALL: u32 = u32::MAX - 2;
+/// Bits of a cell id in an occupancy entry; the speed takes the 10 bits above.
+const CELL_BITS: u32 = 22;
+const CELL_MASK: u32 = (1 << CELL_BITS) - 1;
+/// Occupancy entry of a free cell (no cell id is all ones, see [`crate::layout::MAX_CELLS`]).
+const FREE: u32 = CELL_MASK;
 /// `cell` of a car that left the world during this tick.
 const GONE: u32 = u32::MAX;
-/// Size of the tables indexed by approach id: every id below 0xFFFF, and [`NONE`] for "no zone".
-const APPROACH_TABLE: usize = NONE as usize + 1;
-
-/// What the occupancy grid holds per patch: the cell of the car there (which tells its road)
-/// and its speed, so that a follower reads its leader without touching the car table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Occ {
-    cell: u32,
-    speed: u16,
-}
-
-impl Occ {
-    const FREE: Occ = Occ { cell: FREE, speed: 0 };
-    const WALL: Occ = Occ { cell: WALL, speed: 0 };
-
-    const fn is_free(self) -> bool {
-        self.cell == FREE
-    }
-}
 /// Position of a new or placed car within its patch: the centre.
 const CENTRE: u16 = (SCALE / 2) as u16;
+/// Size of the tables indexed by approach id: every id below [`NONE`], and [`NONE`] for "no zone".
+const APPROACH_TABLE: usize = NONE as usize + 1;
+
+/// The occupancy entry of a car on `cell` with `speed`: the cell tells its road, the speed is
+/// what a follower reads, so the car table is not touched for the leader.
+#[inline]
+const fn occupant(cell: u32, speed: u32) -> u32 {
+    cell | (speed << CELL_BITS)
+}
 
 /// One car: where it is and how fast it goes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Car {
     /// Global cell index (see [`Layout`]).
     pub cell: u32,
-    /// Its patch slot (`Layout::slot[cell]`, kept here to save a lookup).
-    pub slot: u32,
     /// Position inside the patch, in `[0, SCALE)`, in the direction of travel.
     pub frac: u16,
     /// Speed in `[0, SCALE]` thousandths of a patch per tick.
@@ -91,19 +80,16 @@ pub struct Sim<C: SignalControl> {
     config: RunConfig,
     control: C,
     cars: Vec<Car>,
-    occ: Vec<Occ>,
+    /// Per global cell: the occupant ([`occupant`]) or [`FREE`]; an intersection's two cells
+    /// always hold the same entry.
+    occ: Vec<u32>,
     order: Vec<u32>,
     zones: Vec<u64>,
     demands: Vec<Demand>,
     samples: Vec<PerGroup<LoopSample>>,
     loop_slots: Vec<[u32; 4]>,
-    blocked: Vec<bool>,
-    /// This run's copy of the cell records: a stop-line cell's `next_slot` points at the wall
-    /// slot while its light is red or yellow, at the intersection while green.
-    recs: Vec<CellRec>,
-    /// Per approach: its stop-line cell and the intersection's slot ([`NONE`] without a zone).
-    stop_lines: Vec<(u32, u32)>,
-    wall_slot: u32,
+    /// Per approach id: 1 while its light stops cars (red or yellow); entry [`NONE`] stays 0.
+    blocked: Vec<u8>,
     gates: Vec<(u32, u64)>,
     order_rng: Pcg64Mcg,
     turn_rng: Pcg64Mcg,
@@ -144,16 +130,11 @@ impl<C: SignalControl> Sim<C> {
             .map(|a| {
                 let at = |d: u32| {
                     let len = u32::try_from(a.zone.len()).unwrap_or(u32::MAX);
-                    if len == 0 { NONE } else { layout.slot[a.zone[(d.min(len) - 1) as usize] as usize] }
+                    if len == 0 { NONE } else { a.zone[(d.min(len) - 1) as usize] }
                 };
                 let len = u32::try_from(a.zone.len()).unwrap_or(u32::MAX);
                 [at(len), at(omega), at(lambda), at(1)]
             })
-            .collect();
-        let stop_lines = layout
-            .approaches
-            .iter()
-            .map(|a| a.zone.first().map_or((NONE, NONE), |&c| (c, layout.recs[c as usize].next_slot)))
             .collect();
         let gates = if config.grid.inflow && config.grid.boundary == Boundary::Open {
             layout
@@ -165,22 +146,14 @@ impl<C: SignalControl> Sim<C> {
             Vec::new()
         };
         let mut sim = Sim {
-            occ: {
-                // Slot `patches` is the open edge (always free), `patches + 1` the wall.
-                let mut occ = vec![Occ::FREE; patches as usize + 2];
-                occ[patches as usize + 1] = Occ::WALL;
-                occ
-            },
+            occ: vec![FREE; layout.cells()],
             zones: vec![0; APPROACH_TABLE],
             cars: Vec::with_capacity(config.cars as usize),
             order: Vec::with_capacity(config.cars as usize),
             demands: vec![Demand::default(); n],
             samples: vec![PerGroup::default(); n],
             loop_slots,
-            blocked: vec![true; 2 * n],
-            recs: layout.recs.clone(),
-            stop_lines,
-            wall_slot: patches + 1,
+            blocked: vec![0; APPROACH_TABLE],
             gates,
             order_rng: seed::stream(config.seed, config.cars, Stream::Order),
             turn_rng: seed::stream(config.seed, config.cars, Stream::Turning),
@@ -207,13 +180,13 @@ impl<C: SignalControl> Sim<C> {
             slots.swap(k, j);
             let cells = self.layout.slot_cells[slots[k] as usize];
             let cell = if cells[1] != NONE && rng.next_u32_bit() { cells[1] } else { cells[0] };
-            self.add_car(Car { cell, slot: slots[k], frac: CENTRE, speed: 0, wait: 0 });
+            self.add_car(Car { cell, frac: CENTRE, speed: 0, wait: 0 });
         }
     }
 
     fn add_car(&mut self, car: Car) {
         let id = u32::try_from(self.cars.len()).unwrap_or(u32::MAX);
-        self.occ[car.slot as usize] = Occ { cell: car.cell, speed: car.speed };
+        self.set_occ(car.cell, occupant(car.cell, u32::from(car.speed)));
         let info = self.layout.info[car.cell as usize];
         self.zones[info.approach() as usize] += zone_delta(info, car.speed == 0, self.omega);
         self.cars.push(car);
@@ -253,13 +226,8 @@ impl<C: SignalControl> Sim<C> {
             )));
         }
         for (b, l) in self.blocked.chunks_exact_mut(2).zip(lamps) {
-            b[0] = l.a != Aspect::Green;
-            b[1] = l.b != Aspect::Green;
-        }
-        for (&(cell, slot), &stop) in self.stop_lines.iter().zip(&self.blocked) {
-            if let Some(rec) = self.recs.get_mut(cell as usize) {
-                rec.next_slot = if stop { self.wall_slot } else { slot };
-            }
+            b[0] = u8::from(l.a != Aspect::Green);
+            b[1] = u8::from(l.b != Aspect::Green);
         }
         shuffle(&mut self.order, &mut self.order_rng);
         let sums = self.move_cars();
@@ -274,7 +242,7 @@ impl<C: SignalControl> Sim<C> {
 
     fn sample_loops(&mut self) {
         let occ = &self.occ;
-        let present = |s: u32| s != NONE && !occ[s as usize].is_free();
+        let present = |c: u32| c != NONE && occ[c as usize] != FREE;
         for (sample, slots) in self.samples.iter_mut().zip(self.loop_slots.chunks_exact(2)) {
             for (s, l) in [&mut sample.a, &mut sample.b].into_iter().zip(slots) {
                 *s = LoopSample {
@@ -290,8 +258,10 @@ impl<C: SignalControl> Sim<C> {
     /// The car procedure for every car, in this tick's order; then the tick's sums.
     fn move_cars(&mut self) -> TickSums {
         let step = Step {
-            recs: &self.recs,
-            intersections: &self.layout.intersections,
+            info: &self.layout.info,
+            next: &self.layout.next,
+            twin: &self.layout.twin,
+            blocked: &self.blocked,
             a: u32::from(self.accel),
             omega: self.omega,
             p_turn: self.p_turn,
@@ -355,13 +325,12 @@ impl<C: SignalControl> Sim<C> {
             if !seed::chance(&mut self.inflow_rng, share) {
                 continue;
             }
-            if !self.occ[self.layout.slot[cell as usize] as usize].is_free() {
+            if self.occ[cell as usize] != FREE {
                 continue;
             }
             let c = self.car_count();
             if seed::below(&mut self.inflow_rng, c_max) >= c {
-                let slot = self.layout.slot[cell as usize];
-                self.add_car(Car { cell, slot, frac: CENTRE, speed: 0, wait: 0 });
+                self.add_car(Car { cell, frac: CENTRE, speed: 0, wait: 0 });
                 entered += 1;
             }
         }
@@ -423,7 +392,7 @@ impl<C: SignalControl> Sim<C> {
     /// True when the light of approach `approach` (id `2 · intersection + group`) stops cars.
     #[must_use]
     pub fn blocked(&self, approach: usize) -> bool {
-        self.blocked.get(approach).copied().unwrap_or(true)
+        approach < 2 * self.demands.len() && self.blocked.get(approach).is_some_and(|&b| b != 0)
     }
 
     /// Moves car `id` to `cell` at `frac` with `speed` (tests and scenario set-up: keeps the
@@ -438,35 +407,39 @@ impl<C: SignalControl> Sim<C> {
         if cell as usize >= self.layout.cells() || u32::from(frac) >= SCALE || u32::from(speed) > SCALE {
             return Err(SimError::Config("cell, frac or speed out of range".into()));
         }
-        let target = self.layout.slot[cell as usize] as usize;
-        let own = self.layout.slot[old.cell as usize] as usize;
-        if target != own && !self.occ[target].is_free() {
+        if cell != old.cell && self.occ[cell as usize] != FREE {
             return Err(SimError::Config("target patch is occupied".into()));
         }
         let (old_info, info) = (self.layout.info[old.cell as usize], self.layout.info[cell as usize]);
         self.zones[old_info.approach() as usize] -= zone_delta(old_info, old.speed == 0, self.omega);
-        self.occ[own] = Occ::FREE;
-        self.occ[target] = Occ { cell, speed };
+        self.set_occ(old.cell, FREE);
+        self.set_occ(cell, occupant(cell, u32::from(speed)));
         self.zones[info.approach() as usize] += zone_delta(info, speed == 0, self.omega);
-        self.cars[id] = Car { cell, slot: self.layout.slot[cell as usize], frac, speed, wait: old.wait };
+        self.cars[id] = Car { cell, frac, speed, wait: old.wait };
         Ok(())
+    }
+
+    /// Writes `entry` to `cell` and, on an intersection, to its twin on the crossing road.
+    fn set_occ(&mut self, cell: u32, entry: u32) {
+        self.occ[cell as usize] = entry;
+        self.occ[self.layout.twin[cell as usize] as usize] = entry;
     }
 
     /// True when the occupancy grid the car update reads agrees with the car table: every car's
     /// slot holds its cell and speed, and no other slot is taken.
     #[must_use]
     pub fn occupancy_agrees(&self) -> bool {
-        let mut taken = 0usize;
+        let mut expect = vec![FREE; self.occ.len()];
         for car in &self.cars {
-            let o = self.occ[car.slot as usize];
-            if o.cell != car.cell || o.speed != car.speed || self.layout.slot[car.cell as usize] != car.slot {
+            let e = occupant(car.cell, u32::from(car.speed));
+            let twin = self.layout.twin[car.cell as usize];
+            if expect[car.cell as usize] != FREE || expect[twin as usize] != FREE {
                 return false;
             }
-            taken += 1;
+            expect[car.cell as usize] = e;
+            expect[twin as usize] = e;
         }
-        let n = self.occ.len() - 2;
-        let edge_free = self.occ[n].is_free() && self.occ[n + 1] == Occ::WALL;
-        edge_free && self.occ[..n].iter().filter(|o| !o.is_free()).count() == taken
+        expect == self.occ
     }
 
     /// Recounts every approach zone from the cars (a check of the incremental counts).
@@ -487,9 +460,9 @@ impl<C: SignalControl> Sim<C> {
     /// [`Sim::occupancy_agrees`] for the grid the cars read.
     #[must_use]
     pub fn occupancy(&self) -> Vec<Option<u32>> {
-        let mut out = vec![None; self.occ.len() - 2];
+        let mut out = vec![None; self.layout.slot_cells.len()];
         for (id, car) in self.cars.iter().enumerate() {
-            if let Some(o) = out.get_mut(car.slot as usize) {
+            if let Some(o) = out.get_mut(self.layout.slot[car.cell as usize] as usize) {
                 *o = Some(u32::try_from(id).unwrap_or(u32::MAX));
             }
         }
@@ -499,8 +472,10 @@ impl<C: SignalControl> Sim<C> {
 
 /// What the car update reads that does not change during a tick.
 struct Step<'a> {
-    recs: &'a [CellRec],
-    intersections: &'a [crate::layout::Intersection],
+    info: &'a [CellInfo],
+    next: &'a [u32],
+    twin: &'a [u32],
+    blocked: &'a [u8],
     a: u32,
     omega: u32,
     p_turn: u64,
@@ -511,17 +486,17 @@ impl Step<'_> {
     /// Runs the car procedure for every car of `order`; returns the distance moved by all cars
     /// (in [`SCALE`] units) and the number that left the world (marked [`GONE`]).
     ///
-    /// Written without data-dependent branches (masks instead of `if`s): with cars in random
-    /// order, branches on the speed rule or on crossing into the next patch would be
-    /// mispredicted often. A red light is the wall slot ahead (see [`Sim::step`]), so the rule
-    /// has two cases, not three. Zone counts are 16-bit lanes of a `u64`, so a car's whole
-    /// contribution is one add and one subtract (lanes never borrow: every count stays ≥ 0).
+    /// The working set is small on purpose (cell info and occupancy 4 bytes per cell, cars 12
+    /// bytes): the paper's grid fits the L1 cache. The patch ahead is the next index except on a
+    /// road's last cell; an intersection's two cells (one per road) hold the same occupant.
+    /// Zone counts are 16-bit lanes of a `u64`, so a car's whole contribution is one add and
+    /// one subtract (lanes never borrow: every count stays ≥ 0).
     #[inline(never)]
     fn drive<const TURN: bool>(
         &self,
         order: &[u32],
         cars: &mut [Car],
-        occ: &mut [Occ],
+        occ: &mut [u32],
         zones: &mut [u64],
         turn_rng: &mut Pcg64Mcg,
     ) -> (u64, u32) {
@@ -530,55 +505,88 @@ impl Step<'_> {
         let mut left = 0u32;
         for &k in order {
             let Some(car) = cars.get_mut(k as usize) else { continue };
-            let mut rec = self.recs[car.cell as usize];
-            if TURN && rec.info.is_intersection() && seed::chance(turn_rng, self.p_turn) {
-                let id = rec.info.intersection_id().unwrap_or(0);
-                let x = &self.intersections[id as usize];
-                car.cell = if car.cell == x.h_cell { x.v_cell } else { x.h_cell };
+            let mut cell = car.cell;
+            let mut info = self.info[cell as usize];
+            if TURN && info.is_intersection() && seed::chance(turn_rng, self.p_turn) {
+                // Same patch, crossing road: both cells of the intersection now name the new one.
+                cell = self.twin[cell as usize];
                 car.frac = CENTRE;
                 car.speed = (u32::from(car.speed) * self.turn_keep / SCALE) as u16;
-                rec = self.recs[car.cell as usize];
+                let e = occupant(cell, u32::from(car.speed));
+                occ[cell as usize] = e;
+                occ[car.cell as usize] = e;
+                car.cell = cell;
+                info = self.info[cell as usize];
             }
-            let info = rec.info;
             let v = u32::from(car.speed);
-            let frac0 = u32::from(car.frac);
-            let ahead = occ[rec.next_slot as usize];
-            // Own road ahead: follow; crossing road (or red light) ahead: stop; free (or the
-            // open edge): speed up.
-            let own = mask(ahead.cell == rec.next);
-            let free = mask(ahead.is_free());
-            let speed = (u32::from(ahead.speed).saturating_sub(a) & own) | ((v + a).min(max) & free);
+            let (next, ahead) = if info.is_last() {
+                let n = self.next[cell as usize];
+                (n, if n == EXIT { FREE } else { occ[n as usize] })
+            } else {
+                (cell + 1, occ[cell as usize + 1])
+            };
+            // Red or yellow at the stop line: stop. Else own road ahead: follow; crossing road
+            // ahead: stop; nothing (or the open edge): speed up.
+            let red = info.is_stop_line() & (self.blocked[info.approach() as usize] != 0);
+            let own = ahead & CELL_MASK == next;
+            // Selected with masks, not branches: with cars in random order the branches would
+            // be mispredicted often.
+            let up = (v + a).min(max) & mask(ahead == FREE);
+            let follow = (ahead >> CELL_BITS).saturating_sub(a) & mask(own);
+            let speed = (up | follow) & !mask(red);
             // Never into an occupied patch: a follower stops at the end of its own.
-            let moved = speed.min(max - ((frac0 + 1) & own));
-            let frac = frac0 + moved;
-            let cross = frac >= max;
+            let room = if own { max - 1 - u32::from(car.frac) } else { max };
+            let moved = speed.min(room);
+            let frac = u32::from(car.frac) + moved;
             moved_sum += u64::from(moved);
-            let old = zone_delta(info, v == 0, omega);
-            if cross && rec.next == EXIT {
-                occ[car.slot as usize] = Occ::FREE;
-                zones[info.approach() as usize] -= old;
-                car.cell = GONE;
-                left += 1;
-                continue;
-            }
-            let c = mask(cross);
-            let cell = (rec.next & c) | (car.cell & !c);
-            let slot = (rec.next_slot & c) | (car.slot & !c);
-            let new_info = self.recs[cell as usize].info;
             let stopped = speed == 0;
-            occ[car.slot as usize] = Occ::FREE;
-            occ[slot as usize] = Occ { cell, speed: speed as u16 };
-            zones[info.approach() as usize] -= old;
-            zones[new_info.approach() as usize] += zone_delta(new_info, stopped, omega);
-            car.cell = cell;
-            car.slot = slot;
-            car.frac = (frac - (max & c)) as u16;
             car.speed = speed as u16;
-            car.wait = (car.wait + 1) & mask(stopped);
+            car.wait = if stopped { car.wait + 1 } else { 0 };
+            if frac >= max {
+                occ[cell as usize] = FREE;
+                if info.is_intersection() {
+                    occ[self.twin[cell as usize] as usize] = FREE;
+                }
+                zones[info.approach() as usize] -= zone_delta(info, v == 0, omega);
+                if next == EXIT {
+                    car.cell = GONE;
+                    left += 1;
+                    continue;
+                }
+                let next_info = self.info[next as usize];
+                let e = occupant(next, speed);
+                occ[next as usize] = e;
+                if next_info.is_intersection() {
+                    occ[self.twin[next as usize] as usize] = e;
+                }
+                zones[next_info.approach() as usize] += zone_delta(next_info, stopped, omega);
+                car.cell = next;
+                car.frac = (frac - max) as u16;
+            } else {
+                car.frac = frac as u16;
+                let e = occupant(cell, speed);
+                occ[cell as usize] = e;
+                if info.is_intersection() {
+                    occ[self.twin[cell as usize] as usize] = e;
+                }
+                if (v == 0) != stopped {
+                    let z = &mut zones[info.approach() as usize];
+                    *z = if stopped { *z + STOPPED_LANE } else { *z - STOPPED_LANE };
+                }
+            }
         }
         (moved_sum, left)
     }
 }
+
+/// All ones when `b`, else zero.
+#[inline]
+const fn mask(b: bool) -> u32 {
+    0u32.wrapping_sub(b as u32)
+}
+
+/// One stopped car in a packed zone count.
+const STOPPED_LANE: u64 = 1 << 32;
 
 /// The packed counts (16-bit lanes: approaching, near, stopped) as firmware demand.
 #[inline]
@@ -591,12 +599,6 @@ const fn demand_of(z: u64) -> ApproachDemand {
 #[inline]
 fn zone_delta(info: CellInfo, stopped: bool, omega: u32) -> u64 {
     1 | (u64::from(info.is_near(omega)) << 16) | (u64::from(stopped) << 32)
-}
-
-/// All ones when `b`, else zero: selects without a branch.
-#[inline]
-const fn mask(b: bool) -> u32 {
-    0u32.wrapping_sub(b as u32)
 }
 
 /// A uniform Fisher–Yates shuffle; two 32-bit draws from each 64-bit output, each mapped to its
