@@ -58,6 +58,12 @@ dbc_interop() {
   bash protocol/tools/dbc_roundtrip.sh
 }
 
+boards() {
+  # both board packages for thumbv7em-none-eabihf with flash/RAM budgets, and the emulated board
+  # under QEMU: on-target selftest, instructions per control step, SLCAN smoke test
+  bash tools/board-ci.sh
+}
+
 vcan_vm() {
   # real SocketCAN: Debian's kernel in a QEMU VM (TCG), vcan0, static musl test binaries,
   # can-utils interop, the captured log decoded by python cantools on the host
@@ -74,6 +80,7 @@ tier "fmt, clippy -D warnings, rustdoc -D warnings" host_checks
 tier "host tests (workspace)" host_tests
 tier "thumbv7em-none-eabihf builds and sizes" thumb_builds
 tier "DBC interop with python cantools" dbc_interop
+tier "boards: builds, sizes, emulated board under QEMU" boards
 tier "SocketCAN on vcan0 in a VM" vcan_vm
 tier "fuzz smoke runs" fuzz_smoke
 
