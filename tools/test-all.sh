@@ -47,6 +47,13 @@ host_tests() {
   grep -E '^test result' "$log" | awk '{p += $4; f += $6; i += $8} END {printf "host tests: %d passed, %d failed, %d ignored\n", p, f, i}'
 }
 
+long_properties() {
+  # 20 million random control steps with random loop, card and lamp-driver faults (release build)
+  SOTL_LONG_STEPS=20000000 cargo test --release --locked -q -p sotl-firmware --test long_random_faults -- --nocapture 2>&1 \
+    | grep -E 'long random faults|test result|panicked|FAILED'
+  test "${PIPESTATUS[0]}" = 0
+}
+
 thumb_builds() {
   cargo build --release --locked -p sotl-firmware -p sotl-protocol --target thumbv7em-none-eabihf
   cargo build --release --locked -p sotl-protocol --features defmt --target thumbv7em-none-eabihf
@@ -78,6 +85,7 @@ fuzz_smoke() {
 tier "setup (toolchain targets, Debian packages)" setup
 tier "fmt, clippy -D warnings, rustdoc -D warnings" host_checks
 tier "host tests (workspace)" host_tests
+tier "long property tests with random faults" long_properties
 tier "thumbv7em-none-eabihf builds and sizes" thumb_builds
 tier "DBC interop with python cantools" dbc_interop
 tier "boards: builds, sizes, emulated board under QEMU" boards

@@ -1,117 +1,12 @@
 //! Property tests over random detector input for every method: the lamp sequence is always safe.
 
-mod timeline;
+mod support;
 
 use proptest::prelude::*;
-use sotl_firmware::{
-    ApproachDemand, Aspect, Controller, Demand, Group, Instant, Lamps, Method, Params, Site, Ticks,
-};
-use timeline::Fixed;
-
-fn arb_params() -> impl Strategy<Value = Params> {
-    (1u32..6, 0u32..4, 0u32..400, 0u32..40, 1u16..8, 0u16..6, 1u16..6, 0u32..30).prop_flat_map(
-        |(yellow, all_red, theta, phi_min, omega, mu, lambda, cutoff)| {
-            ((yellow + all_red + 1)..200).prop_map(move |period| Params {
-                period: Ticks(period),
-                theta,
-                phi_min: Ticks(phi_min),
-                omega,
-                mu,
-                lambda,
-                cutoff_min_green: Ticks(cutoff),
-                yellow: Ticks(yellow),
-                all_red: Ticks(all_red),
-                max_green: None,
-            })
-        },
-    )
-}
-
-fn arb_approach() -> impl Strategy<Value = ApproachDemand> {
-    prop_oneof![
-        4 => (0u16..20, 0u16..6, 0u16..8).prop_map(|(approaching, near, stopped)| ApproachDemand { approaching, near, stopped }),
-        1 => any::<(u16, u16, u16)>().prop_map(|(approaching, near, stopped)| ApproachDemand { approaching, near, stopped }),
-    ]
-}
-
-fn arb_method() -> impl Strategy<Value = Method> {
-    prop::sample::select(Method::ALL.to_vec())
-}
-
-/// Checks the safety rules on a lamp timeline; returns a description of the first violation.
-///
-/// The runs the timeline opens with may be partial (a fixed-time plan joined mid-cycle), so the
-/// first green, yellow and all-red are not held to their durations.
-fn check(lamps: &[Lamps], params: &Params, min_green: u32) -> Result<(), String> {
-    let first = lamps.first().copied().unwrap_or(Lamps::splat(Aspect::Red));
-    let run_of = |a: Aspect, want: Aspect| u32::from(a == want);
-    let mut green_run = [run_of(first.a, Aspect::Green), run_of(first.b, Aspect::Green)];
-    let mut yellow_run = [run_of(first.a, Aspect::Yellow), run_of(first.b, Aspect::Yellow)];
-    let mut partial_green = [first.a == Aspect::Green, first.b == Aspect::Green];
-    let mut partial_yellow = [first.a == Aspect::Yellow, first.b == Aspect::Yellow];
-    // Ticks of all-red since the last yellow ended; "unknown" (MAX) at the start.
-    let mut all_red_run = u32::MAX;
-    for (t, pair) in lamps.windows(2).enumerate() {
-        let (prev, now) = (pair[0], pair[1]);
-        let t = t + 1;
-        if now.a.is_permissive() && now.b.is_permissive() {
-            return Err(format!("tick {t}: both groups permissive {now:?}"));
-        }
-        let yellow_ended =
-            Group::ALL.iter().any(|&g| *prev.get(g) == Aspect::Yellow && *now.get(g) == Aspect::Red);
-        let all_red = now.a == Aspect::Red && now.b == Aspect::Red;
-        if yellow_ended {
-            all_red_run = u32::from(all_red);
-        } else if all_red && all_red_run != u32::MAX {
-            all_red_run += 1;
-        }
-        for (i, g) in Group::ALL.into_iter().enumerate() {
-            let (p, n) = (*prev.get(g), *now.get(g));
-            match (p, n) {
-                (Aspect::Green, Aspect::Red) => return Err(format!("tick {t}: {g:?} green straight to red")),
-                (Aspect::Yellow, Aspect::Green) => {
-                    return Err(format!("tick {t}: {g:?} yellow back to green"));
-                }
-                (Aspect::Red, Aspect::Yellow) => return Err(format!("tick {t}: {g:?} red to yellow")),
-                (Aspect::Green, Aspect::Yellow) => {
-                    if !partial_green[i] && green_run[i] < min_green {
-                        return Err(format!("tick {t}: {g:?} green lasted {} < {min_green}", green_run[i]));
-                    }
-                    partial_green[i] = false;
-                }
-                (Aspect::Yellow, Aspect::Red) => {
-                    if !partial_yellow[i] && yellow_run[i] != params.yellow.get() {
-                        return Err(format!(
-                            "tick {t}: {g:?} yellow lasted {} != {}",
-                            yellow_run[i],
-                            params.yellow.get()
-                        ));
-                    }
-                    partial_yellow[i] = false;
-                }
-                (Aspect::Red, Aspect::Green)
-                    if all_red_run != u32::MAX && all_red_run < params.all_red.get() =>
-                {
-                    return Err(format!("tick {t}: all-red {all_red_run} < {}", params.all_red.get()));
-                }
-                _ => {}
-            }
-            green_run[i] = if n == Aspect::Green { green_run[i] + 1 } else { 0 };
-            yellow_run[i] = if n == Aspect::Yellow { yellow_run[i] + 1 } else { 0 };
-        }
-    }
-    Ok(())
-}
-
-fn min_green_of(method: Method, params: &Params) -> u32 {
-    match method {
-        Method::SotlPhase | Method::SotlPlatoon => params.phi_min.get().max(1),
-        Method::CutOff => params.cutoff_min_green.get().max(1),
-        // Fixed-time greens last p - yellow - all-red, except the partial first one.
-        Method::Marching | Method::Optim | Method::NoCorr => params.fixed_green().get(),
-        Method::SotlRequest => 1,
-    }
-}
+use sotl_firmware::{ApproachDemand, Aspect, Controller, Demand, Instant, Lamps, Params, Site, Ticks};
+use support::lamp_sequence::{check, min_green_of};
+use support::strategies::{arb_approach, arb_method, arb_params};
+use support::timeline::Fixed;
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
@@ -198,8 +93,7 @@ proptest! {
             .enumerate()
             .map(|(t, (a, b))| s.step(Instant(t as u32), &Demand::new(*a, *b)))
             .collect();
-        let after_flash: Vec<Lamps> = lamps.iter().skip(flash as usize).copied().collect();
-        if let Err(e) = check(&after_flash, &params, 1) {
+        if let Err(e) = check(&lamps, &params, 1) {
             prop_assert!(false, "{method}: {e}");
         }
         prop_assert!(!matches!(s.mode(), SupervisorMode::FailSafe(_)), "{method} tripped: {:?}", s.mode());
@@ -217,6 +111,13 @@ fn the_checker_rejects_unsafe_sequences() {
     assert!(check(&[l(G, R), l(Y, R), l(R, G), l(R, G), l(R, Y)], &p, 5).is_err(), "green of 2 < 5");
     assert!(check(&[l(G, R), l(Y, R), l(R, G), l(R, G), l(R, Y)], &p, 2).is_ok());
     assert!(check(&[l(Y, R), l(Y, R), l(R, G)], &p, 1).is_ok(), "a partial first yellow is allowed");
+    let f = Aspect::FlashingRed;
+    assert!(
+        check(&[l(f, f), l(R, R), l(R, G), l(f, f), l(f, f)], &p, 5).is_ok(),
+        "start-up, then a fault cut"
+    );
+    assert!(check(&[l(G, R), l(f, f), l(G, R)], &p, 1).is_err(), "the fail-safe must latch");
+    assert!(check(&[l(G, R), l(G, f)], &p, 1).is_err(), "half flashing is not the fail-safe");
     let p2 = Params { all_red: Ticks(2), ..p };
     assert!(check(&[l(G, R), l(Y, R), l(R, R), l(R, G)], &p2, 1).is_err(), "all-red of 1 < 2");
     assert!(check(&[l(G, R), l(Y, R), l(R, G)], &p2, 1).is_err(), "no all-red at all");

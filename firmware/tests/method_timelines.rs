@@ -1,11 +1,11 @@
 //! Scripted detector timelines for every method, with the exact tick of each lamp change.
 
-mod timeline;
+mod support;
 
 use sotl_firmware::methods::fixed_time::FixedTimePlan;
 use sotl_firmware::methods::optim;
 use sotl_firmware::{ApproachDemand, Controller, Demand, Instant, Method, Params, Site, Ticks};
-use timeline::*;
+use support::timeline::*;
 
 fn any_demand(t: u32) -> Demand {
     // Demand the fixed-time methods must ignore.

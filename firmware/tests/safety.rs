@@ -1,14 +1,14 @@
 //! The supervisor: start-up sequence, each fault class injected through lamp read-back, latching
 //! fail-safe, and the manual reset.
 
-mod timeline;
+mod support;
 
 use sotl_firmware::safety::supervisor::MonitorSource;
 use sotl_firmware::safety::{
     LampReading, MonitorConfig, MonitorFault, StartupSequence, Supervisor, SupervisorError, SupervisorMode,
 };
 use sotl_firmware::{Aspect, Demand, Group, Instant, Lamps, Method, Params, PerGroup, Ticks};
-use timeline::*;
+use support::timeline::*;
 
 const STARTUP: StartupSequence = StartupSequence { flash: Ticks(6), all_red: Ticks(4) };
 const F: Aspect = Aspect::FlashingRed;
