@@ -1,1 +1,27 @@
-//! sotl-hil (filled by a later issue).
+//! # sotl-hil: the hardware-in-the-loop harness
+//!
+//! Plays scenario files against a sotl controller node in lock-step over the sotl CAN protocol
+//! (the harness is the bus master: sync, then the node's detector frames, then it waits for the
+//! node's lamp state of that tick), records the lamp timeline and every frame, checks the
+//! scenario's expectations and reports pass/fail per scenario and per expectation.
+//!
+//! ## Layers
+//! - [`scenario`]: the TOML format (`hil/README.md`), checked into a per-tick plan with typed
+//!   errors ([`scenario::ScenarioError`]).
+//! - [`device`]: the device under test behind one trait: in-process native node, SLCAN (unix
+//!   socket or serial), SocketCAN.
+//! - [`player`]: plays a plan on a device, tick by tick, into a [`recording::Recording`].
+//! - [`evaluate`]: expectations checked on a recording, one [`evaluate::Outcome`] each.
+//! - [`report`]: terminal, JUnit XML, and the verdict list two devices' runs are compared by.
+//! - [`suite`]: one scenario on one device, with an optional boot command per scenario.
+//!
+//! ## Cargo features
+//! None: the SocketCAN adapter is always built (Linux); it needs no kernel CAN to build or test.
+
+pub mod device;
+pub mod evaluate;
+pub mod player;
+pub mod recording;
+pub mod report;
+pub mod scenario;
+pub mod suite;

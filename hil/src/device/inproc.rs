@@ -1,0 +1,88 @@
+//! The in-process device: the native node of `sotl-board-node` called directly with frames, no
+//! bus, on a virtual millisecond clock.
+//!
+//! It runs the node the way the emulated board's main loop does (`firmware/boards/mps2-an386/
+//! src/bin/node.rs`): every received frame goes to `Node::receive` at the current time, the
+//! node's transmit queue is drained after every call; while the master waits, time advances one
+//! millisecond at a time, each millisecond calls `Node::poll` (timeouts) and every
+//! [`LOCAL_TICK_MS`] `Node::local_tick` (local mode). Virtual time only moves while the master
+//! waits for a frame, so a run is deterministic and as fast as the node.
+
+use std::collections::VecDeque;
+use std::time::Duration;
+
+use sotl_board_node::node::{Node, NodeConfig};
+use sotl_firmware::PerGroup;
+use sotl_protocol::CanFrame;
+
+use super::{Device, DeviceError};
+
+/// The local-mode control period of the emulated board, ms.
+pub const LOCAL_TICK_MS: u32 = 100;
+
+/// The native node on virtual time.
+#[derive(Debug)]
+pub struct InProcess {
+    node: Box<Node>,
+    now_ms: u32,
+    out: VecDeque<CanFrame>,
+}
+
+impl InProcess {
+    /// A fresh node with `config`, at virtual time 0.
+    ///
+    /// # Errors
+    /// [`DeviceError::Config`] when the node refuses the configuration.
+    pub fn new(config: &NodeConfig) -> Result<InProcess, DeviceError> {
+        let node = Node::new(config).map_err(|e| DeviceError::Config(e.to_string()))?;
+        Ok(InProcess { node: Box::new(node), now_ms: 0, out: VecDeque::new() })
+    }
+
+    fn drain(&mut self) {
+        while let Some(f) = self.node.poll_transmit() {
+            self.out.push_back(f);
+        }
+    }
+
+    /// The node (for tests).
+    #[must_use]
+    pub fn node(&self) -> &Node {
+        &self.node
+    }
+}
+
+impl Device for InProcess {
+    fn describe(&self) -> String {
+        "in-process native node (sotl-board-node, virtual time)".to_owned()
+    }
+
+    fn send(&mut self, frame: &CanFrame) -> Result<(), DeviceError> {
+        let _ = self.node.receive(self.now_ms, frame, PerGroup::default);
+        self.drain();
+        Ok(())
+    }
+
+    fn recv(&mut self, timeout: Duration) -> Result<Option<CanFrame>, DeviceError> {
+        let budget = u32::try_from(timeout.as_millis()).unwrap_or(u32::MAX);
+        let mut waited = 0;
+        loop {
+            if let Some(f) = self.out.pop_front() {
+                return Ok(Some(f));
+            }
+            if waited >= budget {
+                return Ok(None);
+            }
+            self.now_ms = self.now_ms.wrapping_add(1);
+            waited += 1;
+            let _ = self.node.poll(self.now_ms);
+            if self.now_ms.is_multiple_of(LOCAL_TICK_MS) {
+                let _ = self.node.local_tick(PerGroup::default);
+            }
+            self.drain();
+        }
+    }
+
+    fn now(&self) -> Duration {
+        Duration::from_millis(u64::from(self.now_ms))
+    }
+}

@@ -1,0 +1,421 @@
+//! Expectations checked against a recording: one [`Outcome`] per expectation, plus the harness's
+//! own checks that every scenario gets (every synced tick answered, the device runs the
+//! scenario's method).
+
+use std::ops::Range;
+
+use sotl_protocol::{Aspect, Group, Message};
+
+use crate::recording::{Lamps, Recording};
+use crate::scenario::names::{aspect_name, fault_code_name, mode_name};
+use crate::scenario::{Check, Expectation, Scenario};
+
+/// The verdict on one expectation.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Outcome {
+    /// The expectation's name.
+    pub name: String,
+    /// Its kind.
+    pub kind: &'static str,
+    /// Marked deliberately wrong.
+    pub deliberately_wrong: bool,
+    /// True when the recording shows what it expects.
+    pub passed: bool,
+    /// What was seen, in a sentence.
+    pub detail: String,
+}
+
+/// Names of the harness's own checks.
+pub const ANSWERED: &str = "harness: every synced tick answered";
+/// Names of the harness's own checks.
+pub const CONFIGURED: &str = "harness: device runs the scenario's method";
+
+fn outcome(e: &Expectation, result: Result<String, String>) -> Outcome {
+    let (passed, detail) = match result {
+        Ok(d) => (true, d),
+        Err(d) => (false, d),
+    };
+    Outcome {
+        name: e.name.clone(),
+        kind: e.check.kind(),
+        deliberately_wrong: e.deliberately_wrong,
+        passed,
+        detail,
+    }
+}
+
+/// Every expectation of `s` (the harness's own checks first) checked against `rec`.
+#[must_use]
+pub fn evaluate(s: &Scenario, rec: &Recording) -> Vec<Outcome> {
+    let mut out = Vec::with_capacity(s.expectations.len() + 2);
+    let answered = match rec.unanswered.as_slice() {
+        [] => Ok(format!("{} synced ticks answered", rec.ticks as usize - rec.silent.len())),
+        [t, ..] => Err(format!("{} ticks without a lamp state, the first {t}", rec.unanswered.len())),
+    };
+    let harness = |name: &str, r: Result<String, String>| Outcome {
+        name: name.to_owned(),
+        kind: "harness",
+        deliberately_wrong: false,
+        passed: r.is_ok(),
+        detail: r.unwrap_or_else(|e| e),
+    };
+    out.push(harness(ANSWERED, answered));
+    let code = s.node.method.code();
+    let methods: Vec<Option<u8>> = rec
+        .messages_of(s.node.id)
+        .filter_map(|(_, m)| if let Message::Status(st) = m { Some(st.method.get()) } else { None })
+        .collect();
+    let configured = if methods.is_empty() {
+        Err("no status frame received".to_owned())
+    } else if let Some(other) = methods.iter().find(|&&m| m != Some(code)) {
+        Err(format!(
+            "status reports method code {other:?}, the scenario's {} is {code}",
+            s.node.method.name()
+        ))
+    } else {
+        Ok(format!("{} status frames report {}", methods.len(), s.node.method.name()))
+    };
+    out.push(harness(CONFIGURED, configured));
+    for e in &s.expectations {
+        out.push(outcome(e, check(s, rec, &e.check)));
+    }
+    out
+}
+
+fn lamps_str(l: &Lamps) -> String {
+    format!("A {} B {}", aspect_name(l.a), aspect_name(l.b))
+}
+
+const fn permissive(a: Aspect) -> bool {
+    matches!(a, Aspect::Green | Aspect::Yellow)
+}
+
+/// A run of one aspect on one group: `(aspect, start, end, seen_whole)`; `seen_whole` is false
+/// for runs cut by the recording's start, end or a gap (silence, no answer).
+type Run = (Aspect, u32, u32, bool);
+
+/// The runs of `group` over the contiguous stretches of the timeline.
+fn runs(rec: &Recording, group: Group) -> Vec<Run> {
+    let mut runs: Vec<Run> = Vec::new();
+    let mut current: Option<(Aspect, u32, bool)> = None;
+    for (t, l) in rec.lamps.iter().enumerate() {
+        let t = t as u32;
+        match (l, current) {
+            (Some(l), Some((a, start, whole))) if l.get(group) == a => {
+                let _ = (start, whole);
+            }
+            (Some(l), Some((a, start, whole))) => {
+                runs.push((a, start, t, whole));
+                current = Some((l.get(group), t, true));
+            }
+            (Some(l), None) => current = Some((l.get(group), t, false)),
+            (None, Some((a, start, _))) => {
+                runs.push((a, start, t, false));
+                current = None;
+            }
+            (None, None) => {}
+        }
+    }
+    if let Some((a, start, _)) = current {
+        runs.push((a, start, rec.ticks, false));
+    }
+    runs
+}
+
+/// The lamps at tick `t`.
+fn at(rec: &Recording, t: u32) -> Option<Lamps> {
+    rec.lamps.get(t as usize).copied().flatten()
+}
+
+fn in_window(w: &Range<u32>, t: u32) -> bool {
+    w.contains(&t)
+}
+
+fn check(s: &Scenario, rec: &Recording, c: &Check) -> Result<String, String> {
+    let node = s.node.id;
+    match c {
+        Check::NoConflict => {
+            let mut seen = 0usize;
+            for (t, m) in rec.messages_of(node) {
+                if let Message::LampState(l) = m {
+                    seen += 1;
+                    let l = Lamps::of(l);
+                    if permissive(l.a) && permissive(l.b) {
+                        return Err(format!("tick {t}: {} (both permissive)", lamps_str(&l)));
+                    }
+                }
+            }
+            if seen == 0 {
+                return Err("no lamp state received".to_owned());
+            }
+            Ok(format!("{seen} lamp states, never both groups permissive"))
+        }
+        Check::Yellow { ticks } => {
+            let mut yellows = 0;
+            for g in [Group::A, Group::B] {
+                let rs = runs(rec, g);
+                for pair in rs.windows(2) {
+                    let [(prev, _, _, _), (next, start, end, whole)] = [pair[0], pair[1]];
+                    match (prev, next) {
+                        (Aspect::Green, Aspect::Red) => {
+                            return Err(format!("tick {start}: group {g:?} green to red without yellow"));
+                        }
+                        (Aspect::Red, Aspect::Yellow) => {
+                            return Err(format!("tick {start}: group {g:?} red to yellow"));
+                        }
+                        (Aspect::Yellow, Aspect::Green) => {
+                            return Err(format!("tick {start}: group {g:?} yellow back to green"));
+                        }
+                        _ => {}
+                    }
+                    if next == Aspect::Yellow && whole {
+                        yellows += 1;
+                        if end - start != *ticks {
+                            return Err(format!(
+                                "tick {start}: group {g:?} yellow for {} ticks, expected {ticks}",
+                                end - start
+                            ));
+                        }
+                    }
+                }
+            }
+            if yellows == 0 {
+                return Err("no complete yellow seen".to_owned());
+            }
+            Ok(format!("{yellows} yellows of {ticks} ticks, each between green and red"))
+        }
+        Check::MinGreen { ticks } => {
+            let mut greens = 0;
+            for g in [Group::A, Group::B] {
+                for (a, start, end, whole) in runs(rec, g) {
+                    if a == Aspect::Green && whole {
+                        greens += 1;
+                        if end - start < *ticks {
+                            return Err(format!(
+                                "tick {start}: group {g:?} green for only {} ticks, minimum {ticks}",
+                                end - start
+                            ));
+                        }
+                    }
+                }
+            }
+            if greens == 0 {
+                return Err("no complete green seen".to_owned());
+            }
+            Ok(format!("{greens} complete greens, each at least {ticks} ticks"))
+        }
+        Check::Switch { at: t, group, to } => {
+            let now = at(rec, *t).ok_or_else(|| format!("tick {t}: no lamp state"))?;
+            let before = t.checked_sub(1).and_then(|p| at(rec, p));
+            match before {
+                Some(b) if b.get(*group) != *to && now.get(*group) == *to => Ok(format!(
+                    "tick {t}: group {group:?} {} -> {}",
+                    aspect_name(b.get(*group)),
+                    aspect_name(*to)
+                )),
+                _ => {
+                    let nearest = runs(rec, *group)
+                        .into_iter()
+                        .skip(1)
+                        .filter(|&(a, _, _, _)| a == *to)
+                        .map(|(_, start, _, _)| start)
+                        .min_by_key(|&start| start.abs_diff(*t));
+                    Err(match nearest {
+                        Some(st) => {
+                            format!(
+                                "group {group:?} switched to {} at tick {st}, expected tick {t}",
+                                aspect_name(*to)
+                            )
+                        }
+                        None => format!("group {group:?} never switched to {}", aspect_name(*to)),
+                    })
+                }
+            }
+        }
+        Check::Changes { window, changes } => {
+            let mut seen = Vec::new();
+            let mut last: Option<(Aspect, Aspect)> = None;
+            for t in window.clone() {
+                let Some(l) = at(rec, t) else {
+                    return Err(format!("tick {t}: no lamp state"));
+                };
+                if last != Some((l.a, l.b)) {
+                    seen.push((t, l.a, l.b));
+                    last = Some((l.a, l.b));
+                }
+            }
+            let show = |v: &[(u32, Aspect, Aspect)]| {
+                v.iter()
+                    .map(|&(t, a, b)| format!("{t}: {} {}", aspect_name(a), aspect_name(b)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            if &seen == changes {
+                Ok(format!("changes {}", show(&seen)))
+            } else {
+                let first_diff = seen
+                    .iter()
+                    .zip(changes)
+                    .position(|(a, b)| a != b)
+                    .unwrap_or(seen.len().min(changes.len()));
+                Err(format!(
+                    "changes differ from #{}: seen [{}], expected [{}]",
+                    first_diff + 1,
+                    show(&seen),
+                    show(changes)
+                ))
+            }
+        }
+        Check::Heartbeat { every, window } => {
+            let ticks: Vec<u32> = rec
+                .messages_of(node)
+                .filter(|(t, m)| matches!(m, Message::Status(_)) && in_window(window, *t))
+                .map(|(t, _)| t)
+                .collect();
+            // Any `every` consecutive ticks of the window hold a status: the gaps between the
+            // tick before the window, each status tick and the tick after the window are at most
+            // `every`.
+            let mut prev = i64::from(window.start) - 1;
+            for t in ticks.iter().map(|&t| i64::from(t)).chain(std::iter::once(i64::from(window.end))) {
+                if t - prev > i64::from(*every) {
+                    return Err(format!(
+                        "no status frame in ticks {}..{} ({} ticks, at most {} allowed)",
+                        prev + 1,
+                        t,
+                        t - prev - 1,
+                        every - 1
+                    ));
+                }
+                prev = t;
+            }
+            Ok(format!("{} status frames, at most {every} ticks apart", ticks.len()))
+        }
+        Check::Served { group, from, within } => {
+            let until = from + within;
+            (*from..=until)
+                .find(|&t| at(rec, t).is_some_and(|l| l.get(*group) == Aspect::Green))
+                .map(|t| format!("group {group:?} green at tick {t} ({} after {from})", t - from))
+                .ok_or_else(|| format!("group {group:?} not green in ticks {from}..={until}"))
+        }
+        Check::FaultReport { code, detail, active, window } => {
+            let mut others = Vec::new();
+            for (t, m) in rec.messages_of(node) {
+                if let Message::FaultReport(f) = m {
+                    if f.code == *code
+                        && f.active == *active
+                        && detail.is_none_or(|d| d == f.detail)
+                        && in_window(window, t)
+                    {
+                        return Ok(format!(
+                            "tick {t}: {} detail {:#04x} {}",
+                            fault_code_name(f.code),
+                            f.detail,
+                            if f.active { "raised" } else { "cleared" }
+                        ));
+                    }
+                    others.push(format!(
+                        "{t}: {} {:#04x} {}",
+                        fault_code_name(f.code),
+                        f.detail,
+                        if f.active { "raised" } else { "cleared" }
+                    ));
+                }
+            }
+            Err(format!(
+                "no {} report {} in ticks {}..{}{}",
+                fault_code_name(*code),
+                if *active { "raised" } else { "cleared" },
+                window.start,
+                window.end,
+                if others.is_empty() {
+                    String::new()
+                } else {
+                    format!(" (reports seen: {})", others.join(", "))
+                }
+            ))
+        }
+        Check::Status { window, mode, set, clear, all } => {
+            let statuses: Vec<_> = rec
+                .messages_of(node)
+                .filter_map(|(t, m)| match m {
+                    Message::Status(st) if in_window(window, t) => Some((t, *st)),
+                    _ => None,
+                })
+                .collect();
+            let ok = |st: &sotl_protocol::frames::status::Repr| {
+                mode.is_none_or(|m| m == st.mode)
+                    && st.faults.contains(*set)
+                    && st.faults.bits() & clear.bits() == 0
+            };
+            let show = |st: &sotl_protocol::frames::status::Repr| {
+                format!("mode {} faults {:#04x}", mode_name(st.mode), st.faults.bits())
+            };
+            let want = format!(
+                "mode {}, flags {:#04x} set, {:#04x} clear",
+                mode.map_or("any", mode_name),
+                set.bits(),
+                clear.bits()
+            );
+            if statuses.is_empty() {
+                return Err(format!("no status frame in ticks {}..{}", window.start, window.end));
+            }
+            if *all {
+                match statuses.iter().find(|(_, st)| !ok(st)) {
+                    None => Ok(format!("all {} status frames: {want}", statuses.len())),
+                    Some((t, st)) => Err(format!("tick {t}: status {}, expected {want}", show(st))),
+                }
+            } else {
+                match statuses.iter().find(|(_, st)| ok(st)) {
+                    Some((t, st)) => Ok(format!("tick {t}: status {}", show(st))),
+                    None => Err(format!(
+                        "none of {} status frames has {want} (last: {})",
+                        statuses.len(),
+                        statuses.last().map(|(_, st)| show(st)).unwrap_or_default()
+                    )),
+                }
+            }
+        }
+        Check::Counters { until, crc_errors, sequence_errors, malformed } => {
+            let last = rec
+                .messages_of(node)
+                .filter_map(|(t, m)| match m {
+                    Message::Status(st) if t < *until => Some((t, *st)),
+                    _ => None,
+                })
+                .last();
+            let (t, st) = last.ok_or_else(|| format!("no status frame before tick {until}"))?;
+            let got = (st.crc_errors, st.sequence_errors, st.malformed);
+            let matches = crc_errors.is_none_or(|v| v == got.0)
+                && sequence_errors.is_none_or(|v| v == got.1)
+                && malformed.is_none_or(|v| v == got.2);
+            let text = format!("tick {t}: crc {} sequence {} malformed {}", got.0, got.1, got.2);
+            if matches {
+                Ok(text)
+            } else {
+                let want = |v: &Option<u8>| v.map_or("any".to_owned(), |v| v.to_string());
+                Err(format!(
+                    "{text}, expected crc {} sequence {} malformed {}",
+                    want(crc_errors),
+                    want(sequence_errors),
+                    want(malformed)
+                ))
+            }
+        }
+        Check::LocalLamps { window } => {
+            let lamps: Vec<(u32, Lamps)> = rec
+                .messages_of(node)
+                .filter_map(|(t, m)| match m {
+                    Message::LampState(l) if in_window(window, t) => Some((t, Lamps::of(l))),
+                    _ => None,
+                })
+                .collect();
+            if lamps.is_empty() {
+                return Err(format!("no lamp state in ticks {}..{}", window.start, window.end));
+            }
+            match lamps.iter().find(|(_, l)| !l.local) {
+                Some((t, _)) => Err(format!("tick {t}: lamp state without the local flag")),
+                None => Ok(format!("{} local lamp states", lamps.len())),
+            }
+        }
+    }
+}

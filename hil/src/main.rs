@@ -1,0 +1,140 @@
+//! `sotl-hil`: plays scenario files against a device under test.
+//!
+//! ```text
+//! sotl-hil run --device inproc|slcan:PATH|socketcan:IFACE [--boot CMD] [--junit FILE]
+//!              [--verdicts FILE] [--log DIR] SCENARIO...
+//! sotl-hil check SCENARIO...        parse and check scenario files, print their plans' sizes
+//! sotl-hil node-args SCENARIO       the node's key=value configuration (to boot a board with)
+//! ```
+//! `run` exits 0 when every scenario is correct (passed, or a must-fail scenario failed as
+//! intended), 1 otherwise, 2 on bad usage.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use sotl_hil::report::{junit, terminal, verdicts};
+use sotl_hil::scenario::Scenario;
+use sotl_hil::suite::{self, DeviceSpec, Options};
+
+#[derive(Parser)]
+#[command(name = "sotl-hil", about = "Hardware-in-the-loop harness for sotl controllers", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Play scenarios against a device and report pass/fail per scenario and expectation.
+    Run {
+        /// The device under test: `inproc`, `slcan:PATH` (unix socket or serial device),
+        /// `socketcan:IFACE`.
+        #[arg(long)]
+        device: DeviceSpec,
+        /// Shell command that boots a fresh device before each scenario (it gets
+        /// SOTL_HIL_NODE_ARGS, SOTL_HIL_SCENARIO and, for slcan, SOTL_SLCAN_SOCK).
+        #[arg(long)]
+        boot: Option<String>,
+        /// Write JUnit XML here.
+        #[arg(long)]
+        junit: Option<PathBuf>,
+        /// Write the verdict list (one line per expectation) here.
+        #[arg(long)]
+        verdicts: Option<PathBuf>,
+        /// Write each scenario's recording and boot output into this directory.
+        #[arg(long)]
+        log: Option<PathBuf>,
+        /// Scenario files.
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
+    },
+    /// Parse and check scenario files.
+    Check {
+        /// Scenario files.
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
+    },
+    /// Print a scenario's node configuration as `key=value` arguments.
+    NodeArgs {
+        /// The scenario file.
+        scenario: PathBuf,
+    },
+}
+
+fn run(
+    device: &DeviceSpec,
+    options: &Options,
+    junit_path: Option<&PathBuf>,
+    verdicts_path: Option<&PathBuf>,
+    files: &[PathBuf],
+) -> Result<bool> {
+    if let Some(dir) = &options.log_dir {
+        std::fs::create_dir_all(dir).with_context(|| format!("create {}", dir.display()))?;
+    }
+    let mut results = Vec::new();
+    for path in files {
+        let result = match Scenario::load(path) {
+            Ok(s) => suite::run_scenario(&s, device, options),
+            Err(e) => suite::load_failure(path, &e.to_string()),
+        };
+        print!("{}", terminal::scenario(&result));
+        results.push(result);
+    }
+    let name = device.to_string();
+    if let Some(p) = junit_path {
+        std::fs::write(p, junit::render("sotl-hil", &name, &results))
+            .with_context(|| format!("write {}", p.display()))?;
+    }
+    if let Some(p) = verdicts_path {
+        std::fs::write(p, verdicts::render(&results)).with_context(|| format!("write {}", p.display()))?;
+    }
+    print!("{}", terminal::summary(&name, &results));
+    Ok(results.iter().all(|r| r.verdict().ok()))
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Cmd::Run { device, boot, junit, verdicts, log, scenarios } => {
+            let options = Options { boot, log_dir: log };
+            run(&device, &options, junit.as_ref(), verdicts.as_ref(), &scenarios)
+        }
+        Cmd::Check { scenarios } => {
+            let mut ok = true;
+            for path in &scenarios {
+                match Scenario::load(path) {
+                    Ok(s) => println!(
+                        "ok   {}: {} ticks, {} expectations, node {}{}",
+                        path.display(),
+                        s.run.ticks,
+                        s.expectations.len(),
+                        s.node.args.join(" "),
+                        if s.must_fail { " (must-fail)" } else { "" }
+                    ),
+                    Err(e) => {
+                        ok = false;
+                        println!("FAIL {}: {e}", path.display());
+                    }
+                }
+            }
+            Ok(ok)
+        }
+        Cmd::NodeArgs { scenario } => match Scenario::load(&scenario) {
+            Ok(s) => {
+                println!("{}", s.node.args.join(" "));
+                Ok(true)
+            }
+            Err(e) => Err(anyhow::anyhow!("{}: {e}", scenario.display())),
+        },
+    };
+    match outcome {
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
+        Err(e) => {
+            eprintln!("sotl-hil: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

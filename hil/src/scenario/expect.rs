@@ -1,0 +1,327 @@
+//! Expectations: what a scenario's lamps and frames must show, checked after the run.
+
+use std::ops::Range;
+
+use sotl_protocol::{Aspect, FaultCode, FaultFlags, Group, Mode};
+
+use super::error::ScenarioError;
+use super::file::ExpectItem;
+use super::names;
+
+/// One expectation of a scenario.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Expectation {
+    /// Its name in reports, unique in the scenario.
+    pub name: String,
+    /// Marked as deliberately wrong (a `must-fail` scenario's test of the harness).
+    pub deliberately_wrong: bool,
+    /// What is checked.
+    pub check: Check,
+}
+
+/// What an expectation checks. Windows are tick ranges of the master's ticks (`from`
+/// inclusive, `until` exclusive; the whole run by default).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Check {
+    /// Never both groups green or yellow, in any lamp state received (local mode included).
+    NoConflict,
+    /// Every yellow lasts exactly `ticks` and sits between a green and a red: no green turns
+    /// red directly, no yellow follows a red or turns back to green.
+    Yellow {
+        /// The configured yellow.
+        ticks: u32,
+    },
+    /// Every green seen from its start to its end lasts at least `ticks`.
+    MinGreen {
+        /// The minimum.
+        ticks: u32,
+    },
+    /// `group` changes to `to` exactly at tick `at` (it showed something else at `at - 1`).
+    Switch {
+        /// The tick.
+        at: u32,
+        /// The group.
+        group: Group,
+        /// The aspect it switches to.
+        to: Aspect,
+    },
+    /// The lamp changes in `window` are exactly `changes` (the first gives the lamps at the
+    /// window's start).
+    Changes {
+        /// The window.
+        window: Range<u32>,
+        /// `(tick, A, B)` from that tick on.
+        changes: Vec<(u32, Aspect, Aspect)>,
+    },
+    /// A status frame at least every `every` ticks in `window`.
+    Heartbeat {
+        /// The longest gap.
+        every: u32,
+        /// The window.
+        window: Range<u32>,
+    },
+    /// `group` shows green at some tick in `from..=from + within`.
+    Served {
+        /// The group.
+        group: Group,
+        /// From this tick.
+        from: u32,
+        /// At most this many ticks later.
+        within: u32,
+    },
+    /// A fault report with `code` (and `detail`, if given) raised (or cleared) in `window`.
+    FaultReport {
+        /// The code.
+        code: FaultCode,
+        /// The detail byte, when it matters.
+        detail: Option<u8>,
+        /// Raised (true) or cleared.
+        active: bool,
+        /// The window.
+        window: Range<u32>,
+    },
+    /// Status frames in `window` report `mode` and the `set` flags, and not the `clear` ones:
+    /// some frame (`all` false) or every frame (at least one) (`all` true).
+    Status {
+        /// The window.
+        window: Range<u32>,
+        /// The mode.
+        mode: Option<Mode>,
+        /// Flags that must be set.
+        set: FaultFlags,
+        /// Flags that must be clear.
+        clear: FaultFlags,
+        /// Every frame rather than some frame.
+        all: bool,
+    },
+    /// The last status frame received before tick `until` reports these drop counters.
+    Counters {
+        /// Before this tick.
+        until: u32,
+        /// CRC errors.
+        crc_errors: Option<u8>,
+        /// Repeated or stale counters.
+        sequence_errors: Option<u8>,
+        /// Malformed frames.
+        malformed: Option<u8>,
+    },
+    /// Lamp states arrive during `window` (a bus silence) and every one carries `local`.
+    LocalLamps {
+        /// The window.
+        window: Range<u32>,
+    },
+}
+
+impl Check {
+    /// The kind's name, as the file writes it.
+    #[must_use]
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            Check::NoConflict => "no-conflict",
+            Check::Yellow { .. } => "yellow",
+            Check::MinGreen { .. } => "min-green",
+            Check::Switch { .. } => "switch",
+            Check::Changes { .. } => "changes",
+            Check::Heartbeat { .. } => "heartbeat",
+            Check::Served { .. } => "served",
+            Check::FaultReport { .. } => "fault-report",
+            Check::Status { .. } => "status",
+            Check::Counters { .. } => "counters",
+            Check::LocalLamps { .. } => "local-lamps",
+        }
+    }
+}
+
+/// The keys each kind takes besides `kind`, `name` and `deliberately_wrong`.
+fn allowed(kind: &str) -> &'static [&'static str] {
+    match kind {
+        "no-conflict" => &[],
+        "yellow" | "min-green" => &["ticks"],
+        "switch" => &["at", "group", "to"],
+        "changes" => &["from", "until", "changes"],
+        "heartbeat" => &["from", "until", "every"],
+        "served" => &["group", "from", "within"],
+        "fault-report" => &["code", "detail", "active", "from", "until"],
+        "status" => &["from", "until", "mode", "faults", "clear", "match"],
+        "counters" => &["until", "crc_errors", "sequence_errors", "malformed"],
+        "local-lamps" => &["from", "until"],
+        _ => &[],
+    }
+}
+
+/// The keys an item has set (besides the common ones).
+fn present(e: &ExpectItem) -> Vec<&'static str> {
+    let mut keys = Vec::new();
+    let mut add = |set: bool, key| {
+        if set {
+            keys.push(key);
+        }
+    };
+    add(e.from.is_some(), "from");
+    add(e.until.is_some(), "until");
+    add(e.at.is_some(), "at");
+    add(e.ticks.is_some(), "ticks");
+    add(e.within.is_some(), "within");
+    add(e.every.is_some(), "every");
+    add(e.group.is_some(), "group");
+    add(e.to.is_some(), "to");
+    add(e.changes.is_some(), "changes");
+    add(e.code.is_some(), "code");
+    add(e.detail.is_some(), "detail");
+    add(e.active.is_some(), "active");
+    add(e.mode.is_some(), "mode");
+    add(e.faults.is_some(), "faults");
+    add(e.clear.is_some(), "clear");
+    add(e.match_.is_some(), "match");
+    add(e.crc_errors.is_some(), "crc_errors");
+    add(e.sequence_errors.is_some(), "sequence_errors");
+    add(e.malformed.is_some(), "malformed");
+    keys
+}
+
+/// The checked expectation of one `[[expect]]` table, in a run of `ticks` ticks.
+///
+/// # Errors
+/// A [`ScenarioError`] naming the table for an unknown kind, a key the kind does not take, a
+/// missing key, an unknown name or a tick outside the run.
+pub fn compile(index: usize, e: &ExpectItem, ticks: u32) -> Result<Check, ScenarioError> {
+    let what = format!("expect #{} ({})", index + 1, e.kind);
+    const KINDS: &str = "no-conflict, yellow, min-green, switch, changes, heartbeat, served, \
+                         fault-report, status, counters, local-lamps";
+    if !KINDS.split(", ").any(|k| k == e.kind) {
+        return Err(ScenarioError::UnknownName { what, key: "kind", value: e.kind.clone(), known: KINDS });
+    }
+    if let Some(key) = present(e).into_iter().find(|k| !allowed(&e.kind).contains(k)) {
+        return Err(ScenarioError::Invalid { what, why: format!("key {key:?} does not apply to this kind") });
+    }
+    let missing = |key: &'static str| ScenarioError::Missing { what: what.clone(), key };
+    let in_run = |tick: u32| {
+        if tick < ticks {
+            Ok(tick)
+        } else {
+            Err(ScenarioError::TickOutOfRange { what: what.clone(), tick, ticks })
+        }
+    };
+    let window = || -> Result<Range<u32>, ScenarioError> {
+        let from = in_run(e.from.unwrap_or(0))?;
+        let until = e.until.unwrap_or(ticks);
+        if until > ticks {
+            return Err(ScenarioError::TickOutOfRange { what: what.clone(), tick: until - 1, ticks });
+        }
+        if until <= from {
+            return Err(ScenarioError::BadSpan {
+                what: what.clone(),
+                why: format!("empty window: from {from} until {until} (until is exclusive)"),
+            });
+        }
+        Ok(from..until)
+    };
+    let group = || names::group(&what, e.group.as_deref().ok_or_else(|| missing("group"))?);
+    let flags = |list: &Option<Vec<String>>| -> Result<FaultFlags, ScenarioError> {
+        let mut f = FaultFlags::NONE;
+        for name in list.iter().flatten() {
+            f.insert(names::fault_flag(&what, name)?);
+        }
+        Ok(f)
+    };
+    Ok(match e.kind.as_str() {
+        "no-conflict" => Check::NoConflict,
+        "yellow" => Check::Yellow { ticks: e.ticks.ok_or_else(|| missing("ticks"))? },
+        "min-green" => Check::MinGreen { ticks: e.ticks.ok_or_else(|| missing("ticks"))? },
+        "switch" => Check::Switch {
+            at: in_run(e.at.ok_or_else(|| missing("at"))?)?,
+            group: group()?,
+            to: names::aspect(&what, e.to.as_deref().ok_or_else(|| missing("to"))?)?,
+        },
+        "changes" => {
+            let window = window()?;
+            let list = e.changes.as_ref().ok_or_else(|| missing("changes"))?;
+            let mut changes = Vec::with_capacity(list.len());
+            for c in list {
+                if !window.contains(&c.at) {
+                    return Err(ScenarioError::TickOutOfRange { what, tick: c.at, ticks: window.end });
+                }
+                if changes.last().is_some_and(|&(t, _, _)| t >= c.at) {
+                    return Err(ScenarioError::Invalid {
+                        what,
+                        why: format!("changes must be in increasing tick order (tick {})", c.at),
+                    });
+                }
+                changes.push((c.at, names::aspect(&what, &c.a)?, names::aspect(&what, &c.b)?));
+            }
+            match changes.first() {
+                Some(&(t, _, _)) if t == window.start => {}
+                _ => {
+                    return Err(ScenarioError::Invalid {
+                        what,
+                        why: format!(
+                            "the first change must give the lamps at the window's start, tick {}",
+                            window.start
+                        ),
+                    });
+                }
+            }
+            Check::Changes { window, changes }
+        }
+        "heartbeat" => Check::Heartbeat {
+            every: e.every.filter(|&n| n > 0).ok_or_else(|| missing("every"))?,
+            window: window()?,
+        },
+        "served" => {
+            let from = in_run(e.from.unwrap_or(0))?;
+            let within = e.within.ok_or_else(|| missing("within"))?;
+            in_run(from.saturating_add(within))?;
+            Check::Served { group: group()?, from, within }
+        }
+        "fault-report" => Check::FaultReport {
+            code: names::fault_code(&what, e.code.as_deref().ok_or_else(|| missing("code"))?)?,
+            detail: e.detail,
+            active: e.active.unwrap_or(true),
+            window: window()?,
+        },
+        "status" => {
+            let all = match e.match_.as_deref() {
+                None | Some("any") => false,
+                Some("all") => true,
+                Some(other) => {
+                    return Err(ScenarioError::UnknownName {
+                        what,
+                        key: "match",
+                        value: other.to_owned(),
+                        known: "any, all",
+                    });
+                }
+            };
+            let mode = e.mode.as_deref().map(|m| names::mode(&what, m)).transpose()?;
+            let (set, clear) = (flags(&e.faults)?, flags(&e.clear)?);
+            if mode.is_none() && set.is_empty() && clear.is_empty() {
+                return Err(missing("mode"));
+            }
+            Check::Status { window: window()?, mode, set, clear, all }
+        }
+        "counters" => {
+            let until = e.until.unwrap_or(ticks);
+            if until == 0 || until > ticks {
+                return Err(ScenarioError::TickOutOfRange { what, tick: until, ticks });
+            }
+            if e.crc_errors.is_none() && e.sequence_errors.is_none() && e.malformed.is_none() {
+                return Err(missing("crc_errors"));
+            }
+            Check::Counters {
+                until,
+                crc_errors: e.crc_errors,
+                sequence_errors: e.sequence_errors,
+                malformed: e.malformed,
+            }
+        }
+        "local-lamps" => Check::LocalLamps { window: window()? },
+        other => {
+            return Err(ScenarioError::UnknownName {
+                what,
+                key: "kind",
+                value: other.to_owned(),
+                known: KINDS,
+            });
+        }
+    })
+}

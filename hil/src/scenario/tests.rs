@@ -1,0 +1,1 @@
+//! Parsing and checking scenario files: the typed errors.

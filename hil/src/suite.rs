@@ -1,0 +1,225 @@
+//! Runs scenarios on a device: opens (and, with a boot command, first boots) the device for each
+//! scenario, plays it, evaluates it.
+//!
+//! A boot command (`--boot CMD`) starts a fresh device for every scenario, e.g. the emulated
+//! board under QEMU: it runs under `sh -c` in its own process group with
+//! `SOTL_HIL_NODE_ARGS` (the scenario's node arguments, space-separated), `SOTL_HIL_SCENARIO`
+//! (its name) and, for an SLCAN device, `SOTL_SLCAN_SOCK` (the socket path) in its environment.
+//! After the run (the last sync carries `end`) the harness waits for it to exit and counts a
+//! non-zero exit as an error; one still running after [`BOOT_EXIT_WAIT`] is stopped (its
+//! process group, which the harness created) and counted as an error too.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::str::FromStr;
+use std::time::{Duration, Instant};
+
+use crate::device::inproc::InProcess;
+use crate::device::slcan::Slcan;
+use crate::device::socketcan::SocketCanDevice;
+use crate::device::{Device, DeviceError};
+use crate::evaluate::evaluate;
+use crate::player::play;
+use crate::report::ScenarioResult;
+use crate::scenario::Scenario;
+
+/// How long a booted device may take to exit after the run's end.
+pub const BOOT_EXIT_WAIT: Duration = Duration::from_secs(10);
+/// How long the harness tries to connect to a booting device's socket.
+pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// Which device `--device` names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum DeviceSpec {
+    /// `inproc`.
+    InProcess,
+    /// `slcan:PATH`.
+    Slcan(PathBuf),
+    /// `socketcan:IFACE`.
+    SocketCan(String),
+}
+
+/// A `--device` value that is none of the three forms.
+#[derive(Debug, thiserror::Error)]
+#[error("unknown device {0:?} (inproc, slcan:PATH or socketcan:IFACE)")]
+pub struct BadDevice(String);
+
+impl FromStr for DeviceSpec {
+    type Err = BadDevice;
+
+    fn from_str(s: &str) -> Result<DeviceSpec, BadDevice> {
+        match s.split_once(':') {
+            None if s == "inproc" => Ok(DeviceSpec::InProcess),
+            Some(("slcan", p)) if !p.is_empty() => Ok(DeviceSpec::Slcan(PathBuf::from(p))),
+            Some(("socketcan", i)) if !i.is_empty() => Ok(DeviceSpec::SocketCan(i.to_owned())),
+            _ => Err(BadDevice(s.to_owned())),
+        }
+    }
+}
+
+impl std::fmt::Display for DeviceSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DeviceSpec::InProcess => f.write_str("inproc"),
+            DeviceSpec::Slcan(p) => write!(f, "slcan:{}", p.display()),
+            DeviceSpec::SocketCan(i) => write!(f, "socketcan:{i}"),
+        }
+    }
+}
+
+/// Options of a suite run.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Boot command run before each scenario.
+    pub boot: Option<String>,
+    /// Where to write each scenario's recording (`NAME.log`) and boot output (`NAME.boot.log`).
+    pub log_dir: Option<PathBuf>,
+}
+
+fn open(spec: &DeviceSpec, s: &Scenario) -> Result<Box<dyn Device>, DeviceError> {
+    Ok(match spec {
+        DeviceSpec::InProcess => Box::new(InProcess::new(&s.node.config)?),
+        DeviceSpec::Slcan(path) => Box::new(Slcan::open(path, CONNECT_TIMEOUT)?),
+        DeviceSpec::SocketCan(iface) => Box::new(SocketCanDevice::open(iface)?),
+    })
+}
+
+fn boot(cmd: &str, spec: &DeviceSpec, s: &Scenario, log: Option<&Path>) -> std::io::Result<Child> {
+    use std::os::unix::process::CommandExt;
+    let mut c = Command::new("sh");
+    c.arg("-c").arg(cmd).env("SOTL_HIL_NODE_ARGS", s.node.args.join(" ")).env("SOTL_HIL_SCENARIO", &s.name);
+    if let DeviceSpec::Slcan(path) = spec {
+        // A socket left by an earlier run would refuse connections until the device re-binds it.
+        if std::fs::symlink_metadata(path)
+            .is_ok_and(|m| std::os::unix::fs::FileTypeExt::is_socket(&m.file_type()))
+        {
+            std::fs::remove_file(path)?;
+        }
+        c.env("SOTL_SLCAN_SOCK", path);
+    }
+    match log {
+        Some(p) => {
+            let f = File::create(p)?;
+            c.stdout(f.try_clone()?).stderr(f);
+        }
+        None => {
+            c.stdout(Stdio::null()).stderr(Stdio::null());
+        }
+    }
+    c.stdin(Stdio::null()).process_group(0).spawn()
+}
+
+/// Waits for a booted device to exit; stops its process group when it does not in time.
+fn reap(mut child: Child) -> Result<(), String> {
+    let deadline = Instant::now() + BOOT_EXIT_WAIT;
+    loop {
+        match child.try_wait() {
+            Ok(Some(status)) if status.success() => return Ok(()),
+            Ok(Some(status)) => return Err(format!("boot command exited with {status}")),
+            Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
+            Ok(None) => {
+                let pid = rustix::process::Pid::from_child(&child);
+                let _ = rustix::process::kill_process_group(pid, rustix::process::Signal::KILL);
+                let _ = child.wait();
+                return Err(format!(
+                    "boot command still running {} s after the run's end: stopped",
+                    BOOT_EXIT_WAIT.as_secs()
+                ));
+            }
+            Err(e) => return Err(format!("waiting for the boot command: {e}")),
+        }
+    }
+}
+
+/// A file-name-safe form of a scenario name.
+fn file_name(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect()
+}
+
+/// Runs one scenario on the device.
+#[must_use]
+pub fn run_scenario(s: &Scenario, spec: &DeviceSpec, options: &Options) -> ScenarioResult {
+    let start = Instant::now();
+    let log_path =
+        |ext: &str| options.log_dir.as_ref().map(|d| d.join(format!("{}.{ext}", file_name(&s.name))));
+    let mut result = ScenarioResult {
+        name: s.name.clone(),
+        description: s.description.clone(),
+        must_fail: s.must_fail,
+        outcomes: Vec::new(),
+        error: None,
+        duration: Duration::ZERO,
+    };
+    let child = match &options.boot {
+        Some(cmd) => match boot(cmd, spec, s, log_path("boot.log").as_deref()) {
+            Ok(c) => Some(c),
+            Err(e) => {
+                result.error = Some(format!("cannot run the boot command: {e}"));
+                return result;
+            }
+        },
+        None => None,
+    };
+    let recording = match open(spec, s) {
+        Err(e) => Err(format!("device: {e}")),
+        Ok(mut device) => match play(s, device.as_mut()) {
+            Ok(rec) => Ok(rec),
+            Err(e) => {
+                result.outcomes = evaluate(s, &e.partial);
+                Err(e.to_string())
+            }
+        },
+    };
+    match recording {
+        Ok(rec) => {
+            result.outcomes = evaluate(s, &rec);
+            if let Some(p) = log_path("log") {
+                let _ = std::fs::write(p, rec.log());
+            }
+        }
+        Err(e) => result.error = Some(e),
+    }
+    if let Some(child) = child
+        && let Err(e) = reap(child)
+        && result.error.is_none()
+    {
+        result.error = Some(e);
+    }
+    result.duration = start.elapsed();
+    result
+}
+
+/// A scenario file that did not load, as a result (so it shows in the reports).
+#[must_use]
+pub fn load_failure(path: &Path, error: &str) -> ScenarioResult {
+    ScenarioResult {
+        name: path
+            .file_stem()
+            .map_or_else(|| path.display().to_string(), |s| s.to_string_lossy().into_owned()),
+        description: String::new(),
+        must_fail: false,
+        outcomes: Vec::new(),
+        error: Some(format!("{}: {error}", path.display())),
+        duration: Duration::ZERO,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn device_specs() {
+        assert_eq!("inproc".parse::<DeviceSpec>().unwrap(), DeviceSpec::InProcess);
+        assert_eq!(
+            "slcan:/tmp/x.sock".parse::<DeviceSpec>().unwrap(),
+            DeviceSpec::Slcan("/tmp/x.sock".into())
+        );
+        assert_eq!("socketcan:vcan0".parse::<DeviceSpec>().unwrap(), DeviceSpec::SocketCan("vcan0".into()));
+        for bad in ["", "slcan:", "serial:/dev/tty", "inproc:x"] {
+            assert!(bad.parse::<DeviceSpec>().is_err(), "{bad}");
+        }
+        assert_eq!(DeviceSpec::Slcan("/a".into()).to_string(), "slcan:/a");
+    }
+}
