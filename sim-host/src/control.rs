@@ -53,7 +53,8 @@ pub trait SignalControl {
     /// When the controller side cannot produce this tick's lamps.
     fn step(&mut self, now: Instant, readings: Readings<'_>) -> Result<&[Lamps], Self::Error>;
 
-    /// Restarts every controller and detector at `now` (the paper's reset experiment).
+    /// Restarts every controller's lights and counters at `now` (the paper's reset experiment);
+    /// detectors keep counting the cars that are there.
     ///
     /// # Errors
     /// When the controller side cannot be reached.

@@ -80,13 +80,13 @@ impl SignalControl for LocalControl {
         Ok(&self.lamps)
     }
 
+    /// Restarts every controller (lights and `κ`). The loops keep their zone counts: the cars
+    /// are still there, as in the paper's model (whose detection is exact), and as a board's
+    /// control core keeps them (`sotl_board_node::control::ControlCore::reset`), so a reset over
+    /// the bus gives the same lamps.
     fn reset(&mut self, now: Instant) -> Result<(), Infallible> {
         for c in &mut self.controllers {
             c.reset(now);
-        }
-        for l in &mut self.loops {
-            l.a.clear();
-            l.b.clear();
         }
         Ok(())
     }

@@ -420,18 +420,26 @@ fn cmd_bench(a: &BenchArgs) -> Result<()> {
     for experiment in Experiment::ALL {
         for method in [Method::SotlPlatoon, Method::Marching] {
             let cfg = RunConfig::paper(experiment, method, a.cars, a.ticks, 1);
-            let mut rates = Vec::new();
+            let (mut wall_rates, mut cpu_rates) = (Vec::new(), Vec::new());
             for _ in 0..a.repeats.max(1) {
-                let start = WallClock::now();
+                let (start, cpu0) = (WallClock::now(), thread_cpu_ns());
                 let out = run(&cfg, false)?;
                 let wall = start.elapsed().as_secs_f64();
-                rates.push(out.summary.car_steps as f64 / wall);
+                wall_rates.push(out.summary.car_steps as f64 / wall);
+                if let (Some(c0), Some(c1)) = (cpu0, thread_cpu_ns()) {
+                    cpu_rates.push(out.summary.car_steps as f64 / ((c1 - c0) as f64 / 1e9));
+                }
             }
+            let cpu = if cpu_rates.is_empty() {
+                "n/a".to_owned()
+            } else {
+                format!("{:.1}", median(cpu_rates) / 1e6)
+            };
             println!(
-                "  experiment {} {:<13} {:>7.1} M car-steps/s per core",
+                "  experiment {} {:<13} {:>7.1} M car-steps/s per core (wall), {cpu} M per CPU-second",
                 experiment.name(),
                 method.name(),
-                median(rates) / 1e6
+                median(wall_rates) / 1e6
             );
         }
     }
@@ -445,6 +453,7 @@ fn cmd_bench(a: &BenchArgs) -> Result<()> {
     );
     let mut total_steps = 0u64;
     let start = WallClock::now();
+    let cpu0 = process_cpu_s();
     for experiment in Experiment::ALL {
         let model_start = WallClock::now();
         let model = bench_model(experiment, a.full_ticks);
@@ -463,11 +472,38 @@ fn cmd_bench(a: &BenchArgs) -> Result<()> {
         );
     }
     let wall = start.elapsed().as_secs_f64();
+    let cpu = match (cpu0, process_cpu_s()) {
+        (Some(c0), Some(c1)) => format!(
+            ", {:.1} CPU-s, {:.1} M car-steps per CPU-second",
+            c1 - c0,
+            total_steps as f64 / (c1 - c0) / 1e6
+        ),
+        _ => String::new(),
+    };
     println!(
-        "  total: {wall:.1} s wall, {:.1} M car-steps/s per core",
+        "  total: {wall:.1} s wall, {:.2e} car-steps, {:.1} M car-steps/s per core{cpu}",
+        total_steps as f64,
         total_steps as f64 / wall / threads as f64 / 1e6
     );
     Ok(())
+}
+
+/// CPU time of the calling thread in nanoseconds (Linux `schedstat`), or `None` elsewhere: the
+/// per-core rate that other processes on a shared machine do not distort.
+fn thread_cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
+/// CPU time of the whole process (user + system, every thread) in seconds, from
+/// `/proc/self/stat` (clock ticks of 10 ms), or `None` off Linux.
+fn process_cpu_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = text.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    Some((utime + stime) / 100.0)
 }
 
 fn bench_model(experiment: Experiment, ticks: u32) -> ModelArgs {

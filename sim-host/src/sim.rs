@@ -285,12 +285,18 @@ impl<C: SignalControl> Sim<C> {
             )
         };
         let mut sums = TickSums { left, ..TickSums::default() };
-        for car in self.cars.iter().filter(|c| c.cell != GONE) {
-            sums.cars += 1;
-            sums.speed += u64::from(car.speed);
-            sums.stopped += u32::from(car.speed == 0);
-            sums.wait += u64::from(car.wait);
+        // Branch-free (a car that left counts zero), so the loop vectorises.
+        let (mut speed, mut stopped, mut wait) = (0u64, 0u64, 0u64);
+        for car in &self.cars {
+            let live = u64::from(car.cell != GONE);
+            speed += live * u64::from(car.speed);
+            stopped += live * u64::from(car.speed == 0);
+            wait += live * u64::from(car.wait);
         }
+        sums.cars = self.car_count() - left;
+        sums.speed = speed;
+        sums.stopped = u32::try_from(stopped).unwrap_or(u32::MAX);
+        sums.wait = wait;
         let updated = u64::from(sums.cars) + u64::from(left);
         sums.lost = updated * u64::from(SCALE) - moved;
         sums
@@ -541,7 +547,7 @@ impl Step<'_> {
             moved_sum += u64::from(moved);
             let stopped = speed == 0;
             car.speed = speed as u16;
-            car.wait = if stopped { car.wait + 1 } else { 0 };
+            car.wait = (car.wait + 1) * u32::from(stopped);
             if frac >= max {
                 occ[cell as usize] = FREE;
                 if info.is_intersection() {
