@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# The HIL scenario suite (hil/scenarios/*.toml) against the in-process native node and against the
+# emulated board (firmware/boards/mps2-an386 `node`, booted fresh under QEMU for every scenario,
+# SLCAN over its UART0 socket). Passes only when both runs pass (the must-fail scenario failing as
+# intended) AND their verdict lists are identical; it also compares the two runs' recordings
+# (every frame, every tick) and fails when a scenario without a bus silence differs (a silence is
+# timed by the wall clock on the board, by virtual time in-process, so only its verdicts compare).
+#
+#   tools/hil-suite.sh [SCENARIO...]     default: every hil/scenarios/*.toml
+#
+# Writes into ${SOTL_HIL_OUT:-target/hil}: inproc.xml, qemu.xml (JUnit), inproc.tsv, qemu.tsv
+# (verdict lists), inproc/ and qemu/ (each scenario's recording; the board's defmt log as
+# NAME.boot.log). Every QEMU boot runs under `timeout` (tools/qemu-run.sh), and each harness run
+# under `timeout` too.
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+cd "$ROOT"
+t0=$(date +%s%N)
+
+OUT=${SOTL_HIL_OUT:-$ROOT/target/hil}
+TARGET=${CARGO_TARGET_DIR:-$ROOT/target}
+ELF=$ROOT/firmware/boards/mps2-an386/target/thumbv7em-none-eabihf/release/node
+HIL=$TARGET/debug/sotl-hil
+
+if (($#)); then scenarios=("$@"); else scenarios=("$ROOT"/hil/scenarios/*.toml); fi
+
+bash "$ROOT/tools/board-deps.sh" qemu defmt-print
+echo "hil-suite: building sotl-hil and the emulated board"
+cargo build --quiet -p sotl-hil
+(cd "$ROOT/firmware/boards/mps2-an386" && cargo build --release --locked --quiet --bin node)
+
+rm -rf "$OUT"
+mkdir -p "$OUT"
+sock_dir=$(mktemp -d)
+trap 'rm -rf "$sock_dir"' EXIT
+
+rc_in=0
+echo "hil-suite: === in-process native node ==="
+timeout 300 "$HIL" run --device inproc --junit "$OUT/inproc.xml" --verdicts "$OUT/inproc.tsv" \
+  --log "$OUT/inproc" "${scenarios[@]}" || rc_in=$?
+
+rc_q=0
+echo "hil-suite: === emulated board (mps2-an386 under QEMU, SLCAN on UART0) ==="
+# The boot command runs under `sh -c` for every scenario, with the scenario's node arguments in
+# SOTL_HIL_NODE_ARGS and the socket in SOTL_SLCAN_SOCK (which tools/qemu-run.sh serves UART0 on).
+export SOTL_HIL_ELF=$ELF SOTL_HIL_RUNNER=$ROOT/tools/qemu-run.sh
+timeout 600 "$HIL" run --device "slcan:$sock_dir/slcan.sock" \
+  --boot 'SOTL_QEMU_TIMEOUT=120 exec "$SOTL_HIL_RUNNER" "$SOTL_HIL_ELF" $SOTL_HIL_NODE_ARGS' \
+  --junit "$OUT/qemu.xml" --verdicts "$OUT/qemu.tsv" --log "$OUT/qemu" "${scenarios[@]}" \
+  || rc_q=$?
+
+fail=0
+[ "$rc_in" = 0 ] || { echo "hil-suite: in-process run failed (exit $rc_in)" >&2; fail=1; }
+[ "$rc_q" = 0 ] || { echo "hil-suite: emulated-board run failed (exit $rc_q)" >&2; fail=1; }
+if cmp -s "$OUT/inproc.tsv" "$OUT/qemu.tsv"; then
+  echo "hil-suite: verdict lists identical ($(grep -vc '^#' "$OUT/inproc.tsv") verdicts)"
+else
+  echo "hil-suite: verdict lists DIFFER:" >&2
+  diff "$OUT/inproc.tsv" "$OUT/qemu.tsv" >&2 || true
+  fail=1
+fi
+same=0
+logs=0
+for f in "$OUT"/inproc/*.log; do
+  log=$(basename "$f")
+  logs=$((logs + 1))
+  if cmp -s "$f" "$OUT/qemu/$log"; then
+    same=$((same + 1))
+  elif grep -q '(no lamp state)' "$f"; then
+    # A bus silence: timed by the wall clock on the board, by virtual time in-process.
+    echo "hil-suite: ${log%.log}: recordings differ across a bus silence (timing); verdicts compared"
+  else
+    echo "hil-suite: ${log%.log}: recordings DIFFER between the native node and the board" >&2
+    diff "$f" "$OUT/qemu/$log" | head -20 >&2 || true
+    fail=1
+  fi
+done
+echo "hil-suite: $same of $logs recordings byte-identical on both devices"
+ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+echo "hil-suite: JUnit and verdicts in $OUT; took $((ms / 1000)).$(printf '%03d' $((ms % 1000))) s"
+if [ "$fail" = 0 ]; then
+  echo "hil-suite: PASS (both devices pass, identical verdicts)"
+else
+  echo "hil-suite: FAIL" >&2
+fi
+exit "$fail"
