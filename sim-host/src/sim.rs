@@ -30,6 +30,8 @@
 //! Zone counts are kept incrementally: a car changes them only when it crosses into another
 //! patch, stops, starts, turns, enters or leaves, so a tick costs nothing per approach.
 
+use core::hint::select_unpredictable;
+
 use sotl_firmware::detector::LoopSample;
 use sotl_firmware::{ApproachDemand, Aspect, Demand, Instant, PerGroup};
 
@@ -535,64 +537,48 @@ impl Step<'_> {
             // ahead: stop; nothing (or the open edge): speed up.
             let red = info.is_stop_line() & (self.blocked[info.approach() as usize] != 0);
             let own = ahead & CELL_MASK == next;
-            // Selected with masks, not branches: with cars in random order the branches would
-            // be mispredicted often.
-            let up = (v + a).min(max) & mask(ahead == FREE);
-            let follow = (ahead >> CELL_BITS).saturating_sub(a) & mask(own);
-            let speed = (up | follow) & !mask(red);
+            // `select_unpredictable` (a conditional move), not branches: with cars in random
+            // order, branches on the speed rule would be mispredicted often.
+            let up = (v + a).min(max);
+            let follow = (ahead >> CELL_BITS).saturating_sub(a);
+            let speed = select_unpredictable(ahead == FREE, up, select_unpredictable(own, follow, 0));
+            let speed = select_unpredictable(red, 0, speed);
             // Never into an occupied patch: a follower stops at the end of its own.
-            let room = if own { max - 1 - u32::from(car.frac) } else { max };
+            let room = select_unpredictable(own, max - 1 - u32::from(car.frac), max);
             let moved = speed.min(room);
             let frac = u32::from(car.frac) + moved;
             moved_sum += u64::from(moved);
             let stopped = speed == 0;
             car.speed = speed as u16;
-            car.wait = (car.wait + 1) * u32::from(stopped);
-            if frac >= max {
+            car.wait = select_unpredictable(stopped, car.wait + 1, 0);
+            let cross = frac >= max;
+            let old = zone_delta(info, v == 0, omega);
+            if cross & (next == EXIT) {
                 occ[cell as usize] = FREE;
-                if info.is_intersection() {
-                    occ[self.twin[cell as usize] as usize] = FREE;
-                }
-                zones[info.approach() as usize] -= zone_delta(info, v == 0, omega);
-                if next == EXIT {
-                    car.cell = GONE;
-                    left += 1;
-                    continue;
-                }
-                let next_info = self.info[next as usize];
-                let e = occupant(next, speed);
-                occ[next as usize] = e;
-                if next_info.is_intersection() {
-                    occ[self.twin[next as usize] as usize] = e;
-                }
-                zones[next_info.approach() as usize] += zone_delta(next_info, stopped, omega);
-                car.cell = next;
-                car.frac = (frac - max) as u16;
-            } else {
-                car.frac = frac as u16;
-                let e = occupant(cell, speed);
-                occ[cell as usize] = e;
-                if info.is_intersection() {
-                    occ[self.twin[cell as usize] as usize] = e;
-                }
-                if (v == 0) != stopped {
-                    let z = &mut zones[info.approach() as usize];
-                    *z = if stopped { *z + STOPPED_LANE } else { *z - STOPPED_LANE };
-                }
+                occ[self.twin[cell as usize] as usize] = FREE;
+                zones[info.approach() as usize] -= old;
+                car.cell = GONE;
+                left += 1;
+                continue;
             }
+            // Whether or not the car changes patch, the same stores run (selected by a mask):
+            // a branch here would be mispredicted whenever speeds are mixed. Off intersections
+            // a cell's twin is itself, so the twin stores repeat the plain ones.
+            let new_cell = select_unpredictable(cross, next, cell);
+            let new_info = self.info[new_cell as usize];
+            let e = occupant(new_cell, speed);
+            occ[cell as usize] = FREE;
+            occ[self.twin[cell as usize] as usize] = FREE;
+            occ[new_cell as usize] = e;
+            occ[self.twin[new_cell as usize] as usize] = e;
+            zones[info.approach() as usize] -= old;
+            zones[new_info.approach() as usize] += zone_delta(new_info, stopped, omega);
+            car.cell = new_cell;
+            car.frac = select_unpredictable(cross, frac - max, frac) as u16;
         }
         (moved_sum, left)
     }
 }
-
-/// All ones when `b`, else zero.
-#[inline]
-const fn mask(b: bool) -> u32 {
-    0u32.wrapping_sub(b as u32)
-}
-
-/// One stopped car in a packed zone count.
-const STOPPED_LANE: u64 = 1 << 32;
 
 /// The packed counts (16-bit lanes: approaching, near, stopped) as firmware demand.
 #[inline]
