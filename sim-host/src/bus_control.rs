@@ -229,7 +229,8 @@ impl<L: Link> BusControl<L> {
             )));
         }
         let nodes: Vec<NodeId> = (0..intersections).filter_map(node_of).collect();
-        let idle = Driver { shown: PerGroup::splat(Aspect::FlashingRed), latest: None, without: config.lamp_hold };
+        let idle =
+            Driver { shown: PerGroup::splat(Aspect::FlashingRed), latest: None, without: config.lamp_hold };
         Ok(BusControl {
             link,
             config,
@@ -258,6 +259,11 @@ impl<L: Link> BusControl<L> {
         &self.link
     }
 
+    /// The link, mutably.
+    pub const fn link_mut(&mut self) -> &mut L {
+        &mut self.link
+    }
+
     /// Ends the run on the link ([`Link::finish`]).
     ///
     /// # Errors
@@ -279,7 +285,9 @@ impl<L: Link> BusControl<L> {
             self.cards[k] = counter;
             let frame = match readings {
                 Readings::Counts(d) => {
-                    let z = |a: &sotl_firmware::ApproachDemand| ZoneCounts::saturating(a.approaching, a.near, a.stopped);
+                    let z = |a: &sotl_firmware::ApproachDemand| {
+                        ZoneCounts::saturating(a.approaching, a.near, a.stopped)
+                    };
                     let demand = d.get(k).copied().unwrap_or_default();
                     detector_counts::Repr {
                         node,
@@ -318,7 +326,9 @@ impl<L: Link> BusControl<L> {
         match message {
             Message::LampState(l) => self.on_lamps(&l),
             Message::FaultReport(r) => {
-                self.stats.rx.record(&Ok(Received { message, freshness: sotl_protocol::Freshness::Unprotected }));
+                self.stats
+                    .rx
+                    .record(&Ok(Received { message, freshness: sotl_protocol::Freshness::Unprotected }));
                 if r.active {
                     self.stats.faults_raised += 1;
                     match r.code {
@@ -329,12 +339,16 @@ impl<L: Link> BusControl<L> {
                 }
             }
             Message::Status(_) => {
-                self.stats.rx.record(&Ok(Received { message, freshness: sotl_protocol::Freshness::Unprotected }));
+                self.stats
+                    .rx
+                    .record(&Ok(Received { message, freshness: sotl_protocol::Freshness::Unprotected }));
                 self.stats.status_frames += 1;
             }
             // Another master's or card's frames: valid traffic, not for the lamp drivers.
-            Message::Sync(_) | Message::DetectorCounts(_) | Message::LoopPresence(_) => {
-                self.stats.rx.record(&Ok(Received { message, freshness: sotl_protocol::Freshness::Unprotected }));
+            _ => {
+                self.stats
+                    .rx
+                    .record(&Ok(Received { message, freshness: sotl_protocol::Freshness::Unprotected }));
             }
         }
     }
@@ -350,7 +364,11 @@ impl<L: Link> BusControl<L> {
             Err(SequenceError::Stale { expected, received }) => {
                 Err(RxError::Stale { function: lamp_state::Repr::FUNCTION, node: l.node, expected, received })
             }
-            Err(_) => Err(RxError::Repeated { function: lamp_state::Repr::FUNCTION, node: l.node, counter: l.counter }),
+            Err(_) => Err(RxError::Repeated {
+                function: lamp_state::Repr::FUNCTION,
+                node: l.node,
+                counter: l.counter,
+            }),
         };
         self.stats.rx.record(&outcome);
         if outcome.is_err() {

@@ -23,7 +23,9 @@ use std::time::{Duration, Instant as WallClock, SystemTime};
 
 use embedded_can::blocking::Can as _;
 use sotl_bus::candump::{CandumpTap, CandumpWriter, Timestamp};
-use sotl_bus::{BusConfig, BusTime, EndpointConfig, EndpointId, Probability, SocketCan, SocketCanError, VirtualBus};
+use sotl_bus::{
+    BusConfig, BusTime, EndpointConfig, EndpointId, Probability, SocketCan, SocketCanError, VirtualBus,
+};
 use sotl_protocol::{CanFrame, Node as NodeId};
 
 use crate::bus_control::{Link, Wait};
@@ -87,7 +89,11 @@ impl VirtualLink {
     /// # Errors
     /// [`SimError::Config`] for a loss outside `[0, 1]`, [`SimError::Io`] when the candump file
     /// cannot be created.
-    pub fn new(hosts: Vec<NodeHost>, late_ms: u32, options: &VirtualOptions) -> Result<VirtualLink, SimError> {
+    pub fn new(
+        hosts: Vec<NodeHost>,
+        late_ms: u32,
+        options: &VirtualOptions,
+    ) -> Result<VirtualLink, SimError> {
         let loss = Probability::new(options.frame_loss)
             .ok_or_else(|| SimError::Config(format!("frame loss {} is not in [0, 1]", options.frame_loss)))?;
         let mut bus = VirtualBus::new(BusConfig::DEFAULT.with_seed(options.seed).with_loss(loss));
@@ -328,7 +334,11 @@ impl SocketCanLink {
     ///
     /// # Errors
     /// [`SimError::Control`] when the interface cannot be opened, [`SimError::Io`] for the log.
-    pub fn open(interface: &str, lamp_timeout: Duration, candump: Option<&Path>) -> Result<SocketCanLink, SimError> {
+    pub fn open(
+        interface: &str,
+        lamp_timeout: Duration,
+        candump: Option<&Path>,
+    ) -> Result<SocketCanLink, SimError> {
         let sock = SocketCan::open(interface).map_err(|e| SimError::Control(e.to_string()))?;
         let log = match candump {
             Some(p) => Some(CandumpWriter::new(BufWriter::new(File::create(p)?), interface)),
@@ -351,7 +361,13 @@ impl SocketCanLink {
     ///
     /// # Errors
     /// [`SimError::Control`] when a process cannot be started or exits before it is ready.
-    pub fn spawn(&mut self, bin: &Path, procs: usize, nodes: &[NodeId], args: &[String]) -> Result<(), SimError> {
+    pub fn spawn(
+        &mut self,
+        bin: &Path,
+        procs: usize,
+        nodes: &[NodeId],
+        args: &[String],
+    ) -> Result<(), SimError> {
         let procs = procs.clamp(1, nodes.len().max(1));
         let per = nodes.len().div_ceil(procs);
         let mut children = Children { procs: Vec::new() };

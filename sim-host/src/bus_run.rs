@@ -16,7 +16,7 @@ use std::time::{Duration, Instant as WallClock};
 use clap::Args;
 use sotl_protocol::RxStats;
 
-use crate::bus_control::{BusControl, BusControlConfig, BusStats, Borrowed, check_counts_fit};
+use crate::bus_control::{Borrowed, BusControl, BusControlConfig, BusStats, check_counts_fit};
 use crate::bus_link::{SocketCanLink, VirtualLink, VirtualOptions};
 use crate::config::{Detectors, RunConfig};
 use crate::error::SimError;
@@ -146,7 +146,11 @@ impl fmt::Display for BusReport {
         writeln!(f, "bus_frames        sent {} received {} by the master", m.sent, m.received)?;
         if let Some(w) = &self.wire {
             let load = if self.bus_ns > 0 { w.busy_ns as f64 / self.bus_ns as f64 } else { 0.0 };
-            writeln!(f, "bus_wire          {} transmitted, {} lost, load {:.3}", w.transmitted, w.lost, load)?;
+            writeln!(
+                f,
+                "bus_wire          {} transmitted, {} lost, load {:.3}",
+                w.transmitted, w.lost, load
+            )?;
         }
         writeln!(
             f,
@@ -198,7 +202,11 @@ impl BusArgs {
     /// # Errors
     /// [`SimError`] for a bad configuration, an option the controller side does not support,
     /// or a failing bus.
-    pub fn run(&self, config: &RunConfig, keep_series: bool) -> Result<(RunOutput, Option<BusReport>), SimError> {
+    pub fn run(
+        &self,
+        config: &RunConfig,
+        keep_series: bool,
+    ) -> Result<(RunOutput, Option<BusReport>), SimError> {
         match self.kind()? {
             BusKind::Direct => {
                 if self.candump.is_some() || self.faults() {
@@ -215,7 +223,8 @@ impl BusArgs {
             BusKind::SocketCan(iface) => {
                 if self.faults() {
                     return Err(SimError::Config(
-                        "--frame-loss and --node-restart are played on the virtual bus (--bus virtual)".into(),
+                        "--frame-loss and --node-restart are played on the virtual bus (--bus virtual)"
+                            .into(),
                     ));
                 }
                 let (out, report) = run_socketcan(config, &iface, self, keep_series)?;
@@ -255,15 +264,17 @@ fn master_config(config: &RunConfig, args: &BusArgs, period_ms: u16) -> BusContr
 /// # Errors
 /// [`SimError`] for a bad configuration, or a run that fails its checks (a silent node in a
 /// fault-free run, a conflict).
-pub fn run_virtual(config: &RunConfig, args: &BusArgs, keep_series: bool) -> Result<(RunOutput, BusReport), SimError> {
+pub fn run_virtual(
+    config: &RunConfig,
+    args: &BusArgs,
+    keep_series: bool,
+) -> Result<(RunOutput, BusReport), SimError> {
     let (spec, nodes) = prepare(config)?;
     let hosts_wanted = args.virtual_hosts.clamp(1, nodes.len().max(1));
     let per = nodes.len().div_ceil(hosts_wanted).max(1);
     let options = NodeOptions::VIRTUAL;
-    let hosts = nodes
-        .chunks(per)
-        .map(|share| NodeHost::new(&spec, share, options))
-        .collect::<Result<Vec<_>, _>>()?;
+    let hosts =
+        nodes.chunks(per).map(|share| NodeHost::new(&spec, share, options)).collect::<Result<Vec<_>, _>>()?;
     let link = VirtualLink::new(
         hosts,
         options.detector_timeout_ms + 10,
@@ -291,8 +302,7 @@ pub fn run_virtual(config: &RunConfig, args: &BusArgs, keep_series: bool) -> Res
         wire: Some(link.bus().stats()),
         bus_ns: link.bus().now().as_nanos(),
     };
-    let mut link_close = control;
-    link_close.link_mut().close()?;
+    control.link_mut().close()?;
     Ok((out, report))
 }
 
@@ -337,8 +347,14 @@ pub fn run_socketcan(
     let mut control = BusControl::new(link, nodes.len(), master_config(config, args, 0))?;
     let out = run_with(config, Borrowed(&mut control), keep_series)?;
     control.finish().map_err(|e| SimError::Control(e.to_string()))?;
-    let report =
-        BusReport { kind: format!("socketcan:{iface}"), master: *control.stats(), host: None, node_rx: None, wire: None, bus_ns: 0 };
+    let report = BusReport {
+        kind: format!("socketcan:{iface}"),
+        master: *control.stats(),
+        host: None,
+        node_rx: None,
+        wire: None,
+        bus_ns: 0,
+    };
     Ok((out, report))
 }
 
@@ -384,22 +400,41 @@ pub struct BenchLine {
     pub path: String,
     /// Ticks per measured run.
     pub ticks: u32,
-    /// Every run's ticks per second.
+    /// Every run's ticks per second (wall clock).
     pub rates: Vec<f64>,
+    /// Every run's ticks per CPU-second of this thread (in-process paths, Linux), which other
+    /// processes on a shared machine do not distort.
+    pub cpu_rates: Vec<f64>,
 }
 
 impl BenchLine {
-    /// The median rate.
+    /// The median wall-clock rate.
     #[must_use]
     pub fn median(&self) -> f64 {
-        let mut v = self.rates.clone();
-        v.sort_by(f64::total_cmp);
-        match v.len() {
-            0 => 0.0,
-            n if n % 2 == 1 => v[n / 2],
-            n => f64::midpoint(v[n / 2 - 1], v[n / 2]),
-        }
+        median(&self.rates)
     }
+
+    /// The median CPU-time rate, `None` when not measured.
+    #[must_use]
+    pub fn cpu_median(&self) -> Option<f64> {
+        (!self.cpu_rates.is_empty()).then(|| median(&self.cpu_rates))
+    }
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => 0.0,
+        n if n % 2 == 1 => v[n / 2],
+        n => f64::midpoint(v[n / 2 - 1], v[n / 2]),
+    }
+}
+
+/// CPU time of the calling thread, ns (Linux `schedstat`).
+fn thread_cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
 }
 
 /// Measures `args`'s run on every path, checking on the way that all of them give the same
@@ -419,17 +454,21 @@ pub fn bench(args: &BenchBusArgs) -> Result<Vec<BenchLine>, SimError> {
     let mut lines = Vec::new();
     let reference = run(&config, false)?.summary;
     let mut time = |path: &str, cfg: &RunConfig, f: &dyn Fn(&RunConfig) -> Result<RunOutput, SimError>| {
-        let mut rates = Vec::new();
+        let (mut rates, mut cpu_rates) = (Vec::new(), Vec::new());
+        let in_process = !path.starts_with("socketcan");
         for _ in 0..repeats {
-            let start = WallClock::now();
+            let (start, cpu0) = (WallClock::now(), thread_cpu_ns());
             let out = f(cfg)?;
             let wall = start.elapsed().as_secs_f64();
+            if let (true, Some(c0), Some(c1)) = (in_process, cpu0, thread_cpu_ns()) {
+                cpu_rates.push(f64::from(cfg.ticks) / ((c1.saturating_sub(c0)) as f64 / 1e9).max(1e-9));
+            }
             if cfg.ticks == config.ticks && out.summary != reference {
                 return Err(SimError::Control(format!("{path}: results differ from the direct path")));
             }
             rates.push(f64::from(cfg.ticks) / wall.max(1e-9));
         }
-        lines.push(BenchLine { path: path.to_owned(), ticks: cfg.ticks, rates });
+        lines.push(BenchLine { path: path.to_owned(), ticks: cfg.ticks, rates, cpu_rates });
         Ok::<(), SimError>(())
     };
     time("direct", &config, &|c| run(c, false))?;
@@ -455,4 +494,40 @@ pub fn bench(args: &BenchBusArgs) -> Result<Vec<BenchLine>, SimError> {
         })?;
     }
     Ok(lines)
+}
+
+/// `sotl-sim bench-bus`: measures and prints one line per path, and the bus's cost over direct.
+///
+/// # Errors
+/// As [`bench`].
+pub fn print_bench(args: &BenchBusArgs) -> Result<(), SimError> {
+    println!(
+        "bench-bus: experiment {}, {}, {} cars, 100 intersections, {} detectors, median of {} runs",
+        args.experiment,
+        args.method,
+        args.cars,
+        if args.loops { "loop" } else { "ideal" },
+        args.repeats.max(1)
+    );
+    let lines = bench(args)?;
+    let direct = lines.first().map(|l| (l.median(), l.cpu_median()));
+    for l in &lines {
+        let cpu = l.cpu_median().map_or_else(|| "n/a".to_owned(), |c| format!("{c:.0}"));
+        let ratio = direct.map_or(String::new(), |(d, dc)| {
+            let wall = d / l.median().max(1e-9);
+            match (dc, l.cpu_median()) {
+                (Some(dc), Some(c)) => format!("  cost x{wall:.2} wall, x{:.2} CPU", dc / c.max(1e-9)),
+                _ => format!("  cost x{wall:.2} wall"),
+            }
+        });
+        println!(
+            "  {:<16} {:>6} ticks/run  {:>10.0} ticks/s wall  {:>10} ticks/CPU-s{ratio}",
+            l.path,
+            l.ticks,
+            l.median(),
+            cpu
+        );
+    }
+    println!("  every path gave the direct path's results");
+    Ok(())
 }

@@ -13,6 +13,11 @@
 //! - [`metrics`]: per-tick [`TickMetrics`] and per-run [`RunSummary`].
 //! - [`run`](mod@run), [`sweep`], [`plot`]: one run, the paper's sweeps (parallel,
 //!   deterministic), their CSV and figures.
+//! - Over the bus: [`bus_control`] (the [`SignalControl`] that plays detector cards and lamp
+//!   drivers on CAN), [`bus_link`] (the in-process virtual bus, SocketCAN), [`node_host`] (the
+//!   boards' controller node for many intersections, what `sotl-node` runs), [`node_spec`]
+//!   (what a node must know of a run), [`node_restart`], [`bus_run`] (`--bus` and friends, the
+//!   throughput bench), [`candump_decode`] (candump logs decoded with the DBC).
 //!
 //! ## Example
 //! ```
@@ -27,6 +32,10 @@
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod bus_control;
+pub mod bus_link;
+pub mod bus_run;
+pub mod candump_decode;
 pub mod cell_info;
 pub mod config;
 pub mod control;
@@ -35,6 +44,9 @@ pub mod error;
 pub mod layout;
 pub mod local_control;
 pub mod metrics;
+pub mod node_host;
+pub mod node_restart;
+pub mod node_spec;
 pub mod plot;
 pub mod run;
 pub mod seed;

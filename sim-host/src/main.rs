@@ -35,6 +35,10 @@ enum Command {
     Sweep(SweepArgs),
     /// Car-steps per second per core, and the wall time of the full reproduction.
     Bench(BenchArgs),
+    /// Decodes a candump -L log with the DBC (protocol/sotl.dbc) into readable lines.
+    CandumpDecode(sotl_sim::candump_decode::DecodeArgs),
+    /// Ticks per second with the controllers direct, over the virtual bus, and over SocketCAN.
+    BenchBus(sotl_sim::bus_run::BenchBusArgs),
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -258,6 +262,9 @@ struct RunArgs {
     /// Write the per-tick series to this CSV file.
     #[arg(long)]
     series: Option<PathBuf>,
+    /// The controllers over CAN (`--bus`, `--candump`, `--frame-loss`, `--node-restart`, ...).
+    #[command(flatten)]
+    bus: sotl_sim::bus_run::BusArgs,
 }
 
 #[derive(Args, Debug)]
@@ -317,6 +324,15 @@ fn main() -> Result<()> {
         Command::Run(a) => cmd_run(&a),
         Command::Sweep(a) => cmd_sweep(&a),
         Command::Bench(a) => cmd_bench(&a),
+        Command::CandumpDecode(a) => {
+            let summary = sotl_sim::candump_decode::run_decode(&a)?;
+            eprintln!("{summary}");
+            if a.strict && !summary.clean() {
+                bail!("the log has frames the DBC or the protocol refuse");
+            }
+            Ok(())
+        }
+        Command::BenchBus(a) => sotl_sim::bus_run::print_bench(&a).map_err(Into::into),
     }
 }
 
@@ -328,7 +344,7 @@ fn cmd_run(a: &RunArgs) -> Result<()> {
     let method = parse_method(&a.method)?;
     let cfg = a.model.config(method, a.cars, a.seed)?;
     let start = WallClock::now();
-    let out = run(&cfg, a.series.is_some())?;
+    let (out, bus) = a.bus.run(&cfg, a.series.is_some())?;
     let wall = start.elapsed().as_secs_f64();
     if let (Some(path), Some(series)) = (&a.series, &out.series) {
         let f = File::create(path).with_context(|| format!("creating {}", path.display()))?;
@@ -349,6 +365,10 @@ fn cmd_run(a: &RunArgs) -> Result<()> {
     println!("trips             {}", s.trips);
     println!("car_steps         {}", s.car_steps);
     println!("wall_s            {wall:.3}");
+    if let Some(report) = bus {
+        // On stderr: the summary above is the direct path's, byte for byte.
+        eprintln!("{report}");
+    }
     Ok(())
 }
 

@@ -13,7 +13,6 @@
 //! changes a lamp in normal operation. A node brought up again after a restart
 //! ([`NodeHost::restart`]) goes through [`NodeOptions::restart_startup`] first, as a cabinet does.
 
-use embedded_can::Frame;
 use sotl_board_node::control::{ControlCore, CoreConfig};
 use sotl_board_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_bus::Filter;
@@ -114,11 +113,20 @@ impl NodeHost {
     pub fn new(spec: &ControlSpec, ids: &[NodeId], options: NodeOptions) -> Result<NodeHost, SimError> {
         let layout = spec.layout()?;
         let controllers = spec.controllers()?;
-        let mut host = NodeHost { nodes: Vec::with_capacity(ids.len()), slot: [u8::MAX; 128], stats: HostStats::default(), options };
+        let mut host = NodeHost {
+            nodes: Vec::with_capacity(ids.len()),
+            slot: [u8::MAX; 128],
+            stats: HostStats::default(),
+            options,
+        };
         for &id in ids {
-            let index = index_of(id)
-                .filter(|&i| i < controllers.len())
-                .ok_or_else(|| SimError::Config(format!("node {} is no intersection of this grid ({} intersections)", id.get(), controllers.len())))?;
+            let index = index_of(id).filter(|&i| i < controllers.len()).ok_or_else(|| {
+                SimError::Config(format!(
+                    "node {} is no intersection of this grid ({} intersections)",
+                    id.get(),
+                    controllers.len()
+                ))
+            })?;
             if host.slot[usize::from(id.get())] != u8::MAX {
                 continue;
             }
@@ -202,7 +210,14 @@ impl NodeHost {
         }
     }
 
-    fn feed(&mut self, k: usize, now_ms: u32, frame: &CanFrame, is_sync: bool, out: &mut impl FnMut(CanFrame)) {
+    fn feed(
+        &mut self,
+        k: usize,
+        now_ms: u32,
+        frame: &CanFrame,
+        is_sync: bool,
+        out: &mut impl FnMut(CanFrame),
+    ) {
         let Some(h) = self.nodes.get_mut(k) else { return };
         if h.down {
             self.stats.ignored_while_down += 1;

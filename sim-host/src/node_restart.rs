@@ -81,7 +81,11 @@ impl FromStr for NodeRestart {
         }
         match head.split_once('@') {
             Some((node, tick)) => {
-                let node = u8::try_from(num(node)?).ok().and_then(NodeId::new).filter(|n| !n.is_master()).ok_or_else(bad)?;
+                let node = u8::try_from(num(node)?)
+                    .ok()
+                    .and_then(NodeId::new)
+                    .filter(|n| !n.is_master())
+                    .ok_or_else(bad)?;
                 Ok(NodeRestart::Once { node, tick: num(tick)?, down })
             }
             None => {

@@ -278,7 +278,9 @@ impl NodeArgs {
 /// # Errors
 /// [`SimError::Config`] for a malformed list or an address outside `1..=127`.
 pub fn parse_nodes(list: &str) -> Result<Vec<NodeId>, SimError> {
-    let bad = || SimError::Config(format!("node list {list:?}: expected e.g. 1-100 or 1,3,5-9 (addresses 1..=127)"));
+    let bad = || {
+        SimError::Config(format!("node list {list:?}: expected e.g. 1-100 or 1,3,5-9 (addresses 1..=127)"))
+    };
     let addr = |s: &str| -> Result<u8, SimError> {
         s.trim().parse::<u8>().ok().filter(|n| (1..=127).contains(n)).ok_or_else(bad)
     };
@@ -341,7 +343,8 @@ mod tests {
         let mut cfg = RunConfig::paper(Experiment::A, Method::NoCorr, 300, 10, 9);
         cfg.faulty = 0.25;
         let spec = ControlSpec::of(&cfg);
-        let direct = build_controllers(&Layout::new(&cfg.grid).unwrap(), cfg.method, cfg.params, 0.25, 9, 300);
+        let direct =
+            build_controllers(&Layout::new(&cfg.grid).unwrap(), cfg.method, cfg.params, 0.25, 9, 300);
         assert_eq!(spec.controllers().unwrap(), direct.unwrap());
     }
 

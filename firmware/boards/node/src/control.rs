@@ -76,6 +76,17 @@ impl ControlCore {
         let mut rng = SplitMix64::new(config.seed);
         let controller = Controller::new(config.method, config.params, config.site, Instant(0), &mut rng)
             .map_err(CoreError::Params)?;
+        ControlCore::with_controller(config, controller)
+    }
+
+    /// A core whose first tick is tick 0, running `controller` (built elsewhere, e.g. by the
+    /// simulator, whose no-corr offsets and faulty intersections come from the run's own random
+    /// stream) instead of one drawn from `config`'s method, site and seed; the monitor, start-up
+    /// and loops still come from `config`.
+    ///
+    /// # Errors
+    /// [`CoreError::Supervisor`] when the controller's timing would trip the monitor.
+    pub fn with_controller(config: &CoreConfig, controller: Controller) -> Result<ControlCore, CoreError> {
         let supervisor = Supervisor::new(controller, config.monitor, config.startup, config.source)
             .map_err(CoreError::Supervisor)?;
         Ok(ControlCore {

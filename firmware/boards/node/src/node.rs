@@ -157,9 +157,17 @@ impl Node {
     /// # Errors
     /// [`CoreError`] when the controller or monitor refuse the configuration.
     pub fn new(config: &NodeConfig) -> Result<Node, CoreError> {
-        Ok(Node {
+        Ok(Node::with_core(config, ControlCore::new(&config.core)?))
+    }
+
+    /// A node that has seen no frame, around an already built `core` (e.g.
+    /// [`ControlCore::with_controller`]); `config.core` must be the configuration `core` was
+    /// built with (a reset sync reuses its monitor settings).
+    #[must_use]
+    pub fn with_core(config: &NodeConfig, core: ControlCore) -> Node {
+        Node {
             config: *config,
-            core: ControlCore::new(&config.core)?,
+            core,
             sync_rx: E2eChecker::new(E2eConfig::DEFAULT),
             detector_rx: E2eChecker::new(E2eConfig::DEFAULT),
             stats: RxStats::default(),
@@ -180,7 +188,7 @@ impl Node {
             ended: false,
             tx: Deque::new(),
             tx_overflows: 0,
-        })
+        }
     }
 
     /// Handles one received frame at `now_ms`; returns the lamps to drive when it completed a
