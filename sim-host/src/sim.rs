@@ -32,6 +32,8 @@
 
 use core::hint::select_unpredictable;
 
+use rand_core::Rng;
+
 use sotl_firmware::detector::LoopSample;
 use sotl_firmware::{ApproachDemand, Aspect, Demand, Instant, PerGroup};
 
@@ -86,6 +88,8 @@ pub struct Sim<C: SignalControl> {
     /// always hold the same entry.
     occ: Vec<u32>,
     order: Vec<u32>,
+    /// Ids of the cars that left during this tick (reused buffer).
+    gone: Vec<u32>,
     zones: Vec<u64>,
     demands: Vec<Demand>,
     samples: Vec<PerGroup<LoopSample>>,
@@ -152,6 +156,7 @@ impl<C: SignalControl> Sim<C> {
             zones: vec![0; APPROACH_TABLE],
             cars: Vec::with_capacity(config.cars as usize),
             order: Vec::with_capacity(config.cars as usize),
+            gone: Vec::new(),
             demands: vec![Demand::default(); n],
             samples: vec![PerGroup::default(); n],
             loop_slots,
@@ -233,9 +238,6 @@ impl<C: SignalControl> Sim<C> {
         }
         shuffle(&mut self.order, &mut self.order_rng);
         let sums = self.move_cars();
-        if sums.left > 0 {
-            self.remove_gone();
-        }
         let entered = self.inflow();
         let metrics = sums.finish(self.tick, self.car_count(), entered);
         self.tick += 1;
@@ -269,13 +271,15 @@ impl<C: SignalControl> Sim<C> {
             p_turn: self.p_turn,
             turn_keep: self.turn_keep,
         };
-        let (moved, left) = if self.p_turn > 0 {
+        let mut gone = std::mem::take(&mut self.gone);
+        let moved = if self.p_turn > 0 {
             step.drive::<true>(
                 &self.order,
                 &mut self.cars,
                 &mut self.occ,
                 &mut self.zones,
                 &mut self.turn_rng,
+                &mut gone,
             )
         } else {
             step.drive::<false>(
@@ -284,43 +288,35 @@ impl<C: SignalControl> Sim<C> {
                 &mut self.occ,
                 &mut self.zones,
                 &mut self.turn_rng,
+                &mut gone,
             )
         };
+        let left = u32::try_from(gone.len()).unwrap_or(u32::MAX);
+        if !gone.is_empty() {
+            // Largest index first, so each swap brings in a car still in the world.
+            gone.sort_unstable_by(|a, b| b.cmp(a));
+            for &k in &gone {
+                self.cars.swap_remove(k as usize);
+            }
+            gone.clear();
+            self.order.clear();
+            self.order.extend(0..u32::try_from(self.cars.len()).unwrap_or(u32::MAX));
+        }
+        self.gone = gone;
         let mut sums = TickSums { left, ..TickSums::default() };
-        // Branch-free (a car that left counts zero), so the loop vectorises.
         let (mut speed, mut stopped, mut wait) = (0u64, 0u64, 0u64);
         for car in &self.cars {
-            let live = u64::from(car.cell != GONE);
-            speed += live * u64::from(car.speed);
-            stopped += live * u64::from(car.speed == 0);
-            wait += live * u64::from(car.wait);
+            speed += u64::from(car.speed);
+            stopped += u64::from(car.speed == 0);
+            wait += u64::from(car.wait);
         }
-        sums.cars = self.car_count() - left;
+        sums.cars = self.car_count();
         sums.speed = speed;
         sums.stopped = u32::try_from(stopped).unwrap_or(u32::MAX);
         sums.wait = wait;
         let updated = u64::from(sums.cars) + u64::from(left);
         sums.lost = updated * u64::from(SCALE) - moved;
         sums
-    }
-
-    /// Drops the cars that left; the last car takes each free index.
-    fn remove_gone(&mut self) {
-        let mut i = 0;
-        while i < self.cars.len() {
-            if self.cars[i].cell == GONE {
-                self.cars.swap_remove(i);
-                if let Some(moved) = self.cars.get(i)
-                    && moved.cell != GONE
-                {
-                    // The occupancy grid holds cells, not car ids: nothing to renumber.
-                }
-            } else {
-                i += 1;
-            }
-        }
-        self.order.clear();
-        self.order.extend(0..u32::try_from(self.cars.len()).unwrap_or(u32::MAX));
     }
 
     /// The gates: each is chosen with its direction's share; a chosen gate with a free entry
@@ -492,7 +488,7 @@ struct Step<'a> {
 
 impl Step<'_> {
     /// Runs the car procedure for every car of `order`; returns the distance moved by all cars
-    /// (in [`SCALE`] units) and the number that left the world (marked [`GONE`]).
+    /// (in [`SCALE`] units). Cars that left the world are marked [`GONE`] and listed in `gone`.
     ///
     /// The working set is small on purpose (cell info and occupancy 4 bytes per cell, cars 12
     /// bytes): the paper's grid fits the L1 cache. The patch ahead is the next index except on a
@@ -507,11 +503,11 @@ impl Step<'_> {
         occ: &mut [u32],
         zones: &mut [u64],
         turn_rng: &mut Pcg64Mcg,
-    ) -> (u64, u32) {
+        gone: &mut Vec<u32>,
+    ) -> u64 {
         let (a, max, omega) = (self.a, SCALE, self.omega);
         let mut moved_sum = 0u64;
-        let mut left = 0u32;
-        for &k in order {
+        for &k in order.iter() {
             let Some(car) = cars.get_mut(k as usize) else { continue };
             let mut cell = car.cell;
             let mut info = self.info[cell as usize];
@@ -558,7 +554,7 @@ impl Step<'_> {
                 occ[self.twin[cell as usize] as usize] = FREE;
                 zones[info.approach() as usize] -= old;
                 car.cell = GONE;
-                left += 1;
+                gone.push(k);
                 continue;
             }
             // Whether or not the car changes patch, the same stores run (selected by a mask):
@@ -576,7 +572,7 @@ impl Step<'_> {
             car.cell = new_cell;
             car.frac = select_unpredictable(cross, frac - max, frac) as u16;
         }
-        (moved_sum, left)
+        moved_sum
     }
 }
 
@@ -596,7 +592,6 @@ fn zone_delta(info: CellInfo, stopped: bool, omega: u32) -> u64 {
 /// A uniform Fisher–Yates shuffle; two 32-bit draws from each 64-bit output, each mapped to its
 /// range by Lemire's multiply-shift (bias below `n / 2³²`, i.e. < 10⁻⁶ for the paper's sizes).
 fn shuffle(order: &mut [u32], rng: &mut Pcg64Mcg) {
-    use rand_core::Rng;
     let mut i = order.len();
     while i > 1 {
         let r = rng.next_u64();
@@ -618,7 +613,6 @@ trait NextBit {
 
 impl NextBit for Pcg64Mcg {
     fn next_u32_bit(&mut self) -> bool {
-        use rand_core::Rng;
         self.next_u32() & 1 == 1
     }
 }
