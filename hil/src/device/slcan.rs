@@ -38,6 +38,8 @@ enum Event {
 pub struct Slcan {
     path: PathBuf,
     writer: Box<dyn Write + Send>,
+    /// The socket, to shut down on drop (the reader thread holds a clone).
+    socket: Option<UnixStream>,
     events: Receiver<Event>,
     epoch: Instant,
     bad_lines: u32,
@@ -94,6 +96,7 @@ impl Slcan {
     pub fn open(path: &Path, connect_timeout: Duration) -> Result<Slcan, DeviceError> {
         let open_err = |source| DeviceError::Open { what: path.display().to_string(), source };
         let is_char_device = std::fs::metadata(path).is_ok_and(|m| m.file_type().is_char_device());
+        let mut socket = None;
         let (reader, writer): (Box<dyn Read + Send>, Box<dyn Write + Send>) = if is_char_device {
             let file = OpenOptions::new().read(true).write(true).open(path).map_err(open_err)?;
             let mut t = rustix::termios::tcgetattr(&file).map_err(|e| open_err(e.into()))?;
@@ -111,11 +114,13 @@ impl Slcan {
                     Err(_) => std::thread::sleep(Duration::from_millis(20)),
                 }
             };
+            socket = Some(stream.try_clone().map_err(open_err)?);
             (Box::new(stream.try_clone().map_err(open_err)?), Box::new(stream))
         };
         let mut link = Slcan {
             path: path.to_owned(),
             writer,
+            socket,
             events: spawn_reader(reader),
             epoch: Instant::now(),
             bad_lines: 0,
@@ -150,6 +155,14 @@ impl Slcan {
     #[must_use]
     pub const fn bad_lines(&self) -> u32 {
         self.bad_lines
+    }
+}
+
+impl Drop for Slcan {
+    fn drop(&mut self) {
+        if let Some(s) = &self.socket {
+            let _ = s.shutdown(std::net::Shutdown::Both);
+        }
     }
 }
 

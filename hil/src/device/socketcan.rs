@@ -137,7 +137,7 @@ pub(crate) mod tests {
             VirtualBusLink { bus, harness, node_port, node: Box::new(Node::new(config).unwrap()), now_ms: 0 }
         }
 
-        /// One delivery round, the node's frames received and answered, another round.
+        /// A delivery round, the node's frames received and answered.
         fn settle(&mut self) {
             use embedded_can::nb::Can;
             self.bus.deliver().unwrap();
@@ -145,10 +145,14 @@ pub(crate) mod tests {
                 let _ = self.node.receive(self.now_ms, &f, PerGroup::default);
             }
             let _ = self.node.poll(self.now_ms);
+            // One round per frame: the node's frames keep their transmit order (a board sends
+            // them one at a time from its queue), rather than contending in one round, where
+            // arbitration would put the lamp state (0x100 + node) before the status (0x280 +
+            // node).
             while let Some(f) = self.node.poll_transmit() {
                 self.node_port.transmit(&f).unwrap();
+                self.bus.deliver().unwrap();
             }
-            self.bus.deliver().unwrap();
         }
     }
 
@@ -179,6 +183,36 @@ pub(crate) mod tests {
         fn now(&self) -> Duration {
             Duration::from_millis(u64::from(self.now_ms))
         }
+    }
+
+    /// The lock-step scenarios of the suite over the CAN adapter on the virtual bus: the same
+    /// recording as the in-process device, frame for frame.
+    #[test]
+    fn the_can_adapter_plays_the_suite_like_the_in_process_device() {
+        use crate::device::inproc::InProcess;
+        use crate::player::play;
+        use crate::scenario::Scenario;
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+        let mut played = 0;
+        for name in
+            ["sotl-request", "sotl-platoon-cuts", "counts-sotl-request", "fault-bad-frames", "fault-card"]
+        {
+            let s = Scenario::load(&dir.join(format!("{name}.toml"))).unwrap();
+            let mut bus = SocketCanDevice::new(VirtualBusLink::new(&s.node.config));
+            let over_bus = play(&s, &mut bus).unwrap();
+            let direct = play(&s, &mut InProcess::new(&s.node.config).unwrap()).unwrap();
+            assert_eq!(over_bus.lamps, direct.lamps, "{name}");
+            let frames = |r: &crate::recording::Recording| {
+                r.frames.iter().map(|f| (f.tick, f.frame)).collect::<Vec<_>>()
+            };
+            let (a, b) = (frames(&over_bus), frames(&direct));
+            if let Some(i) = (0..a.len().min(b.len())).find(|&i| a[i] != b[i]) {
+                panic!("{name}: frame {i}: bus {:?} direct {:?}", a.get(i), b.get(i));
+            }
+            assert_eq!(over_bus, direct, "{name}");
+            played += 1;
+        }
+        assert_eq!(played, 5);
     }
 
     #[test]

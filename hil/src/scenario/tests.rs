@@ -1,1 +1,314 @@
-//! Parsing and checking scenario files: the typed errors.
+//! Parsing and checking scenario files: what a good file compiles to, and a typed error (never a
+//! panic) for each kind of mistake.
+
+use super::*;
+use sotl_firmware::Ticks;
+use sotl_protocol::{Aspect, FaultCode};
+
+const BASE: &str = r#"
+[node]
+id = 7
+method = "sotl-request"
+input = "presence"
+
+[run]
+ticks = 20
+"#;
+
+const EXPECT: &str = r#"
+[[expect]]
+kind = "no-conflict"
+"#;
+
+fn parse(extra: &str) -> Result<Scenario, ScenarioError> {
+    Scenario::from_toml(&format!("{BASE}{extra}{EXPECT}"), "t")
+}
+
+#[test]
+fn a_good_file_compiles_to_its_plan() {
+    let s = parse(
+        r#"
+[[presence]]
+approach = "B"
+loop = "entry"
+from = 0
+until = 10
+every = 4
+width = 2
+
+[[presence]]
+approach = "A"
+loop = "stop"
+at = [3, 15]
+
+[[fault]]
+kind = "stuck-on"
+approach = "A"
+loop = "near"
+from = 12
+
+[[fault]]
+kind = "missing-detector"
+at = [5]
+width = 2
+
+[[fault]]
+kind = "replay"
+frame = "sync"
+age = 1
+at = [9]
+
+[[expect]]
+kind = "switch"
+at = 12
+group = "A"
+to = "yellow"
+"#,
+    )
+    .unwrap();
+    assert_eq!(s.name, "t");
+    assert_eq!(s.node.args, ["node=7", "method=sotl-request", "detectors=presence"]);
+    assert_eq!(s.node.method, Method::SotlRequest);
+    assert_eq!((s.run.ticks, s.run.tick_ms, s.run.reply_timeout_ms), (20, 100, 3500));
+    let b_entry = |t: usize| s.plan[t].presence.get(Group::B, LoopKind::Entry);
+    assert_eq!(
+        (0..10).map(b_entry).collect::<Vec<_>>(),
+        [true, true, false, false, true, true, false, false, true, true]
+    );
+    assert!(!b_entry(10));
+    assert!(
+        s.plan[3].presence.get(Group::A, LoopKind::StopLine)
+            && !s.plan[4].presence.get(Group::A, LoopKind::StopLine)
+    );
+    assert!(
+        !s.plan[11].presence.get(Group::A, LoopKind::Near)
+            && s.plan[19].presence.get(Group::A, LoopKind::Near)
+    );
+    assert!(s.plan[5].withhold_detector && s.plan[6].withhold_detector && !s.plan[7].withhold_detector);
+    assert_eq!(s.plan[9].replay_sync, Some(1));
+    assert_eq!(s.expectations.len(), 2);
+    assert_eq!(s.expectations[0].name, "switch #1");
+    assert_eq!(s.expectations[0].check, Check::Switch { at: 12, group: Group::A, to: Aspect::Yellow });
+}
+
+#[test]
+fn parameter_overrides_reach_the_node_configuration() {
+    let s = Scenario::from_toml(
+        &format!(
+            r#"
+[node]
+id = 3
+method = "cut-off"
+input = "counts"
+heartbeat_ticks = 4
+startup = {{ flash = 2, all_red = 1 }}
+[node.params]
+lambda = 5
+yellow = 2
+max_green = 60
+[node.loops]
+max_presence = 30
+[run]
+ticks = 10
+{EXPECT}"#
+        ),
+        "t",
+    )
+    .unwrap();
+    let c = s.node.config;
+    assert_eq!(s.node.input, Input::Counts);
+    assert_eq!(
+        (c.core.params.lambda, c.core.params.yellow, c.core.params.max_green),
+        (5, Ticks(2), Some(Ticks(60)))
+    );
+    assert_eq!((c.core.startup.flash, c.core.startup.all_red, c.heartbeat_ticks), (Ticks(2), Ticks(1), 4));
+    assert_eq!(c.core.loops.loops.max_presence, Some(Ticks(30)));
+    assert_eq!(c.core.loops.recall, sotl_firmware::detector::recall_for(&c.core.params));
+}
+
+#[test]
+fn an_unknown_method_is_named_with_the_known_ones() {
+    let e = Scenario::from_toml(&format!("{}{EXPECT}", BASE.replace("sotl-request", "sotl_request")), "t")
+        .unwrap_err();
+    match e {
+        ScenarioError::UnknownMethod { name, known } => {
+            assert_eq!(name, "sotl_request");
+            assert!(known.contains("sotl-platoon") && known.contains("cut-off"));
+        }
+        other => panic!("{other}"),
+    }
+}
+
+#[test]
+fn overlapping_segments_are_refused() {
+    let e = parse(
+        r#"
+[[presence]]
+approach = "B"
+loop = "queue"
+from = 2
+until = 8
+
+[[presence]]
+approach = "B"
+loop = "queue"
+at = [7]
+"#,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&e, ScenarioError::Overlap { first, second, .. } if *first == (2..8) && *second == (7..8)),
+        "{e}"
+    );
+    // The same ticks on another loop are fine.
+    assert!(parse("[[presence]]\napproach = \"B\"\nloop = \"queue\"\nfrom = 2\nuntil = 8\n[[presence]]\napproach = \"B\"\nloop = \"stop\"\nat = [7]\n").is_ok());
+    let e = parse(
+        "[[counts]]\napproach = \"A\"\nfrom = 0\nuntil = 5\napproaching = 3\n[[counts]]\napproach = \"A\"\nfrom = 4\nuntil = 6\n",
+    )
+    .unwrap_err();
+    assert!(matches!(e, ScenarioError::Invalid { .. }), "counts need input = counts: {e}");
+    let e = parse("[[fault]]\nkind = \"bus-silence\"\nfrom = 2\nuntil = 6\n[[fault]]\nkind = \"bus-silence\"\nat = [5]\n").unwrap_err();
+    assert!(matches!(e, ScenarioError::Overlap { .. }), "{e}");
+}
+
+#[test]
+fn ticks_out_of_range_are_refused() {
+    let e = parse("[[presence]]\napproach = \"B\"\nloop = \"entry\"\nat = [3, 20]\n").unwrap_err();
+    assert!(matches!(e, ScenarioError::TickOutOfRange { tick: 20, ticks: 20, .. }), "{e}");
+    let e = parse("[[fault]]\nkind = \"card-fault\"\nfrom = 5\nuntil = 25\n").unwrap_err();
+    assert!(matches!(e, ScenarioError::TickOutOfRange { tick: 24, .. }), "{e}");
+    let e = parse("[[expect]]\nkind = \"switch\"\nat = 20\ngroup = \"A\"\nto = \"red\"\n").unwrap_err();
+    assert!(matches!(e, ScenarioError::TickOutOfRange { tick: 20, .. }), "{e}");
+    let e = parse("[[expect]]\nkind = \"served\"\ngroup = \"A\"\nfrom = 10\nwithin = 15\n").unwrap_err();
+    assert!(matches!(e, ScenarioError::TickOutOfRange { tick: 25, .. }), "{e}");
+    let e = parse("[[fault]]\nkind = \"bus-silence\"\nfrom = 10\n").unwrap_err();
+    assert!(matches!(e, ScenarioError::Invalid { .. }), "a silence over the last tick: {e}");
+}
+
+/// Which error a bad file must give.
+type IsError = fn(&ScenarioError) -> bool;
+
+#[test]
+fn every_other_mistake_is_a_typed_error() {
+    let cases: &[(&str, IsError)] = &[
+        ("not toml = = =", |e| matches!(e, ScenarioError::Syntax { .. })),
+        ("[run2]\nx = 1\n", |e| matches!(e, ScenarioError::Syntax { .. })),
+        ("[[presence]]\napproach = \"C\"\nloop = \"entry\"\nat = [1]\n", |e| {
+            matches!(e, ScenarioError::UnknownName { key: "approach/group", .. })
+        }),
+        ("[[presence]]\napproach = \"A\"\nloop = \"exit\"\nat = [1]\n", |e| {
+            matches!(e, ScenarioError::UnknownName { key: "loop", .. })
+        }),
+        ("[[presence]]\napproach = \"A\"\nloop = \"entry\"\ncolour = \"red\"\nat = [1]\n", |e| {
+            matches!(e, ScenarioError::Syntax { .. })
+        }),
+        ("[[presence]]\napproach = \"A\"\nloop = \"entry\"\nfrom = 5\nuntil = 5\n", |e| {
+            matches!(e, ScenarioError::BadSpan { .. })
+        }),
+        ("[[presence]]\napproach = \"A\"\nloop = \"entry\"\nat = [1]\nfrom = 0\n", |e| {
+            matches!(e, ScenarioError::BadSpan { .. })
+        }),
+        ("[[fault]]\nkind = \"meteor\"\n", |e| matches!(e, ScenarioError::UnknownName { key: "kind", .. })),
+        ("[[fault]]\nkind = \"stuck-on\"\napproach = \"A\"\n", |e| {
+            matches!(e, ScenarioError::Missing { key: "loop", .. })
+        }),
+        ("[[fault]]\nkind = \"corrupt-crc\"\nat = [1]\n", |e| {
+            matches!(e, ScenarioError::Missing { key: "frame", .. })
+        }),
+        ("[[fault]]\nkind = \"corrupt-crc\"\nframe = \"lamp\"\nat = [1]\n", |e| {
+            matches!(e, ScenarioError::UnknownName { key: "frame", .. })
+        }),
+        ("[[fault]]\nkind = \"replay\"\nframe = \"sync\"\nage = 3\nat = [1]\n", |e| {
+            matches!(e, ScenarioError::Invalid { .. })
+        }),
+        ("[[fault]]\nkind = \"missing-detector\"\napproach = \"A\"\nat = [1]\n", |e| {
+            matches!(e, ScenarioError::Invalid { .. })
+        }),
+        ("[[expect]]\nkind = \"telepathy\"\n", |e| {
+            matches!(e, ScenarioError::UnknownName { key: "kind", .. })
+        }),
+        ("[[expect]]\nkind = \"switch\"\nat = 3\ngroup = \"A\"\n", |e| {
+            matches!(e, ScenarioError::Missing { key: "to", .. })
+        }),
+        ("[[expect]]\nkind = \"switch\"\nat = 3\ngroup = \"A\"\nto = \"blue\"\n", |e| {
+            matches!(e, ScenarioError::UnknownName { key: "aspect", .. })
+        }),
+        ("[[expect]]\nkind = \"no-conflict\"\nat = 3\n", |e| matches!(e, ScenarioError::Invalid { .. })),
+        ("[[expect]]\nkind = \"changes\"\nchanges = [{ at = 3, a = \"red\", b = \"red\" }]\n", |e| {
+            matches!(e, ScenarioError::Invalid { .. })
+        }),
+        ("[[expect]]\nkind = \"fault-report\"\ncode = \"bad-luck\"\n", |e| {
+            matches!(e, ScenarioError::UnknownName { key: "code", .. })
+        }),
+        ("[[expect]]\nkind = \"status\"\nfaults = [\"fire\"]\n", |e| {
+            matches!(e, ScenarioError::UnknownName { .. })
+        }),
+        ("[[expect]]\nkind = \"heartbeat\"\nevery = 0\n", |e| {
+            matches!(e, ScenarioError::Missing { key: "every", .. })
+        }),
+        (
+            "[[expect]]\nkind = \"switch\"\ndeliberately_wrong = true\nat = 3\ngroup = \"A\"\nto = \"red\"\n",
+            |e| matches!(e, ScenarioError::Invalid { .. }),
+        ),
+        ("[[expect]]\nkind = \"no-conflict\"\nname = \"no-conflict #2\"\n", |e| {
+            matches!(e, ScenarioError::Invalid { .. })
+        }),
+    ];
+    for (extra, is) in cases {
+        let e = parse(extra).expect_err(extra);
+        assert!(is(&e), "{extra:?} gave {e:?}");
+        assert!(!e.to_string().is_empty());
+    }
+}
+
+#[test]
+fn node_configuration_mistakes_are_typed_errors() {
+    let with =
+        |from: &str, to: &str| Scenario::from_toml(&format!("{}{EXPECT}", BASE.replace(from, to)), "t");
+    assert!(matches!(with("id = 7", "id = 0"), Err(ScenarioError::Invalid { .. })));
+    assert!(matches!(with("id = 7", "id = 200"), Err(ScenarioError::Invalid { .. })));
+    assert!(matches!(
+        with("input = \"presence\"", "input = \"radar\""),
+        Err(ScenarioError::UnknownName { key: "input", .. })
+    ));
+    assert!(matches!(with("ticks = 20", "ticks = 0"), Err(ScenarioError::Invalid { .. })));
+    // The firmware refuses omega = 0.
+    let bad = format!(
+        "{}[node.params]\nomega = 0\n{}{EXPECT}",
+        &BASE[..BASE.find("[run]").unwrap()],
+        &BASE[BASE.find("[run]").unwrap()..]
+    );
+    assert!(
+        matches!(Scenario::from_toml(&bad, "t"), Err(ScenarioError::Config(_))),
+        "{:?}",
+        Scenario::from_toml(&bad, "t")
+    );
+    assert!(matches!(Scenario::from_toml(BASE, "t"), Err(ScenarioError::Missing { key: "expect", .. })));
+    assert!(matches!(
+        Scenario::load(std::path::Path::new("/nonexistent/x.toml")),
+        Err(ScenarioError::Io { .. })
+    ));
+}
+
+#[test]
+fn fault_reports_name_codes_in_kebab_case() {
+    let s = parse("[[expect]]\nkind = \"fault-report\"\ncode = \"detector-stuck-on\"\ndetail = 7\n").unwrap();
+    assert_eq!(
+        s.expectations[0].check,
+        Check::FaultReport { code: FaultCode::DetectorStuckOn, detail: Some(7), active: true, window: 0..20 }
+    );
+}
+
+#[test]
+fn every_suite_file_parses() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            n += 1;
+        }
+    }
+    assert!(n >= 10, "{n} scenario files");
+}
