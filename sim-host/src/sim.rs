@@ -96,6 +96,10 @@ pub struct Sim<C: SignalControl> {
     loop_slots: Vec<[u32; 4]>,
     /// Per approach id: 1 while its light stops cars (red or yellow); entry [`NONE`] stays 0.
     blocked: Vec<u8>,
+    /// `layout.info` and `layout.twin` padded to a power of two entries, so the
+    /// hot loop indexes them, and `occ`, with a mask the compiler can check once.
+    info: Vec<CellInfo>,
+    twin: Vec<u32>,
     gates: Vec<(u32, u64)>,
     order_rng: Pcg64Mcg,
     turn_rng: Pcg64Mcg,
@@ -151,8 +155,23 @@ impl<C: SignalControl> Sim<C> {
         } else {
             Vec::new()
         };
+        // One spare entry past the last cell, rounded up to a power of two.
+        let table = (layout.cells() + 1).next_power_of_two();
         let mut sim = Sim {
-            occ: vec![FREE; layout.cells()],
+            occ: vec![FREE; table],
+            info: {
+                let mut info = layout.info.clone();
+                info.resize(table, CellInfo::PLAIN);
+                info
+            },
+            twin: {
+                let mut twin = layout.twin.clone();
+                twin.extend(
+                    u32::try_from(layout.cells()).unwrap_or(u32::MAX)
+                        ..u32::try_from(table).unwrap_or(u32::MAX),
+                );
+                twin
+            },
             zones: vec![0; APPROACH_TABLE],
             cars: Vec::with_capacity(config.cars as usize),
             order: Vec::with_capacity(config.cars as usize),
@@ -262,9 +281,9 @@ impl<C: SignalControl> Sim<C> {
     /// The car procedure for every car, in this tick's order; then the tick's sums.
     fn move_cars(&mut self) -> TickSums {
         let step = Step {
-            info: &self.layout.info,
+            info: &self.info,
             next: &self.layout.next,
-            twin: &self.layout.twin,
+            twin: &self.twin,
             blocked: &self.blocked,
             a: u32::from(self.accel),
             omega: self.omega,
@@ -507,31 +526,40 @@ impl Step<'_> {
     ) -> u64 {
         let (a, max, omega) = (self.a, SCALE, self.omega);
         let mut moved_sum = 0u64;
-        for &k in order.iter() {
+        // Every table is a power of two long and indexed through `m`: one length check here
+        // instead of one per access (indices are below the table size anyway).
+        let n = occ.len();
+        let m = n - 1;
+        let (info_of, twin_of) = (&self.info[..n], &self.twin[..n]);
+        let occ = &mut occ[..n];
+        let zones = &mut zones[..APPROACH_TABLE];
+        let blocked = &self.blocked[..APPROACH_TABLE];
+        let at = |x: u32| x as usize & m;
+        for &k in order {
             let Some(car) = cars.get_mut(k as usize) else { continue };
             let mut cell = car.cell;
-            let mut info = self.info[cell as usize];
+            let mut info = info_of[at(cell)];
             if TURN && info.is_intersection() && seed::chance(turn_rng, self.p_turn) {
                 // Same patch, crossing road: both cells of the intersection now name the new one.
-                cell = self.twin[cell as usize];
+                cell = twin_of[at(cell)];
                 car.frac = CENTRE;
                 car.speed = (u32::from(car.speed) * self.turn_keep / SCALE) as u16;
                 let e = occupant(cell, u32::from(car.speed));
-                occ[cell as usize] = e;
-                occ[car.cell as usize] = e;
+                occ[at(cell)] = e;
+                occ[at(car.cell)] = e;
                 car.cell = cell;
-                info = self.info[cell as usize];
+                info = info_of[at(cell)];
             }
             let v = u32::from(car.speed);
             let (next, ahead) = if info.is_last() {
                 let n = self.next[cell as usize];
-                (n, if n == EXIT { FREE } else { occ[n as usize] })
+                (n, if n == EXIT { FREE } else { occ[at(n)] })
             } else {
-                (cell + 1, occ[cell as usize + 1])
+                (cell + 1, occ[at(cell + 1)])
             };
             // Red or yellow at the stop line: stop. Else own road ahead: follow; crossing road
             // ahead: stop; nothing (or the open edge): speed up.
-            let red = info.is_stop_line() & (self.blocked[info.approach() as usize] != 0);
+            let red = info.is_stop_line() & (blocked[info.approach() as usize] != 0);
             let own = ahead & CELL_MASK == next;
             // `select_unpredictable` (a conditional move), not branches: with cars in random
             // order, branches on the speed rule would be mispredicted often.
@@ -550,8 +578,8 @@ impl Step<'_> {
             let cross = frac >= max;
             let old = zone_delta(info, v == 0, omega);
             if cross & (next == EXIT) {
-                occ[cell as usize] = FREE;
-                occ[self.twin[cell as usize] as usize] = FREE;
+                occ[at(cell)] = FREE;
+                occ[at(twin_of[at(cell)])] = FREE;
                 zones[info.approach() as usize] -= old;
                 car.cell = GONE;
                 gone.push(k);
@@ -561,12 +589,12 @@ impl Step<'_> {
             // a branch here would be mispredicted whenever speeds are mixed. Off intersections
             // a cell's twin is itself, so the twin stores repeat the plain ones.
             let new_cell = select_unpredictable(cross, next, cell);
-            let new_info = self.info[new_cell as usize];
+            let new_info = info_of[at(new_cell)];
             let e = occupant(new_cell, speed);
-            occ[cell as usize] = FREE;
-            occ[self.twin[cell as usize] as usize] = FREE;
-            occ[new_cell as usize] = e;
-            occ[self.twin[new_cell as usize] as usize] = e;
+            occ[at(cell)] = FREE;
+            occ[at(twin_of[at(cell)])] = FREE;
+            occ[at(new_cell)] = e;
+            occ[at(twin_of[at(new_cell)])] = e;
             zones[info.approach() as usize] -= old;
             zones[new_info.approach() as usize] += zone_delta(new_info, stopped, omega);
             car.cell = new_cell;
