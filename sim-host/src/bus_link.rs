@@ -355,7 +355,7 @@ impl SocketCanLink {
         })
     }
 
-    /// Starts `procs` node processes of `bin` (`sotl-node`) on this interface, serving `nodes`
+    /// Starts `procs` node processes of `bin` (`sotl-node run`) on this interface, serving `nodes`
     /// between them (contiguous shares), each given `args` (the run's [`crate::ControlSpec`]
     /// flags and node options); returns once every one of them is listening.
     ///
@@ -376,6 +376,7 @@ impl SocketCanLink {
         for share in nodes.chunks(per.max(1)) {
             let list = share.iter().map(|n| n.get().to_string()).collect::<Vec<_>>().join(",");
             let child = Command::new(bin)
+                .arg("run")
                 .arg("--bus")
                 .arg(format!("socketcan:{}", self.interface))
                 .arg("--nodes")

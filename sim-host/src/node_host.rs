@@ -21,7 +21,7 @@ use sotl_firmware::safety::supervisor::MonitorSource;
 use sotl_firmware::safety::{MonitorConfig, StartupSequence};
 use sotl_firmware::{Controller, PerGroup, Ticks};
 use sotl_protocol::frames::{detector_counts, loop_presence, sync};
-use sotl_protocol::{CanFrame, Function, Node as NodeId, RxStats};
+use sotl_protocol::{CanFrame, Function, Message, Node as NodeId, RxStats};
 
 use crate::config::Detectors;
 use crate::error::SimError;
@@ -198,24 +198,29 @@ impl NodeHost {
         let raw = id.as_raw();
         let (function, addr) = (raw >> 7, usize::from(raw & 0x7F));
         if raw == 0 {
+            // Decoded once for every node (each still checks the sync stream's counter); a
+            // sync that does not decode goes to each as a frame, so that each counts it.
+            let message = Message::parse(frame).ok();
             for k in 0..self.nodes.len() {
-                self.feed(k, now_ms, frame, true, out);
+                self.feed(k, now_ms, frame, Some(message), out);
             }
         } else if (function == u16::from(Function::DetectorCounts.code())
             || function == u16::from(Function::LoopPresence.code()))
             && let Some(&k) = self.slot.get(addr)
             && k != u8::MAX
         {
-            self.feed(usize::from(k), now_ms, frame, false, out);
+            self.feed(usize::from(k), now_ms, frame, None, out);
         }
     }
 
+    /// Hands `frame` to node `k`; `sync` is `Some(decoded)` for a sync (`Some(None)` when it
+    /// did not decode).
     fn feed(
         &mut self,
         k: usize,
         now_ms: u32,
         frame: &CanFrame,
-        is_sync: bool,
+        sync: Option<Option<Message>>,
         out: &mut impl FnMut(CanFrame),
     ) {
         let Some(h) = self.nodes.get_mut(k) else { return };
@@ -223,9 +228,12 @@ impl NodeHost {
             self.stats.ignored_while_down += 1;
             return;
         }
-        h.node.receive(now_ms, frame, no_pins);
+        match sync {
+            Some(Some(m)) => h.node.receive_message(now_ms, m, no_pins),
+            Some(None) | None => h.node.receive(now_ms, frame, no_pins),
+        };
         let steps = drain(&mut h.node, &mut self.stats, out);
-        if is_sync {
+        if sync.is_some() {
             // A sync that finds the last tick still waiting for its detector frame steps it
             // without one first.
             self.stats.detector_timeouts += steps;

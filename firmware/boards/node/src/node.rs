@@ -199,7 +199,25 @@ impl Node {
         frame: &impl Frame,
         pins: impl FnOnce() -> PerGroup<LoopSample>,
     ) -> Option<Lamps> {
-        let message = match self.check(frame) {
+        match Message::parse(frame) {
+            Ok(message) => self.receive_message(now_ms, message, pins),
+            Err(e) => {
+                self.stats.record(&Err(RxError::Decode(e)));
+                None
+            }
+        }
+    }
+
+    /// [`receive`](Self::receive) for a frame that [`Message::parse`] already decoded (its CRC
+    /// checked): a host that serves several nodes from one interface decodes a broadcast sync
+    /// once. The node still checks the stream's alive counter.
+    pub fn receive_message(
+        &mut self,
+        now_ms: u32,
+        message: Message,
+        pins: impl FnOnce() -> PerGroup<LoopSample>,
+    ) -> Option<Lamps> {
+        let message = match self.check(message) {
             Ok(Some(message)) => {
                 let accepted = Ok(Received { message, freshness: Freshness::Unprotected });
                 self.stats.record(&accepted);
@@ -312,10 +330,9 @@ impl Node {
         if self.period_ms > 0 { 3 * u32::from(self.period_ms) } else { self.config.sync_timeout_ms }
     }
 
-    /// Decodes a frame and, when it is meant for this node, checks its stream's alive counter;
+    /// When a decoded frame is meant for this node, checks its stream's alive counter;
     /// `Ok(None)` for valid traffic of other nodes or functions.
-    fn check(&mut self, frame: &impl Frame) -> Result<Option<Message>, RxError> {
-        let message = Message::parse(frame)?;
+    fn check(&mut self, message: Message) -> Result<Option<Message>, RxError> {
         let ours = |node: NodeId, source: DetectorSource| {
             node == self.config.node && self.config.detectors == source
         };
