@@ -14,6 +14,7 @@
 //! - [`evaluate`]: expectations checked on a recording, one [`evaluate::Outcome`] each.
 //! - [`report`]: terminal, JUnit XML, and the verdict list two devices' runs are compared by.
 //! - [`suite`]: one scenario on one device, with an optional boot command per scenario.
+//! - [`serve`]: the native node on a CAN interface (a stand-in `sotl-node` for vcan runs).
 //!
 //! ## Cargo features
 //! None: the SocketCAN adapter is always built (Linux); it needs no kernel CAN to build or test.
@@ -24,4 +25,5 @@ pub mod player;
 pub mod recording;
 pub mod report;
 pub mod scenario;
+pub mod serve;
 pub mod suite;

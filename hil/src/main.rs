@@ -5,6 +5,7 @@
 //!              [--verdicts FILE] [--log DIR] SCENARIO...
 //! sotl-hil check SCENARIO...        parse and check scenario files, print their plans' sizes
 //! sotl-hil node-args SCENARIO       the node's key=value configuration (to boot a board with)
+//! sotl-hil serve --device socketcan:IFACE ARG...   the native node on a CAN interface
 //! ```
 //! `run` exits 0 when every scenario is correct (passed, or a must-fail scenario failed as
 //! intended), 1 otherwise, 2 on bad usage.
@@ -14,6 +15,9 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
+use std::time::Duration;
+
+use sotl_hil::device::socketcan::SocketCanLink;
 use sotl_hil::report::{junit, terminal, verdicts};
 use sotl_hil::scenario::Scenario;
 use sotl_hil::suite::{self, DeviceSpec, Options};
@@ -56,6 +60,16 @@ enum Cmd {
         #[arg(required = true)]
         scenarios: Vec<PathBuf>,
     },
+    /// Run the native node on a CAN interface until the master's end sync (a stand-in for
+    /// `sotl-node`, to test the SocketCAN adapter on vcan0); creates $SOTL_HIL_READY when set,
+    /// once it listens.
+    Serve {
+        /// `socketcan:IFACE`.
+        #[arg(long)]
+        device: DeviceSpec,
+        /// The node's `key=value` arguments (`sotl-hil node-args SCENARIO`).
+        args: Vec<String>,
+    },
     /// Print a scenario's node configuration as `key=value` arguments.
     NodeArgs {
         /// The scenario file.
@@ -94,6 +108,26 @@ fn run(
     Ok(results.iter().all(|r| r.verdict().ok()))
 }
 
+fn serve(device: &DeviceSpec, args: &[String]) -> Result<bool> {
+    let DeviceSpec::SocketCan(iface) = device else {
+        anyhow::bail!("serve runs on socketcan:IFACE only");
+    };
+    let config = sotl_board_node::args::parse(args.iter().map(String::as_str))
+        .map_err(|(i, e)| anyhow::anyhow!("argument {:?}: {e}", args.get(i).map_or("", String::as_str)))?;
+    let mut link = SocketCanLink::open(iface)?;
+    if let Some(ready) = std::env::var_os("SOTL_HIL_READY") {
+        std::fs::write(&ready, b"ready\n").with_context(|| format!("create {}", ready.to_string_lossy()))?;
+    }
+    let served = sotl_hil::serve::serve(&mut link, &config, Duration::from_secs(30))?;
+    println!(
+        "sotl-hil serve: node {} on {iface}: {} frames in, {} out",
+        config.node.get(),
+        served.received,
+        served.sent
+    );
+    Ok(true)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
@@ -121,6 +155,7 @@ fn main() -> ExitCode {
             }
             Ok(ok)
         }
+        Cmd::Serve { device, args } => serve(&device, &args),
         Cmd::NodeArgs { scenario } => match Scenario::load(&scenario) {
             Ok(s) => {
                 println!("{}", s.node.args.join(" "));

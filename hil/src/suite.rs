@@ -4,7 +4,10 @@
 //! A boot command (`--boot CMD`) starts a fresh device for every scenario, e.g. the emulated
 //! board under QEMU: it runs under `sh -c` in its own process group with
 //! `SOTL_HIL_NODE_ARGS` (the scenario's node arguments, space-separated), `SOTL_HIL_SCENARIO`
-//! (its name) and, for an SLCAN device, `SOTL_SLCAN_SOCK` (the socket path) in its environment.
+//! (its name) and, for an SLCAN device, `SOTL_SLCAN_SOCK` (the socket path) in its environment;
+//! the harness connects once the socket accepts. For a SocketCAN device there is no connection
+//! to wait for: the command gets `SOTL_HIL_READY`, a path it creates once its node listens
+//! (`sotl-hil serve` does), and the harness starts when the file appears.
 //! After the run (the last sync carries `end`) the harness waits for it to exit and counts a
 //! non-zero exit as an error; one still running after [`BOOT_EXIT_WAIT`] is stopped (its
 //! process group, which the harness created) and counted as an error too.
@@ -89,6 +92,12 @@ fn boot(cmd: &str, spec: &DeviceSpec, s: &Scenario, log: Option<&Path>) -> std::
     use std::os::unix::process::CommandExt;
     let mut c = Command::new("sh");
     c.arg("-c").arg(cmd).env("SOTL_HIL_NODE_ARGS", s.node.args.join(" ")).env("SOTL_HIL_SCENARIO", &s.name);
+    if let DeviceSpec::SocketCan(_) = spec {
+        // A bus gives no connection to wait for: the booted node says it is ready with a file.
+        let ready = ready_file(s);
+        let _ = std::fs::remove_file(&ready);
+        c.env("SOTL_HIL_READY", ready);
+    }
     if let DeviceSpec::Slcan(path) = spec {
         // A socket left by an earlier run would refuse connections until the device re-binds it.
         if std::fs::symlink_metadata(path)
@@ -108,6 +117,28 @@ fn boot(cmd: &str, spec: &DeviceSpec, s: &Scenario, log: Option<&Path>) -> std::
         }
     }
     c.stdin(Stdio::null()).process_group(0).spawn()
+}
+
+/// The file a booted bus node creates once it listens (`SOTL_HIL_READY`).
+fn ready_file(s: &Scenario) -> PathBuf {
+    std::env::temp_dir().join(format!("sotl-hil-ready-{}-{}", std::process::id(), file_name(&s.name)))
+}
+
+/// Waits until a booted bus node is ready, or the boot command ended, or [`CONNECT_TIMEOUT`].
+fn await_ready(s: &Scenario, child: &mut Child) -> Result<(), String> {
+    let ready = ready_file(s);
+    let deadline = Instant::now() + CONNECT_TIMEOUT;
+    while !ready.exists() {
+        if let Ok(Some(status)) = child.try_wait() {
+            return Err(format!("boot command exited with {status} before the node was ready"));
+        }
+        if Instant::now() >= deadline {
+            return Err(format!("the booted node was not ready within {} s", CONNECT_TIMEOUT.as_secs()));
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let _ = std::fs::remove_file(&ready);
+    Ok(())
 }
 
 /// Waits for a booted device to exit; stops its process group when it does not in time.
@@ -151,7 +182,7 @@ pub fn run_scenario(s: &Scenario, spec: &DeviceSpec, options: &Options) -> Scena
         error: None,
         duration: Duration::ZERO,
     };
-    let child = match &options.boot {
+    let mut child = match &options.boot {
         Some(cmd) => match boot(cmd, spec, s, log_path("boot.log").as_deref()) {
             Ok(c) => Some(c),
             Err(e) => {
@@ -161,6 +192,18 @@ pub fn run_scenario(s: &Scenario, spec: &DeviceSpec, options: &Options) -> Scena
         },
         None => None,
     };
+    if let (DeviceSpec::SocketCan(_), Some(c)) = (spec, child.as_mut())
+        && let Err(e) = await_ready(s, c)
+    {
+        result.error = Some(e);
+        if let Some(c) = child
+            && let Err(e) = reap(c)
+        {
+            result.error = result.error.map(|r| format!("{r}; {e}"));
+        }
+        result.duration = start.elapsed();
+        return result;
+    }
     let recording = match open(spec, s) {
         Err(e) => Err(format!("device: {e}")),
         Ok(mut device) => match play(s, device.as_mut()) {
