@@ -59,6 +59,13 @@ else
   diff "$OUT/inproc.tsv" "$OUT/qemu.tsv" >&2 || true
   fail=1
 fi
+if command -v python3 >/dev/null; then
+  python3 -c 'import sys, xml.etree.ElementTree as E
+for f in sys.argv[1:]:
+    r = E.parse(f).getroot()
+    print("hil-suite: %s: well-formed JUnit, %s cases, %s failures, %s errors" % (f.rsplit("/", 1)[-1], r.get("tests"), r.get("failures"), r.get("errors")))' \
+    "$OUT/inproc.xml" "$OUT/qemu.xml" || { echo "hil-suite: JUnit XML not well-formed" >&2; fail=1; }
+fi
 same=0
 logs=0
 for f in "$OUT"/inproc/*.log; do

@@ -2,6 +2,8 @@
 
 use std::ops::Range;
 
+use sotl_board_node::node::NodeConfig;
+use sotl_firmware::Method;
 use sotl_protocol::{Aspect, FaultCode, FaultFlags, Group, Mode};
 
 use super::error::ScenarioError;
@@ -28,12 +30,12 @@ pub enum Check {
     /// Every yellow lasts exactly `ticks` and sits between a green and a red: no green turns
     /// red directly, no yellow follows a red or turns back to green.
     Yellow {
-        /// The configured yellow.
+        /// The yellow (default: the node's configured one).
         ticks: u32,
     },
     /// Every green seen from its start to its end lasts at least `ticks`.
     MinGreen {
-        /// The minimum.
+        /// The minimum (default: the method's own).
         ticks: u32,
     },
     /// `group` changes to `to` exactly at tick `at` (it showed something else at `at - 1`).
@@ -179,12 +181,14 @@ fn present(e: &ExpectItem) -> Vec<&'static str> {
     keys
 }
 
-/// The checked expectation of one `[[expect]]` table, in a run of `ticks` ticks.
+/// The checked expectation of one `[[expect]]` table, in a run of `ticks` ticks of `node`.
+/// `yellow` defaults to the node's configured yellow; `min-green` to its method's minimum
+/// green (`φ_min` for sotl-phase and sotl-platoon, the cut-off minimum green for cut-off).
 ///
 /// # Errors
 /// A [`ScenarioError`] naming the table for an unknown kind, a key the kind does not take, a
 /// missing key, an unknown name or a tick outside the run.
-pub fn compile(index: usize, e: &ExpectItem, ticks: u32) -> Result<Check, ScenarioError> {
+pub fn compile(index: usize, e: &ExpectItem, ticks: u32, node: &NodeConfig) -> Result<Check, ScenarioError> {
     let what = format!("expect #{} ({})", index + 1, e.kind);
     const KINDS: &str = "no-conflict, yellow, min-green, switch, changes, heartbeat, served, \
                          fault-report, status, counters, local-lamps";
@@ -226,8 +230,21 @@ pub fn compile(index: usize, e: &ExpectItem, ticks: u32) -> Result<Check, Scenar
     };
     Ok(match e.kind.as_str() {
         "no-conflict" => Check::NoConflict,
-        "yellow" => Check::Yellow { ticks: e.ticks.ok_or_else(|| missing("ticks"))? },
-        "min-green" => Check::MinGreen { ticks: e.ticks.ok_or_else(|| missing("ticks"))? },
+        "yellow" => Check::Yellow { ticks: e.ticks.unwrap_or(node.core.params.yellow.get()) },
+        "min-green" => {
+            let p = &node.core.params;
+            let configured = match node.core.method {
+                Method::SotlPhase | Method::SotlPlatoon => Some(p.phi_min.get()),
+                Method::CutOff => Some(p.cutoff_min_green.get()),
+                _ => None,
+            };
+            Check::MinGreen {
+                ticks: e.ticks.or(configured).ok_or_else(|| ScenarioError::Invalid {
+                    what: what.clone(),
+                    why: format!("{} has no minimum green of its own: give ticks", node.core.method.name()),
+                })?,
+            }
+        }
         "switch" => Check::Switch {
             at: in_run(e.at.ok_or_else(|| missing("at"))?)?,
             group: group()?,

@@ -452,7 +452,7 @@ impl Scenario {
         let mut expectations = Vec::with_capacity(f.expect.len());
         let mut per_kind = std::collections::BTreeMap::<String, usize>::new();
         for (i, e) in f.expect.iter().enumerate() {
-            let check = expect::compile(i, e, ticks)?;
+            let check = expect::compile(i, e, ticks, &node.config)?;
             let n = per_kind.entry(e.kind.clone()).or_default();
             *n += 1;
             let name = e.name.clone().unwrap_or_else(|| format!("{} #{n}", e.kind));

@@ -291,6 +291,27 @@ fn node_configuration_mistakes_are_typed_errors() {
 }
 
 #[test]
+fn yellow_and_min_green_default_to_the_configuration() {
+    let yellow = "[[expect]]\nkind = \"yellow\"\n";
+    assert_eq!(parse(yellow).unwrap().expectations[0].check, Check::Yellow { ticks: 1 });
+    let three = BASE.replace("[run]", "[node.params]\nyellow = 3\nphi_min = 15\n[run]");
+    let s = Scenario::from_toml(&format!("{three}{yellow}"), "t").unwrap();
+    assert_eq!(s.expectations[0].check, Check::Yellow { ticks: 3 });
+    let min = "[[expect]]\nkind = \"min-green\"\n";
+    let phase = three.replace("sotl-request", "sotl-phase");
+    assert_eq!(
+        Scenario::from_toml(&format!("{phase}{min}"), "t").unwrap().expectations[0].check,
+        Check::MinGreen { ticks: 15 }
+    );
+    // sotl-request has no minimum green: the file must say which.
+    assert!(matches!(parse(min), Err(ScenarioError::Invalid { .. })));
+    assert_eq!(
+        parse("[[expect]]\nkind = \"min-green\"\nticks = 4\n").unwrap().expectations[0].check,
+        Check::MinGreen { ticks: 4 }
+    );
+}
+
+#[test]
 fn fault_reports_name_codes_in_kebab_case() {
     let s = parse("[[expect]]\nkind = \"fault-report\"\ncode = \"detector-stuck-on\"\ndetail = 7\n").unwrap();
     assert_eq!(
