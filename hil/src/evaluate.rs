@@ -155,7 +155,12 @@ fn check(s: &Scenario, rec: &Recording, c: &Check) -> Result<String, String> {
             for g in [Group::A, Group::B] {
                 let rs = runs(rec, g);
                 for pair in rs.windows(2) {
-                    let [(prev, _, _, _), (next, start, end, whole)] = [pair[0], pair[1]];
+                    let [(prev, _, prev_end, _), (next, start, end, whole)] = [pair[0], pair[1]];
+                    if prev_end != start {
+                        // Ticks without a lamp state between them (a bus silence, the node on its
+                        // own clock meanwhile): not one transition.
+                        continue;
+                    }
                     match (prev, next) {
                         (Aspect::Green, Aspect::Red) => {
                             return Err(format!("tick {start}: group {g:?} green to red without yellow"));

@@ -12,7 +12,9 @@
 //! the master's next sync. Every [`NodeConfig::heartbeat_ticks`] ticks it also sends its
 //! [`status`]. The lamp state is the last frame of a step (status and fault reports of that step
 //! come before it), so a master that received it has every frame of the tick. A detector frame that does not come within [`NodeConfig::detector_timeout_ms`]
-//! of the sync lets the node step without it (empty zones, fault flag raised). The steps depend
+//! of the sync lets the node step without it: a detector failure (issue 6), so both approaches
+//! are on recall ([`LoopApproachConfig::recall`](sotl_firmware::detector::LoopApproachConfig),
+//! served as if vehicles were waiting, never starved) and the fault flag is raised. The steps depend
 //! only on the frames, never on timing, so a run is deterministic.
 //!
 //! A sync with `reset` restarts the controller at its tick before that tick is stepped (the
@@ -26,7 +28,8 @@
 //! [`FaultCode::SyncLost`] report goes out once. With [`LocalStart::AtBoot`] it also runs
 //! locally until the first sync (a stand-alone cabinet); with [`LocalStart::AfterSyncLoss`] it
 //! waits for the master (an emulated board in a lock-step test). A sync brings it back: its tick
-//! becomes the node's tick.
+//! becomes the node's tick. Without the master's detector frames (sources other than
+//! [`DetectorSource::Pins`]) both approaches are on recall meanwhile, so they are served in turn.
 //!
 //! ## Detector faults
 //! A [`loop_presence`] frame's `card_fault` bit and per-loop `loop_fault` bits put the group's
@@ -253,7 +256,8 @@ impl Node {
         let tick = self.core.next_tick().ticks();
         let input = match self.config.detectors {
             DetectorSource::Pins => Input::Samples(pins()),
-            // Detector frames belong to the master's ticks: without it, zones read empty.
+            // Detector frames belong to the master's ticks: without it, the approaches are on
+            // recall (served in turn, none starved) until the master returns.
             DetectorSource::LoopPresence | DetectorSource::DetectorCounts => Input::Missing,
         };
         Some(self.step(Pending { tick, since_ms: 0, flash: false, end: false }, input))
@@ -474,7 +478,9 @@ impl Node {
         let mut lamps = match input {
             Input::Samples(s) => self.core.tick(s),
             Input::Counts(d) => self.core.tick_counts(&d),
-            Input::Missing => self.core.tick(PerGroup::default()),
+            // No detector data for this tick: a detector failure, both approaches on recall
+            // (the loops are not sampled: what they saw meanwhile is unknown).
+            Input::Missing => self.core.tick_counts(&PerGroup::splat(self.config.core.loops.recall)),
         };
         if pending.flash {
             lamps = PerGroup::splat(sotl_firmware::Aspect::FlashingRed);
@@ -792,6 +798,44 @@ mod tests {
         node.receive(2001, &m.presence(50, no_pins()), no_pins).unwrap();
         let (lamps, _) = drain(&mut node);
         assert_eq!(lamps.last().unwrap().tick, TickEcho::of(50));
+    }
+
+    #[test]
+    fn missing_detector_frames_put_both_approaches_on_recall_and_local_mode_serves_both() {
+        let mut node = Node::new(&config(DetectorSource::DetectorCounts, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        let mut card = AliveCounter::ZERO;
+        let mut yellow_at = None;
+        for t in 0..30u32 {
+            let now = t * 200;
+            node.receive(now, &m.sync(t, false), no_pins);
+            let lamps = if t < 10 {
+                card = card.next();
+                let empty = detector_counts::Repr {
+                    node: NodeId::new(7).unwrap(),
+                    counter: card,
+                    tick: TickEcho::of(t),
+                    ..Default::default()
+                };
+                node.receive(now + 1, &empty.emit(), no_pins).unwrap()
+            } else {
+                node.poll(now + 101).unwrap()
+            };
+            if lamps.a == sotl_firmware::Aspect::Yellow && yellow_at.is_none() {
+                yellow_at = Some(t);
+            }
+        }
+        // Nobody anywhere: A's green holds while counts come. From tick 10 the frames time out:
+        // recall, ⌈θ / φ_min⌉ = 3 vehicles at B's red, κ = 3, 6, ..., 42 ≥ θ = 41 on tick 23.
+        assert_eq!(yellow_at, Some(23));
+        // The master goes: local mode, still on recall, so the greens keep alternating.
+        assert!(node.poll(30 * 200 + 1001).is_none());
+        assert!(node.is_local());
+        let greens: std::vec::Vec<_> = (0..60)
+            .filter_map(|_| node.local_tick(no_pins))
+            .filter(|l| l.b == sotl_firmware::Aspect::Green)
+            .collect();
+        assert!(!greens.is_empty(), "B is served in local mode");
     }
 
     #[test]
