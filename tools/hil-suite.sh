@@ -27,7 +27,10 @@ if (($#)); then scenarios=("$@"); else scenarios=("$ROOT"/hil/scenarios/*.toml);
 bash "$ROOT/tools/board-deps.sh" qemu defmt-print
 echo "hil-suite: building sotl-hil and the emulated board"
 cargo build --quiet -p sotl-hil
-(cd "$ROOT/firmware/boards/mps2-an386" && cargo build --release --locked --quiet --bin node)
+# The board package keeps its own target/ (its .cargo/config.toml, memory.x): never the host's
+# CARGO_TARGET_DIR, or the ELF lands elsewhere and a stale one could be booted.
+(cd "$ROOT/firmware/boards/mps2-an386" && env -u CARGO_TARGET_DIR cargo build --release --locked --quiet --bin node)
+[ -f "$ELF" ] || { echo "hil-suite: the board build left no $ELF" >&2; exit 1; }
 
 rm -rf "$OUT"
 mkdir -p "$OUT"

@@ -119,6 +119,28 @@ fn boot(cmd: &str, spec: &DeviceSpec, s: &Scenario, log: Option<&Path>) -> std::
     c.stdin(Stdio::null()).process_group(0).spawn()
 }
 
+/// Connects to a booting device's SLCAN socket: retried until it accepts, the boot command
+/// ends (an error at once, not after the whole timeout), or [`CONNECT_TIMEOUT`].
+fn open_booting(path: &Path, child: &mut Child) -> Result<Box<dyn Device>, DeviceError> {
+    let deadline = Instant::now() + CONNECT_TIMEOUT;
+    loop {
+        match Slcan::open(path, Duration::from_millis(100)) {
+            Ok(link) => return Ok(Box::new(link)),
+            Err(DeviceError::Open { source, .. }) if Instant::now() < deadline => {
+                if let Ok(Some(status)) = child.try_wait() {
+                    return Err(DeviceError::Open {
+                        what: path.display().to_string(),
+                        source: std::io::Error::other(format!(
+                            "boot command exited with {status} ({source})"
+                        )),
+                    });
+                }
+            }
+            Err(e) => return Err(e),
+        }
+    }
+}
+
 /// The file a booted bus node creates once it listens (`SOTL_HIL_READY`).
 fn ready_file(s: &Scenario) -> PathBuf {
     std::env::temp_dir().join(format!("sotl-hil-ready-{}-{}", std::process::id(), file_name(&s.name)))
@@ -204,7 +226,11 @@ pub fn run_scenario(s: &Scenario, spec: &DeviceSpec, options: &Options) -> Scena
         result.duration = start.elapsed();
         return result;
     }
-    let recording = match open(spec, s) {
+    let opened = match (spec, child.as_mut()) {
+        (DeviceSpec::Slcan(path), Some(c)) => open_booting(path, c),
+        _ => open(spec, s),
+    };
+    let recording = match opened {
         Err(e) => Err(format!("device: {e}")),
         Ok(mut device) => match play(s, device.as_mut()) {
             Ok(rec) => Ok(rec),
