@@ -23,6 +23,9 @@ pub use expect::{Check, Expectation};
 use file::File;
 use span::Span;
 
+/// The longest run a scenario may ask for (the plan holds one entry per tick).
+pub const MAX_TICKS: u32 = 1_000_000;
+
 /// Where the node's detector data comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Input {
@@ -232,10 +235,10 @@ impl Scenario {
         };
         let node = node_spec(&f.node)?;
         let ticks = f.run.ticks;
-        if ticks == 0 {
+        if !(1..=MAX_TICKS).contains(&ticks) {
             return Err(ScenarioError::Invalid {
                 what: "[run]".to_owned(),
-                why: "ticks must be at least 1".to_owned(),
+                why: format!("ticks must be 1..={MAX_TICKS}, not {ticks}"),
             });
         }
         let detector_timeout = node.config.detector_timeout_ms;

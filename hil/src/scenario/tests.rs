@@ -272,6 +272,8 @@ fn node_configuration_mistakes_are_typed_errors() {
         Err(ScenarioError::UnknownName { key: "input", .. })
     ));
     assert!(matches!(with("ticks = 20", "ticks = 0"), Err(ScenarioError::Invalid { .. })));
+    assert!(matches!(with("ticks = 20", "ticks = 4294967295"), Err(ScenarioError::Invalid { .. })));
+    assert!(matches!(with("ticks = 20", "ticks = -3"), Err(ScenarioError::Syntax { .. })));
     // The firmware refuses omega = 0.
     let bad = format!(
         "{}[node.params]\nomega = 0\n{}{EXPECT}",
@@ -332,4 +334,22 @@ fn every_suite_file_parses() {
         }
     }
     assert!(n >= 10, "{n} scenario files");
+}
+
+proptest::proptest! {
+    /// Numbers anywhere in a valid file (huge, zero, past the run) give a scenario or a typed
+    /// error, never a panic.
+    #[test]
+    fn no_number_in_any_field_panics(values in proptest::collection::vec(proptest::prelude::any::<u32>(), 12)) {
+        let v = |i: usize| values[i] % [3, 50, 1000, u32::MAX][values[(i + 1) % 12] as usize % 4];
+        let text = format!(
+            "[node]\nid = {}\nmethod = \"sotl-phase\"\ninput = \"presence\"\n\
+             [node.params]\nphi_min = {}\nyellow = {}\n[run]\nticks = {}\n\
+             [[presence]]\napproach = \"A\"\nloop = \"near\"\nfrom = {}\nuntil = {}\nevery = {}\nwidth = {}\n\
+             [[fault]]\nkind = \"replay\"\nframe = \"sync\"\nage = {}\nat = [{}]\n\
+             [[expect]]\nkind = \"served\"\ngroup = \"B\"\nfrom = {}\nwithin = {}\n",
+            v(0) % 256, v(1), v(2), v(3), v(4), v(5), v(6), v(7), v(8), v(9), v(10), v(11)
+        );
+        let _ = Scenario::from_toml(&text, "prop");
+    }
 }
