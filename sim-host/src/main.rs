@@ -35,6 +35,8 @@ enum Command {
     Sweep(SweepArgs),
     /// Car-steps per second per core, and the wall time of the full reproduction.
     Bench(BenchArgs),
+    /// Redraws the plots of a sweep from its results.csv.
+    Plot(PlotArgs),
     /// Decodes a candump -L log with the DBC (protocol/sotl.dbc) into readable lines.
     CandumpDecode(sotl_sim::candump_decode::DecodeArgs),
     /// Ticks per second with the controllers direct, over the virtual bus, and over SocketCAN.
@@ -298,6 +300,16 @@ struct SweepArgs {
 }
 
 #[derive(Args, Debug)]
+struct PlotArgs {
+    /// A results.csv written by `sweep`.
+    #[arg(long)]
+    csv: PathBuf,
+    /// Output directory (default: the CSV's directory).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
 struct BenchArgs {
     /// Cars of the single-core runs.
     #[arg(long, default_value_t = 1000)]
@@ -324,6 +336,7 @@ fn main() -> Result<()> {
         Command::Run(a) => cmd_run(&a),
         Command::Sweep(a) => cmd_sweep(&a),
         Command::Bench(a) => cmd_bench(&a),
+        Command::Plot(a) => cmd_plot(&a),
         Command::CandumpDecode(a) => {
             let summary = sotl_sim::candump_decode::run_decode(&a)?;
             eprintln!("{summary}");
@@ -418,6 +431,21 @@ fn cmd_sweep(a: &SweepArgs) -> Result<()> {
     let steps: u64 = rows.iter().map(|r| r.summary.car_steps).sum();
     println!("{} runs in {wall:.1} s ({:.1} M car-steps/s)", rows.len(), steps as f64 / wall / 1e6);
     for f in files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
+
+fn cmd_plot(a: &PlotArgs) -> Result<()> {
+    let f = File::open(&a.csv).with_context(|| format!("opening {}", a.csv.display()))?;
+    let rows = sotl_sim::sweep::read_csv(std::io::BufReader::new(f))?;
+    let Some(first) = rows.first() else { bail!("{} has no rows", a.csv.display()) };
+    if rows.iter().any(|r| r.experiment != first.experiment) {
+        bail!("{} mixes experiments", a.csv.display());
+    }
+    let out = a.out.clone().unwrap_or_else(|| a.csv.parent().map(PathBuf::from).unwrap_or_default());
+    let methods = sotl_sim::sweep::methods_of(&rows);
+    for f in plot::plot_sweep(&out, first.experiment, &methods, &rows)? {
         println!("wrote {}", f.display());
     }
     Ok(())

@@ -574,7 +574,7 @@ impl Step<'_> {
             moved_sum += u64::from(moved);
             let stopped = speed == 0;
             car.speed = speed as u16;
-            car.wait = select_unpredictable(stopped, car.wait + 1, 0);
+            car.wait = select_unpredictable(stopped, car.wait.saturating_add(1), 0);
             let cross = frac >= max;
             let old = zone_delta(info, v == 0, omega);
             if cross & (next == EXIT) {
@@ -598,7 +598,7 @@ impl Step<'_> {
             zones[info.approach() as usize] -= old;
             zones[new_info.approach() as usize] += zone_delta(new_info, stopped, omega);
             car.cell = new_cell;
-            car.frac = select_unpredictable(cross, frac - max, frac) as u16;
+            car.frac = select_unpredictable(cross, frac.wrapping_sub(max), frac) as u16;
         }
         moved_sum
     }

@@ -229,6 +229,64 @@ pub fn write_csv(out: impl Write, rows: &[SweepRow]) -> Result<(), SimError> {
     Ok(())
 }
 
+/// Reads rows written by [`write_csv`] back (for re-plotting): the summary columns and the run
+/// columns the CSV holds; the rest of each configuration is the experiment's paper default.
+///
+/// # Errors
+/// [`SimError::Csv`] for unreadable CSV, [`SimError::Config`] for a row that does not parse.
+pub fn read_csv(input: impl std::io::Read) -> Result<Vec<SweepRow>, SimError> {
+    let mut r = csv::Reader::from_reader(input);
+    let headers = r.headers()?.clone();
+    let col = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| SimError::Config(format!("CSV has no column {name:?}")))
+    };
+    let idx: Vec<usize> = CSV_HEADER.iter().map(|h| col(h)).collect::<Result<_, _>>()?;
+    let mut rows = Vec::new();
+    for (line, rec) in r.records().enumerate() {
+        let rec = rec?;
+        let bad = |what: &str| SimError::Config(format!("CSV row {}: bad {what}", line + 2));
+        let field = |k: usize| rec.get(idx[k]).ok_or_else(|| bad(CSV_HEADER[k]));
+        let num = |k: usize| field(k)?.parse::<f64>().map_err(|_| bad(CSV_HEADER[k]));
+        let int = |k: usize| field(k)?.parse::<u64>().map_err(|_| bad(CSV_HEADER[k]));
+        let experiment: Experiment = field(0)?.parse()?;
+        let method: Method = field(1)?.parse().map_err(|_| bad("method"))?;
+        let narrow = |k: usize| int(k).and_then(|v| u32::try_from(v).map_err(|_| bad(CSV_HEADER[k])));
+        let mut config = RunConfig::paper(experiment, method, narrow(2)?, narrow(11)?, int(3)?);
+        config.params = paper_params(method, &config.grid);
+        config.warmup = narrow(12)?;
+        config.faulty = num(13)?;
+        config.detectors = if field(14)? == "loop" { Detectors::Loop } else { Detectors::Ideal };
+        let summary = RunSummary {
+            ticks: config.ticks.saturating_sub(config.warmup),
+            avg_speed: num(4)?,
+            stopped_fraction: num(5)?,
+            avg_wait: num(6)?,
+            avg_cars: num(7)?,
+            throughput: num(8)?,
+            avg_delay: num(9)?,
+            trips: int(10)?,
+            car_steps: int(15)?,
+        };
+        rows.push(SweepRow { experiment, config, summary });
+    }
+    Ok(rows)
+}
+
+/// The methods of `rows` in first-seen order.
+#[must_use]
+pub fn methods_of(rows: &[SweepRow]) -> Vec<Method> {
+    let mut out: Vec<Method> = Vec::new();
+    for r in rows {
+        if !out.contains(&r.config.method) {
+            out.push(r.config.method);
+        }
+    }
+    out
+}
+
 /// The mean over seeds of `value` for each (method, cars), methods in `methods` order, cars
 /// ascending: the curves of the paper's figures.
 #[must_use]
@@ -263,6 +321,20 @@ pub fn mean_over_seeds(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn csv_round_trips() {
+        let spec = SweepSpec::paper(Experiment::A, &CarsRange { from: 20, to: 40, step: 20 }, 50, 3, 1);
+        let rows = run_sweep(&spec, Some(1), &|_| {}).unwrap();
+        let mut out = Vec::new();
+        write_csv(&mut out, &rows).unwrap();
+        let back = read_csv(&out[..]).unwrap();
+        let mut again = Vec::new();
+        write_csv(&mut again, &back).unwrap();
+        assert_eq!(out, again);
+        assert_eq!(methods_of(&back), Method::ALL.to_vec());
+        assert!(read_csv(&b"experiment,method\na,marching\n"[..]).is_err());
+    }
 
     #[test]
     fn cars_range_parses_the_paper_default() {

@@ -62,6 +62,22 @@ fn the_cli_sweep_writes_the_csv_and_png_and_svg_plots() {
             let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
             assert!(svg.contains("<svg") && svg.contains("sotl-platoon"), "{stem}.svg");
         }
+        // `plot` redraws the same figures from the CSV alone.
+        let replot = out.join("replot");
+        let status = Command::new(env!("CARGO_BIN_EXE_sotl-sim"))
+            .arg("plot")
+            .arg("--csv")
+            .arg(out.join("results.csv"))
+            .arg("--out")
+            .arg(&replot)
+            .status()
+            .unwrap();
+        assert!(status.success());
+        assert_eq!(
+            std::fs::read(out.join("speed.svg")).unwrap(),
+            std::fs::read(replot.join("speed.svg")).unwrap(),
+            "replotted from the CSV"
+        );
         let _ = std::fs::remove_dir_all(&out);
     }
 }
