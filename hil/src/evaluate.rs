@@ -546,6 +546,9 @@ mod tests {
         // A yellow cut by a gap is not judged, but no complete yellow at all fails.
         let cut = [(0, G, R), (20, Y, R), (24, R, G)];
         assert!(!verdict(&s, &recording(50, &cut, &[21, 22, 23])).passed);
+        // Lamps that differ across a gap (a bus silence) are no transition seen.
+        let across = [(0, G, R), (20, Y, R), (21, R, G), (30, G, R)];
+        assert!(verdict(&s, &recording(50, &across, &[28, 29, 30, 31])).passed);
         // Start-up flashing red to red is no yellow rule matter.
         let startup = [(0, F, F), (3, R, R), (5, G, R), (25, Y, R), (26, R, G)];
         assert!(verdict(&s, &recording(50, &startup, &[])).passed);
