@@ -71,10 +71,18 @@ boards() {
   bash tools/board-ci.sh
 }
 
+hil_suite() {
+  # the scenario suite against the native node in-process and the emulated board under QEMU:
+  # both pass (the must-fail scenario failing as marked) with identical verdict lists
+  bash tools/hil-suite.sh
+}
+
 vcan_vm() {
   # real SocketCAN: Debian's kernel in a QEMU VM (TCG), vcan0, static musl test binaries,
   # can-utils interop, the captured log decoded by python cantools on the host
   bash tools/test-vcan.sh
+  # the HIL suite again, over real SocketCAN: a native node on vcan0 inside the VM
+  bash tools/hil-vcan.sh
 }
 
 fuzz_smoke() {
@@ -89,6 +97,7 @@ tier "long property tests with random faults" long_properties
 tier "thumbv7em-none-eabihf builds and sizes" thumb_builds
 tier "DBC interop with python cantools" dbc_interop
 tier "boards: builds, sizes, emulated board under QEMU" boards
+tier "HIL suite: native node and emulated board" hil_suite
 tier "SocketCAN on vcan0 in a VM" vcan_vm
 tier "fuzz smoke runs" fuzz_smoke
 
