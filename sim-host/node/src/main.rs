@@ -148,8 +148,8 @@ fn run(a: &RunArgs) -> Result<()> {
     if !a.quiet {
         let s = host.stats();
         let rx = host.rx_stats();
-        eprintln!(
-            "sotl-node {}: {} frames sent, {} accepted, {} dropped, {} detector timeouts, {} local steps",
+        let line = format!(
+            "sotl-node {}: {} frames sent, {} accepted, {} dropped, {} detector timeouts, {} local steps\n",
             a.nodes,
             s.sent,
             rx.accepted,
@@ -157,6 +157,8 @@ fn run(a: &RunArgs) -> Result<()> {
             s.detector_timeouts,
             s.local_steps
         );
+        // One write: a hundred node processes share the simulator's standard error.
+        let _ = std::io::stderr().write_all(line.as_bytes());
     }
     Ok(())
 }
