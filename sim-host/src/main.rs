@@ -264,6 +264,9 @@ struct RunArgs {
     /// Write the per-tick series to this CSV file.
     #[arg(long)]
     series: Option<PathBuf>,
+    /// Plot the per-tick mean speed and stopped fraction to STEM.png and STEM.svg.
+    #[arg(long)]
+    series_plot: Option<PathBuf>,
     /// The controllers over CAN (`--bus`, `--candump`, `--frame-loss`, `--node-restart`, ...).
     #[command(flatten)]
     bus: sotl_sim::bus_run::BusArgs,
@@ -288,6 +291,10 @@ struct SweepArgs {
     /// Output directory (results.csv and the plots).
     #[arg(long, default_value = "sweep-out")]
     out: PathBuf,
+    /// Sweep the fraction of faulty intersections FROM:TO:STEP (e.g. 0:1:0.1) at one --cars
+    /// value instead of the cars (the paper's faulty test); the plots are against the fraction.
+    #[arg(long)]
+    faulty_sweep: Option<String>,
     /// Worker threads (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -357,11 +364,23 @@ fn cmd_run(a: &RunArgs) -> Result<()> {
     let method = parse_method(&a.method)?;
     let cfg = a.model.config(method, a.cars, a.seed)?;
     let start = WallClock::now();
-    let (out, bus) = a.bus.run(&cfg, a.series.is_some())?;
+    let (out, bus) = a.bus.run(&cfg, a.series.is_some() || a.series_plot.is_some())?;
     let wall = start.elapsed().as_secs_f64();
     if let (Some(path), Some(series)) = (&a.series, &out.series) {
         let f = File::create(path).with_context(|| format!("creating {}", path.display()))?;
         write_series(BufWriter::new(f), series)?;
+    }
+    if let (Some(stem), Some(series)) = (&a.series_plot, &out.series) {
+        let reset = cfg.reset_every.map_or(String::new(), |n| format!(", reset every {n} ticks"));
+        let title = format!(
+            "Experiment {}: {}, {} cars{reset}",
+            a.model.experiment().name().to_uppercase(),
+            method.name(),
+            cfg.cars
+        );
+        for f in plot::plot_series(stem, &title, series)? {
+            println!("wrote {}", f.display());
+        }
     }
     let s = out.summary;
     println!("experiment        {}", a.model.experiment().name());
@@ -405,12 +424,30 @@ fn sweep_spec(model: &ModelArgs, methods: &[String], cars: &str, seeds: u32, see
         params,
         cars: range.values(),
         seeds: (0..u64::from(seeds)).map(|k| seed + k).collect(),
+        faulty: vec![base.faulty],
     };
     Ok(spec)
 }
 
+/// `FROM:TO:STEP` of fractions in `[0, 1]`, both ends included (e.g. `0:1:0.1`).
+fn fraction_range(s: &str) -> Result<Vec<f64>> {
+    let parts: Vec<f64> = s.split(':').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>()?;
+    let [from, to, step] = parts[..] else { bail!("{s:?} is not FROM:TO:STEP") };
+    if !(0.0..=1.0).contains(&from) || !(from..=1.0).contains(&to) || step <= 0.0 {
+        bail!("{s:?}: need 0 <= FROM <= TO <= 1 and STEP > 0");
+    }
+    let n = ((to - from) / step + 1e-9).floor() as u32;
+    Ok((0..=n).map(|k| ((from + f64::from(k) * step) * 1e9).round() / 1e9).collect())
+}
+
 fn cmd_sweep(a: &SweepArgs) -> Result<()> {
-    let spec = sweep_spec(&a.model, &a.methods, &a.cars, a.seeds, a.seed)?;
+    let mut spec = sweep_spec(&a.model, &a.methods, &a.cars, a.seeds, a.seed)?;
+    if let Some(f) = &a.faulty_sweep {
+        spec.faulty = fraction_range(f)?;
+        if spec.cars.len() > 1 && spec.faulty.len() > 1 {
+            bail!("--faulty-sweep plots against the faulty fraction: give a single --cars value");
+        }
+    }
     let n = spec.runs().len();
     let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(n as u64) };
     bar.set_style(

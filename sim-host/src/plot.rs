@@ -13,7 +13,7 @@ use sotl_firmware::Method;
 
 use crate::config::Experiment;
 use crate::error::SimError;
-use crate::sweep::{SweepRow, mean_over_seeds};
+use crate::sweep::{SweepRow, XAxis, mean_over_seeds};
 
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -113,8 +113,13 @@ pub fn plot_sweep(
     std::fs::create_dir_all(dir)?;
     let mut written = Vec::new();
     for fig in figures(experiment) {
-        let lines = mean_over_seeds(rows, methods, fig.value);
-        let x_label = if experiment == Experiment::B { "initial cars (c_max)" } else { "cars" };
+        let axis = XAxis::of(rows);
+        let lines = mean_over_seeds(rows, methods, axis, fig.value);
+        let x_label = match (axis, experiment) {
+            (XAxis::Faulty, _) => "fraction of faulty intersections",
+            (XAxis::Cars, Experiment::B) => "initial cars (c_max)",
+            (XAxis::Cars, Experiment::A) => "cars",
+        };
         let title = format!("Experiment {}: {}", experiment.name().to_uppercase(), fig.label);
         let png = dir.join(format!("{}.png", fig.stem));
         let svg = dir.join(format!("{}.svg", fig.stem));
@@ -124,6 +129,69 @@ pub fn plot_sweep(
         written.push(svg);
     }
     Ok(written)
+}
+
+/// Draws one run's per-tick mean speed and stopped fraction against the tick (e.g. the paper's
+/// reset experiment) as `stem.png` and `stem.svg`; returns the files written.
+///
+/// # Errors
+/// [`SimError::Plot`] when drawing fails, [`SimError::Io`] when the directory cannot be made.
+pub fn plot_series(
+    stem: &Path,
+    title: &str,
+    series: &[crate::metrics::TickMetrics],
+) -> Result<Vec<PathBuf>, SimError> {
+    register_font()?;
+    if let Some(dir) = stem.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
+    let speed: Vec<(f64, f64)> = series.iter().map(|m| (f64::from(m.tick), m.mean_speed)).collect();
+    let stopped: Vec<(f64, f64)> = series.iter().map(|m| (f64::from(m.tick), m.stopped_fraction)).collect();
+    let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
+    draw_series(BitMapBackend::new(&png, (1200, 500)).into_drawing_area(), title, &speed, &stopped)?;
+    draw_series(SVGBackend::new(&svg, (1200, 500)).into_drawing_area(), title, &speed, &stopped)?;
+    Ok(vec![png, svg])
+}
+
+fn draw_series<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    speed: &[(f64, f64)],
+    stopped: &[(f64, f64)],
+) -> Result<(), SimError>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| SimError::Plot(e.to_string());
+    root.fill(&WHITE).map_err(err)?;
+    let x_max = speed.last().map_or(1.0, |p| p.0.max(1.0));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(65)
+        .build_cartesian_2d(0.0..x_max, 0.0..1.0)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("tick")
+        .y_desc("per-tick value")
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .draw()
+        .map_err(err)?;
+    for (points, label, c) in
+        [(speed, "mean speed", RGBColor(148, 103, 189)), (stopped, "fraction stopped", RGBColor(214, 39, 40))]
+    {
+        chart
+            .draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(1)))
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    legend(&mut chart).map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
 }
 
 /// The colour of each method, stable across figures.
@@ -144,15 +212,17 @@ fn draw<DB: DrawingBackend>(
     title: &str,
     x_label: &str,
     fig: &Figure,
-    lines: &[(Method, Vec<(u32, f64)>)],
+    lines: &[(Method, Vec<(f64, f64)>)],
 ) -> Result<(), SimError>
 where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| SimError::Plot(e.to_string());
     root.fill(&WHITE).map_err(err)?;
-    let x_max = lines.iter().flat_map(|(_, p)| p.iter().map(|&(c, _)| c)).max().unwrap_or(1).max(1);
-    let x_min = lines.iter().flat_map(|(_, p)| p.iter().map(|&(c, _)| c)).min().unwrap_or(0).min(x_max - 1);
+    let xs = || lines.iter().flat_map(|(_, p)| p.iter().map(|&(x, _)| x));
+    let x_min = xs().fold(f64::INFINITY, f64::min);
+    let x_max = xs().fold(f64::NEG_INFINITY, f64::max);
+    let (x_min, x_max) = if x_min < x_max { (x_min, x_max) } else { (x_min.min(0.0), x_min.max(0.0) + 1.0) };
     let data_max = lines.iter().flat_map(|(_, p)| p.iter().map(|&(_, v)| v)).fold(0.0f64, f64::max);
     let y_max = fig.y_max.unwrap_or(if data_max > 0.0 { data_max * 1.05 } else { 1.0 });
     let mut builder = ChartBuilder::on(&root);
@@ -172,13 +242,13 @@ where
     Ok(())
 }
 
-type Chart<'a, DB, Y> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordu32, Y>>;
+type Chart<'a, DB, Y> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>;
 
 fn mesh_and_lines<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64> + ValueFormatter<f64>>(
     chart: &mut Chart<'a, DB, Y>,
     x_label: &str,
     fig: &Figure,
-    lines: &[(Method, Vec<(u32, f64)>)],
+    lines: &[(Method, Vec<(f64, f64)>)],
     clamp: impl Fn(f64) -> f64,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     chart

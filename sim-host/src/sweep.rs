@@ -76,6 +76,8 @@ pub struct SweepSpec {
     pub cars: Vec<u32>,
     /// Seeds.
     pub seeds: Vec<u64>,
+    /// Fractions of faulty intersections (the paper's faulty test; `[0.0]` normally).
+    pub faulty: Vec<f64>,
 }
 
 impl SweepSpec {
@@ -97,17 +99,21 @@ impl SweepSpec {
             params: Method::ALL.iter().map(|&m| paper_params(m, &base.grid)).collect(),
             cars: cars.values(),
             seeds: (0..u64::from(seeds)).map(|k| first_seed + k).collect(),
+            faulty: vec![0.0],
         }
     }
 
-    /// The runs, in canonical order.
+    /// The runs, in canonical order: method, cars, faulty fraction, seed.
     #[must_use]
     pub fn runs(&self) -> Vec<RunConfig> {
-        let mut out = Vec::with_capacity(self.methods.len() * self.cars.len() * self.seeds.len());
+        let mut out =
+            Vec::with_capacity(self.methods.len() * self.cars.len() * self.seeds.len() * self.faulty.len());
         for (&method, &params) in self.methods.iter().zip(&self.params) {
             for &cars in &self.cars {
-                for &seed in &self.seeds {
-                    out.push(RunConfig { method, params, cars, seed, ..self.base });
+                for &faulty in &self.faulty {
+                    for &seed in &self.seeds {
+                        out.push(RunConfig { method, params, cars, seed, faulty, ..self.base });
+                    }
                 }
             }
         }
@@ -287,30 +293,55 @@ pub fn methods_of(rows: &[SweepRow]) -> Vec<Method> {
     out
 }
 
-/// The mean over seeds of `value` for each (method, cars), methods in `methods` order, cars
-/// ascending: the curves of the paper's figures.
+/// What the figures put on the x axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum XAxis {
+    /// Number of cars (`c_max` in B): the paper's figures.
+    Cars,
+    /// Fraction of faulty intersections: the paper's faulty test.
+    Faulty,
+}
+
+impl XAxis {
+    /// The axis a set of rows varies along: faulty when it holds several faulty fractions.
+    #[must_use]
+    pub fn of(rows: &[SweepRow]) -> XAxis {
+        let first = rows.first().map(|r| r.config.faulty);
+        if rows.iter().any(|r| Some(r.config.faulty) != first) { XAxis::Faulty } else { XAxis::Cars }
+    }
+
+    /// The row's x value.
+    #[must_use]
+    pub fn x(self, row: &SweepRow) -> f64 {
+        match self {
+            XAxis::Cars => f64::from(row.config.cars),
+            XAxis::Faulty => row.config.faulty,
+        }
+    }
+}
+
+/// The mean over seeds of `value` for each (method, x), methods in `methods` order, x ascending:
+/// the curves of the paper's figures. Rows at the same x (to 10⁻⁹) are averaged.
 #[must_use]
 pub fn mean_over_seeds(
     rows: &[SweepRow],
     methods: &[Method],
+    axis: XAxis,
     value: impl Fn(&SweepRow) -> f64,
-) -> Vec<(Method, Vec<(u32, f64)>)> {
+) -> Vec<(Method, Vec<(f64, f64)>)> {
+    let key = |r: &SweepRow| (axis.x(r) * 1e9).round() as i64;
     methods
         .iter()
         .map(|&m| {
-            let mut cars: Vec<u32> =
-                rows.iter().filter(|r| r.config.method == m).map(|r| r.config.cars).collect();
-            cars.sort_unstable();
-            cars.dedup();
-            let points = cars
+            let mut xs: Vec<i64> = rows.iter().filter(|r| r.config.method == m).map(key).collect();
+            xs.sort_unstable();
+            xs.dedup();
+            let points = xs
                 .into_iter()
-                .map(|c| {
-                    let vals: Vec<f64> = rows
-                        .iter()
-                        .filter(|r| r.config.method == m && r.config.cars == c)
-                        .map(&value)
-                        .collect();
-                    (c, vals.iter().sum::<f64>() / vals.len().max(1) as f64)
+                .map(|x| {
+                    let vals: Vec<f64> =
+                        rows.iter().filter(|r| r.config.method == m && key(r) == x).map(&value).collect();
+                    (x as f64 / 1e9, vals.iter().sum::<f64>() / vals.len().max(1) as f64)
                 })
                 .collect();
             (m, points)
@@ -334,6 +365,21 @@ mod tests {
         assert_eq!(out, again);
         assert_eq!(methods_of(&back), Method::ALL.to_vec());
         assert!(read_csv(&b"experiment,method\na,marching\n"[..]).is_err());
+    }
+
+    #[test]
+    fn a_faulty_sweep_varies_the_faulty_fraction_and_is_plotted_against_it() {
+        let mut spec = SweepSpec::paper(Experiment::A, &CarsRange { from: 300, to: 300, step: 1 }, 300, 1, 2);
+        spec.methods = vec![Method::SotlPlatoon];
+        spec.params.truncate(1);
+        spec.faulty = vec![0.0, 0.5, 1.0];
+        let rows = run_sweep(&spec, Some(2), &|_| {}).unwrap();
+        assert_eq!(rows.len(), 3 * 2);
+        assert_eq!(XAxis::of(&rows), XAxis::Faulty);
+        let lines = mean_over_seeds(&rows, &spec.methods, XAxis::Faulty, |r| r.summary.avg_speed);
+        let xs: Vec<f64> = lines[0].1.iter().map(|p| p.0).collect();
+        assert_eq!(xs, vec![0.0, 0.5, 1.0]);
+        assert!(lines[0].1[0].1 > lines[0].1[2].1, "self-organizing beats all-faulty: {:?}", lines[0].1);
     }
 
     #[test]

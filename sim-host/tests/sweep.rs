@@ -103,6 +103,8 @@ fn the_cli_run_prints_a_summary_and_writes_the_series() {
         ])
         .args(["--faulty", "0.2", "--reset-every", "100", "--series"])
         .arg(&series)
+        .arg("--series-plot")
+        .arg(out.join("over-time"))
         .output()
         .unwrap();
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
@@ -110,9 +112,46 @@ fn the_cli_run_prints_a_summary_and_writes_the_series() {
     assert!(text.contains("method            cut-off") && text.contains("avg_speed"), "{text}");
     let s = std::fs::read_to_string(&series).unwrap();
     assert_eq!(s.lines().count(), 1 + 250);
+    let plot = std::fs::read_to_string(out.join("over-time.svg")).unwrap();
+    assert!(plot.contains("reset every 100 ticks") && plot.contains("fraction stopped"));
+    assert_eq!(&std::fs::read(out.join("over-time.png")).unwrap()[..4], b"\x89PNG");
     let bad =
         Command::new(env!("CARGO_BIN_EXE_sotl-sim")).args(["run", "--method", "nonsense"]).output().unwrap();
     assert!(!bad.status.success());
     let _ = std::fs::remove_dir_all(&out);
     let _ = Method::ALL;
+}
+
+#[test]
+fn the_cli_faulty_sweep_plots_against_the_faulty_fraction() {
+    let out = scratch("faulty");
+    let status = Command::new(env!("CARGO_BIN_EXE_sotl-sim"))
+        .args(["sweep", "--experiment", "a", "--methods", "sotl-platoon,marching", "--cars", "300"])
+        .args(["--faulty-sweep", "0:1:0.5", "--ticks", "200", "--seeds", "1", "--quiet", "--out"])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2 * 3);
+    assert!(csv.contains(",0.5000,ideal,") && csv.contains(",1.0000,ideal,"), "{csv}");
+    let svg = std::fs::read_to_string(out.join("speed.svg")).unwrap();
+    assert!(svg.contains("fraction of faulty intersections"));
+    let both = Command::new(env!("CARGO_BIN_EXE_sotl-sim"))
+        .args([
+            "sweep",
+            "--cars",
+            "20:40:20",
+            "--faulty-sweep",
+            "0:1:0.5",
+            "--ticks",
+            "10",
+            "--quiet",
+            "--out",
+        ])
+        .arg(out.join("x"))
+        .output()
+        .unwrap();
+    assert!(!both.status.success(), "a faulty sweep needs one cars value");
+    let _ = std::fs::remove_dir_all(&out);
 }
