@@ -17,7 +17,7 @@ use clap::Args;
 use sotl_protocol::RxStats;
 
 use crate::bus_control::{Borrowed, BusControl, BusControlConfig, BusStats, check_counts_fit};
-use crate::bus_link::{SocketCanLink, VirtualLink, VirtualOptions};
+use crate::bus_link::{HandOverLink, SocketCanLink, VirtualLink, VirtualOptions};
 use crate::config::{Detectors, RunConfig};
 use crate::error::SimError;
 use crate::layout::Layout;
@@ -306,6 +306,23 @@ pub fn run_virtual(
     Ok((out, report))
 }
 
+/// Runs `config` with the nodes' frames handed over in-process, no bus in between
+/// ([`HandOverLink`]: the protocol's and the nodes' own cost, for the bench).
+///
+/// # Errors
+/// As [`run_virtual`].
+pub fn run_handover(config: &RunConfig, keep_series: bool) -> Result<RunOutput, SimError> {
+    let (spec, nodes) = prepare(config)?;
+    let options = NodeOptions::VIRTUAL;
+    let host = NodeHost::new(&spec, &nodes, options)?;
+    let args = BusArgs::default();
+    let link = HandOverLink::new(host, args.period_ms, options.detector_timeout_ms + 10);
+    let mut control = BusControl::new(link, nodes.len(), master_config(config, &args, args.period_ms))?;
+    let out = run_with(config, Borrowed(&mut control), keep_series)?;
+    control.finish().map_err(|e| SimError::Control(e.to_string()))?;
+    Ok(out)
+}
+
 /// Node options a spawned `sotl-node` gets on top of the run's [`ControlSpec`].
 #[must_use]
 pub fn socketcan_node_args(spec: &ControlSpec) -> Vec<String> {
@@ -472,6 +489,7 @@ pub fn bench(args: &BenchBusArgs) -> Result<Vec<BenchLine>, SimError> {
         Ok::<(), SimError>(())
     };
     time("direct", &config, &|c| run(c, false))?;
+    time("nodes, no bus", &config, &|c| run_handover(c, false))?;
     let virt = BusArgs { bus: Some("virtual".into()), ..BusArgs::default() };
     time("virtual", &config, &|c| run_virtual(c, &virt, false).map(|(o, _)| o))?;
     if let Some(iface) = &args.socketcan {

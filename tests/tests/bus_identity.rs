@@ -7,7 +7,7 @@
 //! the same bytes.
 
 use sotl_firmware::Method;
-use sotl_sim::bus_run::{BusArgs, run_virtual};
+use sotl_sim::bus_run::{BusArgs, run_handover, run_virtual};
 use sotl_sim::sweep::{SweepRow, paper_params, write_csv};
 use sotl_sim::{Detectors, Experiment, RunConfig, RunOutput, run, write_series};
 
@@ -100,4 +100,14 @@ fn blocks_too_long_for_the_counts_frame_are_refused_and_loops_still_work() {
     assert!(err.to_string().contains("--detectors loop"), "{err}");
     cfg.detectors = Detectors::Loop;
     assert_identical(Experiment::A, &cfg, &BusArgs::default());
+}
+
+#[test]
+fn the_nodes_without_a_bus_give_the_same_results_too() {
+    // The bench's middle path: the same nodes and protocol, frames handed over in-process.
+    let mut cfg = config(Experiment::B, Method::SotlPlatoon, 500, 120, 8);
+    cfg.detectors = Detectors::Loop;
+    let direct = run(&cfg, true).unwrap();
+    let handed = run_handover(&cfg, true).unwrap();
+    assert!(bytes(Experiment::B, &cfg, &direct) == bytes(Experiment::B, &cfg, &handed));
 }
