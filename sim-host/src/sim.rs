@@ -93,7 +93,8 @@ pub struct Sim<C: SignalControl> {
     zones: Vec<u64>,
     demands: Vec<Demand>,
     samples: Vec<PerGroup<LoopSample>>,
-    loop_slots: Vec<[u32; 4]>,
+    /// Per approach: the cells of its entry, near, queue and stop-line loops ([`NONE`]: no zone).
+    loop_cells: Vec<[u32; 4]>,
     /// Per approach id: 1 while its light stops cars (red or yellow); entry [`NONE`] stays 0.
     blocked: Vec<u8>,
     /// `layout.info` and `layout.twin` padded to a power of two entries, so the
@@ -134,7 +135,7 @@ impl<C: SignalControl> Sim<C> {
         }
         let omega = u32::from(config.params.omega);
         let lambda = u32::from(config.params.lambda);
-        let loop_slots = layout
+        let loop_cells = layout
             .approaches
             .iter()
             .map(|a| {
@@ -178,7 +179,7 @@ impl<C: SignalControl> Sim<C> {
             gone: Vec::new(),
             demands: vec![Demand::default(); n],
             samples: vec![PerGroup::default(); n],
-            loop_slots,
+            loop_cells,
             blocked: vec![0; APPROACH_TABLE],
             gates,
             order_rng: seed::stream(config.seed, config.cars, Stream::Order),
@@ -266,8 +267,8 @@ impl<C: SignalControl> Sim<C> {
     fn sample_loops(&mut self) {
         let occ = &self.occ;
         let present = |c: u32| c != NONE && occ[c as usize] != FREE;
-        for (sample, slots) in self.samples.iter_mut().zip(self.loop_slots.chunks_exact(2)) {
-            for (s, l) in [&mut sample.a, &mut sample.b].into_iter().zip(slots) {
+        for (sample, cells) in self.samples.iter_mut().zip(self.loop_cells.chunks_exact(2)) {
+            for (s, l) in [&mut sample.a, &mut sample.b].into_iter().zip(cells) {
                 *s = LoopSample {
                     entry: present(l[0]),
                     near: present(l[1]),
