@@ -21,8 +21,8 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
 echo "experiment B, c_max $CARS, $TICKS ticks, seeds 1..$SEEDS, ideal detectors, virtual bus (100 ms of bus time per tick)"
 echo
-echo "| method | faults | mean speed | mean wait | throughput (cars/tick) | detector timeouts | local-mode steps | lamp frames missing: held / flashing | dropped frames | conflicts |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| method | faults | mean speed | mean wait | throughput (cars/tick) | detector timeouts | local-mode steps | lamp frames missing: held / flashing | dropped frames | yellows skipped / back to green | conflicts |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for m in $METHODS; do
   for f in "${FAULTS[@]}"; do
     : >"$tmp/rows"
@@ -35,14 +35,14 @@ for m in $METHODS; do
         FNR != NR && $1 == "bus_nodes" { to = $2; local = $5 }
         FNR != NR && $1 == "bus_lamps" { held = $8; flash = $10 }
         FNR != NR && $1 == "bus_dropped" { drop = $2 }
-        FNR != NR && $1 == "bus_safety" { conf = $2 }
-        END { print speed, wait, thr, to, local, held, flash, drop, conf }' "$tmp/out" "$tmp/err" >>"$tmp/rows"
+        FNR != NR && $1 == "bus_safety" { conf = $2; skip = $4; back = $7 }
+        END { print speed, wait, thr, to, local, held, flash, drop, skip, back, conf }' "$tmp/out" "$tmp/err" >>"$tmp/rows"
     done
     awk -v m="$m" -v f="$f" -v n="$SEEDS" '
-      { for (i = 1; i <= 9; i++) s[i] += $i }
+      { for (i = 1; i <= 11; i++) s[i] += $i }
       END {
-        printf "| %s | `%s` | %.4f | %.2f | %.4f | %.0f | %.0f | %.0f / %.0f | %.0f | %.0f |\n",
-          m, f, s[1]/n, s[2]/n, s[3]/n, s[4]/n, s[5]/n, s[6]/n, s[7]/n, s[8]/n, s[9]
+        printf "| %s | `%s` | %.4f | %.2f | %.4f | %.0f | %.0f | %.0f / %.0f | %.0f | %.0f / %.0f | %.0f |\n",
+          m, f, s[1]/n, s[2]/n, s[3]/n, s[4]/n, s[5]/n, s[6]/n, s[7]/n, s[8]/n, s[9]/n, s[10]/n, s[11]
       }' "$tmp/rows"
   done
 done

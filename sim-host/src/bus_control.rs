@@ -18,14 +18,18 @@
 //!
 //! **The lamp drivers** (played here): each shows the newest valid lamp frame of its node that
 //! came in this tick's window, preferring the one that echoes `t`. When none came it holds the
-//! last aspects for up to [`BusControlConfig::lamp_hold`] ticks, then shows flashing red (every
-//! head: the lamp driver's safe state) until a frame comes again. Frames that fail decoding or
-//! their E2E check are counted and never shown.
+//! last aspects for up to [`BusControlConfig::lamp_hold`] ticks, except that it never holds a
+//! green it cannot confirm: a held green turns yellow for the yellow interval, then red (the
+//! controller may have begun its own yellow in the lost frame), so a lost frame never makes a
+//! green skip its yellow. After the hold it shows flashing red (every head: the lamp driver's
+//! safe state) until a frame comes again. Frames that fail decoding or their E2E check are
+//! counted and never shown.
 //!
 //! **Safety watch.** Every tick the lamps handed to the cars are checked: two conflicting groups
 //! permissive (green or yellow) at once is a conflict ([`BusStats::conflicts`]; the run fails
 //! with [`BusControlError::Conflict`] when [`BusControlConfig::fail_on_conflict`]); a green
-//! followed directly by red on the next tick is counted as a skipped yellow.
+//! followed directly by red is counted as a skipped yellow, a yellow followed by green (a
+//! driver's own yellow that the controller's next frame overrides) too.
 
 use std::fmt;
 
@@ -92,6 +96,8 @@ pub struct BusControlConfig {
     pub end_tick: Option<u32>,
     /// Ticks a lamp driver holds the last aspects when no lamp frame came, before flashing red.
     pub lamp_hold: u32,
+    /// The yellow interval, ticks: how long a driver shows yellow after a green it holds.
+    pub yellow: u32,
     /// Fail the tick when a lamp frame is missing (lock-step runs without injected faults).
     pub strict: bool,
     /// Fail the run on the first conflict seen.
@@ -100,8 +106,14 @@ pub struct BusControlConfig {
 
 impl BusControlConfig {
     /// Lock-step without faults: untimed, strict, failing on a conflict.
-    pub const STRICT: BusControlConfig =
-        BusControlConfig { period_ms: 0, end_tick: None, lamp_hold: 2, strict: true, fail_on_conflict: true };
+    pub const STRICT: BusControlConfig = BusControlConfig {
+        period_ms: 0,
+        end_tick: None,
+        lamp_hold: 2,
+        yellow: 1,
+        strict: true,
+        fail_on_conflict: true,
+    };
 }
 
 /// What the master saw on the bus.
@@ -137,6 +149,8 @@ pub struct BusStats {
     pub conflicts: u64,
     /// Groups that went from green straight to red (intersection-ticks).
     pub skipped_yellows: u64,
+    /// Groups that went from yellow back to green (a driver's own yellow overridden).
+    pub yellow_to_green: u64,
     /// The master's receive outcomes (dropped frames by reason).
     pub rx: RxStats,
 }
@@ -173,6 +187,28 @@ struct Driver {
     /// The newest valid frame of this tick's window: (aspects, echoes this tick).
     latest: Option<(Lamps, bool)>,
     without: u32,
+    /// Ticks each group has shown yellow in a row.
+    yellow_run: [u32; 2],
+}
+
+impl Driver {
+    /// A tick without a frame, within the hold: a green turns yellow, a yellow that has lasted
+    /// the yellow interval turns red, the rest stays.
+    fn hold(&mut self, yellow: u32) {
+        let next = |a: Aspect, run: u32| match a {
+            Aspect::Green => Aspect::Yellow,
+            Aspect::Yellow if run >= yellow.max(1) => Aspect::Red,
+            other => other,
+        };
+        self.shown =
+            PerGroup::new(next(self.shown.a, self.yellow_run[0]), next(self.shown.b, self.yellow_run[1]));
+    }
+
+    fn count_yellow(&mut self) {
+        for (run, a) in self.yellow_run.iter_mut().zip([self.shown.a, self.shown.b]) {
+            *run = if a == Aspect::Yellow { run.saturating_add(1) } else { 0 };
+        }
+    }
 }
 
 /// Every intersection's detector cards and lamp drivers on one [`Link`].
@@ -229,8 +265,12 @@ impl<L: Link> BusControl<L> {
             )));
         }
         let nodes: Vec<NodeId> = (0..intersections).filter_map(node_of).collect();
-        let idle =
-            Driver { shown: PerGroup::splat(Aspect::FlashingRed), latest: None, without: config.lamp_hold };
+        let idle = Driver {
+            shown: PerGroup::splat(Aspect::FlashingRed),
+            latest: None,
+            without: config.lamp_hold,
+            yellow_run: [0; 2],
+        };
         Ok(BusControl {
             link,
             config,
@@ -407,12 +447,14 @@ impl<L: Link> BusControl<L> {
                     d.without = d.without.saturating_add(1);
                     if d.without <= self.config.lamp_hold {
                         self.stats.held += 1;
+                        d.hold(self.config.yellow);
                     } else {
                         d.shown = PerGroup::splat(Aspect::FlashingRed);
                         self.stats.driver_flash += 1;
                     }
                 }
             }
+            d.count_yellow();
             *shown = d.shown;
             let permissive = |a: Aspect| matches!(a, Aspect::Green | Aspect::Yellow);
             if permissive(shown.a) && permissive(shown.b) {
@@ -420,8 +462,10 @@ impl<L: Link> BusControl<L> {
                 first_conflict.get_or_insert(k);
             }
             for (b, a) in [(before.a, shown.a), (before.b, shown.b)] {
-                if b == Aspect::Green && a == Aspect::Red {
-                    self.stats.skipped_yellows += 1;
+                match (b, a) {
+                    (Aspect::Green, Aspect::Red) => self.stats.skipped_yellows += 1,
+                    (Aspect::Yellow, Aspect::Green) => self.stats.yellow_to_green += 1,
+                    _ => {}
                 }
             }
         }
@@ -511,5 +555,31 @@ impl<C: SignalControl> SignalControl for Borrowed<'_, C> {
 
     fn reset(&mut self, now: Instant) -> Result<(), C::Error> {
         self.0.reset(now)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use Aspect::{FlashingRed as F, Green as G, Red as R, Yellow as Y};
+
+    #[test]
+    fn a_held_green_clears_through_yellow_then_red() {
+        for yellow in [1, 3] {
+            let mut d = Driver { shown: PerGroup::new(G, R), latest: None, without: 0, yellow_run: [0; 2] };
+            let mut seen = Vec::new();
+            for _ in 0..(yellow + 2) {
+                d.hold(yellow);
+                d.count_yellow();
+                seen.push(d.shown);
+            }
+            let mut want = vec![PerGroup::new(Y, R); yellow as usize];
+            want.extend([PerGroup::new(R, R), PerGroup::new(R, R)]);
+            assert_eq!(seen, want, "yellow {yellow}");
+        }
+        // A yellow already shown for the interval turns red at once; flashing red stays.
+        let mut d = Driver { shown: PerGroup::new(Y, F), latest: None, without: 0, yellow_run: [1, 0] };
+        d.hold(1);
+        assert_eq!(d.shown, PerGroup::new(R, F));
     }
 }

@@ -430,7 +430,7 @@ impl SocketCanLink {
     }
 
     /// Starts `procs` node processes of `bin` (`sotl-node run`) on this interface, serving `nodes`
-    /// between them (contiguous shares), each given `args` (the run's [`crate::ControlSpec`]
+    /// between them (contiguous shares), each given `args` (the run's [`crate::node_spec::ControlSpec`]
     /// flags and node options); returns once every one of them is listening.
     ///
     /// # Errors

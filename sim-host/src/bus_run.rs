@@ -67,15 +67,16 @@ pub struct BusArgs {
     /// Probability that a frame on the virtual bus is lost (seeded by --seed).
     #[arg(long, default_value_t = 0.0, value_name = "P")]
     pub frame_loss: f64,
-    /// Restart nodes on the virtual bus: EVERY[:DOWN] (every EVERY ticks the next node, down
-    /// DOWN ticks, default 10) or NODE@TICK[:DOWN].
+    /// Restart nodes on the virtual bus: EVERY or EVERY:DOWN (every EVERY ticks the next node
+    /// goes down for DOWN ticks, default 10), or NODE@TICK or NODE@TICK:DOWN.
     #[arg(long, value_name = "SPEC")]
     pub node_restart: Option<NodeRestart>,
     /// Bus time per tick on the virtual bus, ms (the syncs state it; nodes lose the master
     /// after three).
     #[arg(long, default_value_t = 100)]
     pub period_ms: u16,
-    /// Ticks a lamp driver holds the last aspects when no lamp frame came, before it flashes red.
+    /// Ticks a lamp driver holds the last aspects when no lamp frame came (a green turning yellow,
+    /// then red), before it flashes red.
     #[arg(long, default_value_t = 2)]
     pub lamp_hold: u32,
     /// Node endpoints on the virtual bus: 1 (one host for every node, like one sotl-node
@@ -178,7 +179,11 @@ impl fmt::Display for BusReport {
             m.rx.dropped(),
             nrx
         )?;
-        write!(f, "bus_safety        {} conflicts, {} skipped yellows", m.conflicts, m.skipped_yellows)
+        write!(
+            f,
+            "bus_safety        {} conflicts, {} skipped yellows, {} yellows back to green",
+            m.conflicts, m.skipped_yellows, m.yellow_to_green
+        )
     }
 }
 
@@ -254,6 +259,7 @@ fn master_config(config: &RunConfig, args: &BusArgs, period_ms: u16) -> BusContr
         period_ms,
         end_tick: config.ticks.checked_sub(1),
         lamp_hold: args.lamp_hold,
+        yellow: config.params.yellow.get(),
         strict: !args.faults(),
         fail_on_conflict: true,
     }
@@ -517,7 +523,7 @@ pub fn bench(args: &BenchBusArgs) -> Result<Vec<BenchLine>, SimError> {
 /// `sotl-sim bench-bus`: measures and prints one line per path, and the bus's cost over direct.
 ///
 /// # Errors
-/// As [`bench`].
+/// As [`bench()`].
 pub fn print_bench(args: &BenchBusArgs) -> Result<(), SimError> {
     println!(
         "bench-bus: experiment {}, {}, {} cars, 100 intersections, {} detectors, median of {} runs",

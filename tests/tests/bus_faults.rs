@@ -20,6 +20,10 @@ fn ten_percent_frame_loss_degrades_but_stays_safe() {
         let (out, r) = run_virtual(&cfg, &args, false).unwrap();
         let m = &r.master;
         assert_eq!(m.conflicts, 0);
+        // A held green turns yellow, then red: a lost frame never lets a green skip its yellow
+        // (the price: yellows that the controller's next frame turns back to green).
+        assert_eq!(m.skipped_yellows, 0);
+        assert!(m.yellow_to_green > 0);
         let wire = r.wire.unwrap();
         let host = r.host.unwrap();
         // About 10 % of the frames on the wire are lost...

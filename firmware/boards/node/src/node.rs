@@ -5,7 +5,7 @@
 //! frames to send ([`Node::poll_transmit`]).
 //!
 //! ## Lock-step (the simulator or the HIL harness is the master)
-//! Every tick `t` the master sends [`sync`](sotl_protocol::frames::sync) for `t`, then this node's
+//! Every tick `t` the master sends [`sync`] for `t`, then this node's
 //! detector frame for `t` ([`loop_presence`] or [`detector_counts`], per
 //! [`DetectorSource`]); the node steps tick `t` when that detector frame arrives (at once on
 //! the sync when its loops are on local pins) and answers with its [`lamp_state`] for `t` before
