@@ -11,6 +11,12 @@
 //! Zone counts are arrivals minus departures, never below zero. Gapless vehicles merge on a loop,
 //! so counts from loops can fall short of the truth; the simulator measures the difference.
 //!
+//! **Resynchronisation:** merged vehicles can leave a count that no vehicle backs (a phantom),
+//! and a phantom in the near zone would hold a green through the platoon rule for ever. A car
+//! upstream of an empty stop-line patch never stands still (it only stops behind a car or at
+//! the stop line), so once the stop-line loop has been free, and no vehicle has entered the
+//! zone, for the zone's clearance time, the zone is empty: its count restarts at 0.
+//!
 //! **Fallback (NTCIP 1202 recall):** while any loop of the approach reports a diagnostic, or the
 //! detector card reports a fault, the approach places its configured *recall* demand instead of
 //! its counts, so it is served as if vehicles were waiting and never starved; its near-zone count
@@ -49,6 +55,11 @@ pub struct LoopApproachConfig {
     pub standing: Ticks,
     /// The demand placed while the approach's detection has failed.
     pub recall: ApproachDemand,
+    /// Clearance time of the near zone: the stop-line loop free and no arrival at the near loop
+    /// for this long empties the near count (`Ticks(0)` disables it).
+    pub near_clearance: Ticks,
+    /// Clearance time of the approach zone, likewise with the entry loop (`Ticks(0)` disables it).
+    pub zone_clearance: Ticks,
 }
 
 impl LoopApproachConfig {
@@ -56,7 +67,9 @@ impl LoopApproachConfig {
     /// vehicle counts as standing after 3 ticks on one patch (a moving car crosses a patch in
     /// one tick at full speed; the model's acceleration of 0.099 keeps a starting car on its
     /// patch for a few ticks, which this threshold accepts as standing).
-    /// The recall demand is [`recall_for`] the paper's parameters.
+    /// The recall demand is [`recall_for`] the paper's parameters. A zone is clear after 10
+    /// ticks (near zone: `ω` patches at a speed that starts from rest) or 25 ticks (approach
+    /// zone: the paper's 15–16 patch blocks) without a vehicle at the stop line or entering.
     #[must_use]
     pub const fn simulation(lambda: u16) -> LoopApproachConfig {
         let paper = Params::PAPER;
@@ -65,6 +78,8 @@ impl LoopApproachConfig {
             lambda,
             standing: Ticks(3),
             recall: recall_for(&Params { lambda, ..paper }),
+            near_clearance: Ticks(10),
+            zone_clearance: Ticks(25),
         }
     }
 }
@@ -120,6 +135,8 @@ pub struct LoopApproach {
     in_near: u16,
     card_fault: bool,
     was_failed: bool,
+    since_entry: Ticks,
+    since_near: Ticks,
 }
 
 impl LoopApproach {
@@ -137,6 +154,8 @@ impl LoopApproach {
             in_near: 0,
             card_fault: false,
             was_failed: false,
+            since_entry: Ticks::ZERO,
+            since_near: Ticks::ZERO,
         }
     }
 
@@ -155,6 +174,15 @@ impl LoopApproach {
         if left {
             self.in_zone = self.in_zone.saturating_sub(1);
             self.in_near = self.in_near.saturating_sub(1);
+        }
+        self.since_entry = if entered { Ticks::ZERO } else { self.since_entry.saturating_inc() };
+        self.since_near = if entered_near { Ticks::ZERO } else { self.since_near.saturating_inc() };
+        let stop_free = self.stop.idle_run();
+        if clear_after(self.config.near_clearance, stop_free, self.since_near) {
+            self.in_near = 0;
+        }
+        if clear_after(self.config.zone_clearance, stop_free, self.since_entry) {
+            self.in_zone = 0;
         }
         // The near zone lies inside the approach zone.
         self.in_zone = self.in_zone.max(self.in_near);
@@ -212,6 +240,12 @@ impl LoopApproach {
     }
 }
 
+/// True when a zone with clearance time `clearance` must be empty: the stop-line loop has been
+/// free, and no vehicle has entered, for at least that long.
+const fn clear_after(clearance: Ticks, stop_free: Ticks, since_arrival: Ticks) -> bool {
+    clearance.get() > 0 && stop_free.get() >= clearance.get() && since_arrival.get() >= clearance.get()
+}
+
 impl ApproachSensor for LoopApproach {
     fn demand(&self) -> ApproachDemand {
         if self.failed() {
@@ -243,6 +277,36 @@ mod tests {
         assert_eq!(a.demand().approaching, 1, "still on the stop-line patch");
         a.sample(s(false, false, false, false));
         assert_eq!(a.demand(), ApproachDemand::default());
+    }
+
+    #[test]
+    fn a_phantom_left_by_merged_departures_clears_after_the_clearance_time() {
+        let mut a = LoopApproach::new(LoopApproachConfig::simulation(3));
+        // Two cars enter the near zone apart, then leave bumper to bumper: one falling edge.
+        for near in [true, false, true, false] {
+            a.sample(s(false, near, false, false));
+        }
+        a.sample(s(false, false, false, true));
+        a.sample(s(false, false, false, true));
+        a.sample(s(false, false, false, false));
+        assert_eq!(a.demand().near, 1, "a phantom: both cars have gone");
+        for _ in 0..8 {
+            a.sample(s(false, false, false, false));
+        }
+        assert_eq!(a.demand().near, 1, "not yet clear: 9 ticks without a car at the stop line");
+        a.sample(s(false, false, false, false));
+        assert_eq!(a.demand().near, 0, "clear after 10 ticks");
+    }
+
+    #[test]
+    fn a_waiting_queue_is_never_cleared() {
+        let mut a = LoopApproach::new(LoopApproachConfig::simulation(3));
+        a.sample(s(true, false, false, false));
+        a.sample(s(false, true, false, false));
+        for _ in 0..200 {
+            a.sample(s(false, false, false, true)); // the first car stands at the stop line
+        }
+        assert_eq!(a.demand(), ApproachDemand { approaching: 1, near: 1, stopped: 1 });
     }
 
     #[test]

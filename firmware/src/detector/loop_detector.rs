@@ -198,6 +198,12 @@ impl LoopDetector {
         self.presence_run
     }
 
+    /// How long the loop has been free without a break (0 when occupied).
+    #[must_use]
+    pub const fn idle_run(&self) -> Ticks {
+        self.idle_run
+    }
+
     /// The diagnostics raised now.
     #[must_use]
     pub const fn diagnostics(&self) -> LoopDiagnostics {

@@ -250,7 +250,8 @@ pub const SOTL_PLATOON_HOLDS: Scenario = Scenario {
 
 /// sotl-platoon, μ = 3: four cars on A reach the near loop on ticks 12, 14, 16, 18; on tick 20
 /// n_ω = 4 > μ, so the platoon is cut as soon as φ = φ_min. The four then wait at A's red:
-/// from B's first green tick (21) κ grows by 4 a tick, passes θ on tick 31 (κ = 44), and B's
+/// from B's first green tick (21) κ grows by 4 a tick (the first stands on A's stop line from
+/// tick 22, so the zone is never taken for empty), passes θ on tick 31 (κ = 44), and B's
 /// green ends at φ = φ_min on tick 41 (B's five cars, never counted out, hold no platoon on B:
 /// B's near loop saw none of them).
 pub const SOTL_PLATOON_CUTS: Scenario = Scenario {
@@ -268,6 +269,9 @@ pub const SOTL_PLATOON_CUTS: Scenario = Scenario {
         pulse(A, Loop::Near, 14, 1),
         pulse(A, Loop::Near, 16, 1),
         pulse(A, Loop::Near, 18, 1),
+        // The first of the four stands on A's stop line from tick 22: the queue is real, so
+        // the loops' zone clearance (an empty stop line for 10/25 ticks) never empties A.
+        pulse(A, Loop::Stop, 22, 38),
     ],
     expected: &[(0, G, R), (20, Y, R), (21, R, G), (41, R, Y), (42, G, R)],
     min_green: Params::PAPER.phi_min,
