@@ -22,12 +22,14 @@
 #
 # TCG is slow: the runs are short (SIL_TICKS ticks, default 300) and the paper's grid (100
 # intersections). Env: SIL_TICKS, SIL_BENCH_TICKS (default 2000), SIL_BENCH_REPEATS (default 3),
-# CARGO_TARGET_DIR, VM_WORK, VM_TIMEOUT (default 900), VM_MEM (default 1G), VM_SMP (default 2).
+# CARGO_TARGET_DIR, VM_WORK (default work/vm-sil), VM_TIMEOUT (default 900), VM_MEM (default 1G),
+# VM_SMP (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
-VM_WORK=${VM_WORK:-$ROOT/work/vm}
+# its own VM cache and scratch (tools/test-vcan.sh uses work/vm; both may run at once)
+VM_WORK=${VM_WORK:-$ROOT/work/vm-sil}
 export VM_WORK
 export VM_TIMEOUT=${VM_TIMEOUT:-900} VM_MEM=${VM_MEM:-1G} VM_SMP=${VM_SMP:-2}
 TICKS=${SIL_TICKS:-300}
