@@ -245,7 +245,7 @@ pub fn check_counts_fit(layout: &Layout, omega: u16) -> Result<(), SimError> {
     if longest > usize::from(ZoneCounts::MAX_APPROACHING) || near > usize::from(ZoneCounts::MAX_NEAR) {
         return Err(SimError::Config(format!(
             "zone counts over the bus: blocks of up to {longest} patches (near zone {near}) exceed the \
-             DetectorCounts frame's {} approaching / {} near vehicles; use --detectors loop or shorter blocks",
+             DetectorCounts frame's {} approaching / {} near vehicles; use --detectors loop, shorter blocks, or --bus direct",
             ZoneCounts::MAX_APPROACHING,
             ZoneCounts::MAX_NEAR
         )));

@@ -3,8 +3,8 @@
 //!
 //! | `--bus` | controller side |
 //! |---|---|
-//! | `direct` (default) | [`crate::LocalControl`]: in-process calls, the fast path |
-//! | `virtual` (also `--bus` alone) | [`BusControl`] on the in-process [`VirtualLink`]: every intersection's `sotl-board-node` node in this process, behind the virtual CAN bus |
+//! | `virtual` (default; also `--bus` alone) | [`BusControl`] on the in-process [`VirtualLink`]: every intersection's `sotl-board-node` node in this process, behind the virtual CAN bus |
+//! | `direct` | [`crate::LocalControl`]: in-process calls, the fast path (what `sweep` uses) |
 //! | `socketcan:IFACE` | [`BusControl`] on a SocketCAN interface; the nodes are `sotl-node` processes, started with `--spawn-nodes N` or already running |
 //!
 //! With no fault injected, all three give byte-identical results for the same seed.
@@ -57,8 +57,8 @@ impl std::str::FromStr for BusKind {
 /// The bus options of `sotl-sim run`.
 #[derive(Args, Clone, Debug, PartialEq)]
 pub struct BusArgs {
-    /// Controller side: direct (in-process calls, default), virtual (in-process sotl-node logic
-    /// behind the virtual CAN bus; `--bus` alone) or socketcan:IFACE (sotl-node processes).
+    /// Controller side: virtual (default: in-process sotl-node logic behind the virtual CAN
+    /// bus), direct (in-process calls, the fast path) or socketcan:IFACE (sotl-node processes).
     #[arg(long, num_args = 0..=1, default_missing_value = "virtual")]
     pub bus: Option<String>,
     /// Write the bus traffic to FILE as a candump -L log (decode: `sotl-sim candump-decode FILE`).
@@ -193,7 +193,7 @@ impl BusArgs {
     /// # Errors
     /// [`SimError::Config`] for a bad `--bus`.
     pub fn kind(&self) -> Result<BusKind, SimError> {
-        self.bus.as_deref().map_or(Ok(BusKind::Direct), str::parse)
+        self.bus.as_deref().map_or(Ok(BusKind::Virtual), str::parse)
     }
 
     /// True when faults are injected (the run then tolerates missing lamp frames).
@@ -216,7 +216,7 @@ impl BusArgs {
             BusKind::Direct => {
                 if self.candump.is_some() || self.faults() {
                     return Err(SimError::Config(
-                        "--candump, --frame-loss and --node-restart need --bus virtual (or socketcan for --candump)".into(),
+                        "--candump, --frame-loss and --node-restart need the bus: --bus virtual (the default), or socketcan for --candump".into(),
                     ));
                 }
                 Ok((run(config, keep_series)?, None))
