@@ -83,6 +83,9 @@ vcan_vm() {
   bash tools/test-vcan.sh
   # the HIL suite again, over real SocketCAN: a native node on vcan0 inside the VM
   bash tools/hil-vcan.sh
+  # SIL: the simulator with 100 sotl-node processes over vcan0, byte-identical to the direct run;
+  # can-utils candump/cansend interop; the captured logs decoded by the DBC and by cantools alike
+  bash tools/sil-vm.sh
 }
 
 fuzz_smoke() {
