@@ -1,7 +1,7 @@
 //! Sensing: inductive loops, detection zones, and ideal zone counts behind one interface.
 //!
-//! A controller never sees vehicle positions, only an [`ApproachDemand`](crate::ApproachDemand)
-//! per approach. [`ApproachSensor`] is the interface both front ends implement:
+//! A controller never sees vehicle positions, only an
+//! [`ApproachDemand`] per approach. [`ApproachSensor`] is the interface both front ends implement:
 //! [`IdealApproach`] (exact counts, as in the paper's model) and [`LoopApproach`] (counts derived
 //! from an approach's four loops, each a [`LoopDetector`]).
 
