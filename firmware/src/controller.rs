@@ -26,6 +26,29 @@ fn max_green_reached(params: &Params, phi: Ticks, red: &crate::demand::ApproachD
     }
 }
 
+/// The state a controller takes over in at `now`, the lamps having been dark or red before.
+///
+/// Demand methods start with group A green. A fixed-time plan is joined where it stands, but
+/// never inside a clearance it did not time: when the plan is in its yellow or all-red at `now`,
+/// or its green ends on this very tick (the lamps would go red → yellow), every group is red
+/// until the plan's next green.
+fn entry_state(rule: &Rule, params: &Params, now: Instant) -> SignalState {
+    match rule {
+        Rule::FixedTime(plan) => match plan.state_at(now, params) {
+            green @ SignalState::Green { elapsed, .. } if elapsed < params.fixed_green() => green,
+            SignalState::Green { group, .. } | SignalState::Yellow { group, .. } => {
+                let phase = plan.position(now).phase.get();
+                SignalState::AllRed {
+                    next: group.other(),
+                    left: Ticks(params.period.get().saturating_sub(phase)),
+                }
+            }
+            all_red @ SignalState::AllRed { .. } => all_red,
+        },
+        Rule::Sotl(_) | Rule::CutOff => SignalState::Green { group: Group::A, elapsed: Ticks::ZERO },
+    }
+}
+
 /// The rule that decides when a green ends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -51,8 +74,8 @@ impl Controller {
     /// A controller for the intersection at `site`, whose first [`step`](Self::step) is at
     /// `start`. `rng` is drawn from only by no-corr (its offset); `site` is read only by optim.
     ///
-    /// Fixed-time methods join their plan at `start`'s position; the demand methods start
-    /// with group A green.
+    /// Fixed-time methods join their plan at `start`'s position (all-red until the plan's next
+    /// green when `start` falls in a clearance); the demand methods start with group A green.
     ///
     /// # Errors
     /// [`ParamsError`] when `params` fail [`Params::validate`].
@@ -92,10 +115,7 @@ impl Controller {
     }
 
     fn with_rule(method: Method, params: Params, rule: Rule, start: Instant) -> Controller {
-        let state = match rule {
-            Rule::FixedTime(plan) => plan.state_at(start, &params),
-            Rule::Sotl(_) | Rule::CutOff => SignalState::Green { group: Group::A, elapsed: Ticks::ZERO },
-        };
+        let state = entry_state(&rule, &params, start);
         Controller { method, params, rule, timing: SignalTiming::starting_in(&params, state), fresh: true }
     }
 
@@ -149,24 +169,10 @@ impl Controller {
     /// `κ = 0`; fixed-time plans keep their epoch and join the cycle where it stands, holding
     /// all-red until the next green if it stands in a yellow or all-red.
     pub fn rejoin(&mut self, now: Instant) {
-        let state = match self.rule {
-            Rule::FixedTime(plan) => match plan.state_at(now, &self.params) {
-                // A green that ends on this very tick would go red → yellow: hold all-red instead.
-                green @ SignalState::Green { elapsed, .. } if elapsed < self.params.fixed_green() => green,
-                SignalState::Green { group, .. } | SignalState::Yellow { group, .. } => {
-                    let phase = plan.position(now).phase.get();
-                    SignalState::AllRed {
-                        next: group.other(),
-                        left: Ticks(self.params.period.get().saturating_sub(phase)),
-                    }
-                }
-                all_red @ SignalState::AllRed { .. } => all_red,
-            },
-            Rule::Sotl(_) | Rule::CutOff => SignalState::Green { group: Group::A, elapsed: Ticks::ZERO },
-        };
         if let Rule::Sotl(sotl) = &mut self.rule {
             sotl.reset();
         }
+        let state = entry_state(&self.rule, &self.params, now);
         self.timing = SignalTiming::starting_in(&self.params, state);
         self.fresh = true;
     }

@@ -281,3 +281,14 @@ fn max_green_never_ends_a_green_for_an_empty_approach() {
     let lamps = run(&mut c, 40, |_| demand(approaching(0), stopped(1)));
     assert_eq!(changes(&lamps), vec![(0, G, R), (30, Y, R), (31, R, G)], "cut-off capped at 30");
 }
+
+#[test]
+fn a_fixed_time_plan_joined_in_its_clearance_starts_all_red() {
+    // Offset 84: tick 0 is phase 82 of A's half cycle, the tick A's green would turn yellow.
+    // A yellow nobody saw begin would be too short for the monitor: all-red until B's green.
+    let mut rng = Fixed(2_173_356_946);
+    let mut c =
+        Controller::new(Method::NoCorr, Params::PAPER, Site::default(), Instant(0), &mut rng).unwrap();
+    let lamps = run(&mut c, 90, any_demand);
+    assert_eq!(changes(&lamps), vec![(0, R, R), (1, R, G), (83, R, Y), (84, G, R)]);
+}
