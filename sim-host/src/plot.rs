@@ -242,6 +242,17 @@ where
     Ok(())
 }
 
+/// An axis label: whole numbers without a decimal point (`200`, not `200.0`), others with at
+/// most two decimals (`0.25`).
+fn axis_number(x: f64) -> String {
+    if (x - x.round()).abs() < 1e-9 {
+        format!("{}", x.round())
+    } else {
+        let s = format!("{x:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
+
 type Chart<'a, DB, Y> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, Y>>;
 
 fn mesh_and_lines<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64> + ValueFormatter<f64>>(
@@ -254,6 +265,7 @@ fn mesh_and_lines<'a, DB: DrawingBackend + 'a, Y: Ranged<ValueType = f64> + Valu
     chart
         .configure_mesh()
         .x_desc(x_label)
+        .x_label_formatter(&|x| axis_number(*x))
         .y_desc(fig.label)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
