@@ -5,7 +5,7 @@
 #
 #   protocol/fuzz/smoke.sh 30
 #
-# Needs the nightly toolchain (cargo +nightly) and cargo-fuzz; installs cargo-fuzz from crates.io
+# Needs the nightly toolchain (cargo +nightly) and cargo-fuzz; installs cargo-fuzz with cargo install
 # when it is missing. New inputs found go to a scratch corpus under the fuzz target dir, so the
 # committed seeds stay as they are.
 set -euo pipefail
@@ -20,7 +20,7 @@ if ! cargo +nightly --version >/dev/null 2>&1; then
     exit 1
 fi
 if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
-    echo "smoke.sh: installing cargo-fuzz from crates.io" >&2
+    echo "smoke.sh: installing cargo-fuzz (cargo install)" >&2
     cargo +nightly install cargo-fuzz --locked
 fi
 
