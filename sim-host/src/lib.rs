@@ -47,6 +47,7 @@ pub mod metrics;
 pub mod node_host;
 pub mod node_restart;
 pub mod node_spec;
+pub mod param_flags;
 pub mod plot;
 pub mod run;
 pub mod seed;

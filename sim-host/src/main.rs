@@ -10,7 +10,7 @@ use std::time::Instant as WallClock;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use sotl_firmware::{Method, Params, Ticks};
+use sotl_firmware::{Method, Params};
 use sotl_sim::sweep::{CarsRange, SweepSpec, paper_params, run_sweep, write_csv};
 use sotl_sim::{
     Boundary, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, plot, run, write_series,
@@ -135,33 +135,9 @@ struct ModelArgs {
     /// Gates create cars (default: on in B); `--inflow false` turns them off.
     #[arg(long)]
     inflow: Option<bool>,
-    /// Half cycle p of the fixed-time methods (default 83; optim uses r + 3).
-    #[arg(long)]
-    period: Option<u32>,
-    /// sotl threshold θ.
-    #[arg(long)]
-    theta: Option<u32>,
-    /// sotl minimum green φ_min.
-    #[arg(long)]
-    phi_min: Option<u32>,
-    /// Platoon distance ω.
-    #[arg(long)]
-    omega: Option<u16>,
-    /// Platoon size μ.
-    #[arg(long)]
-    mu: Option<u16>,
-    /// Cut-off queue λ.
-    #[arg(long)]
-    lambda: Option<u16>,
-    /// Cut-off minimum green (default φ_min; 0 = literal reading).
-    #[arg(long)]
-    cutoff_min_green: Option<u32>,
-    /// Yellow ticks (paper 1).
-    #[arg(long)]
-    yellow: Option<u32>,
-    /// All-red ticks (paper 0).
-    #[arg(long)]
-    all_red: Option<u32>,
+    /// Controller parameters (the paper's unless given).
+    #[command(flatten)]
+    params: sotl_sim::param_flags::ParamFlags,
 }
 
 impl ModelArgs {
@@ -212,19 +188,7 @@ impl ModelArgs {
 
     /// Controller parameters for `method` on `grid`: the paper's, optim with `p = r + 3`.
     fn params(&self, method: Method, grid: &GridConfig) -> Params {
-        let mut p = paper_params(method, grid);
-        if let Some(v) = self.period {
-            p.period = Ticks(v);
-        }
-        p.theta = self.theta.unwrap_or(p.theta);
-        p.phi_min = self.phi_min.map_or(p.phi_min, Ticks);
-        p.omega = self.omega.unwrap_or(p.omega);
-        p.mu = self.mu.unwrap_or(p.mu);
-        p.lambda = self.lambda.unwrap_or(p.lambda);
-        p.cutoff_min_green = self.cutoff_min_green.map_or(p.phi_min, Ticks);
-        p.yellow = self.yellow.map_or(p.yellow, Ticks);
-        p.all_red = self.all_red.map_or(p.all_red, Ticks);
-        p
+        self.params.apply(paper_params(method, grid))
     }
 
     fn config(&self, method: Method, cars: u32, seed: u64) -> Result<RunConfig> {

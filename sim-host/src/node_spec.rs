@@ -191,36 +191,9 @@ pub struct NodeArgs {
     /// Detector frames the node listens to: ideal (DetectorCounts) or loop (LoopPresence).
     #[arg(long, value_enum, default_value = "ideal")]
     pub detectors: DetectorsArg,
-    /// Half cycle p (default 83; optim r + 3).
-    #[arg(long)]
-    pub period: Option<u32>,
-    /// sotl threshold θ.
-    #[arg(long)]
-    pub theta: Option<u32>,
-    /// Minimum green φ_min.
-    #[arg(long)]
-    pub phi_min: Option<u32>,
-    /// Platoon distance ω.
-    #[arg(long)]
-    pub omega: Option<u16>,
-    /// Platoon size μ.
-    #[arg(long)]
-    pub mu: Option<u16>,
-    /// Cut-off queue λ.
-    #[arg(long)]
-    pub lambda: Option<u16>,
-    /// Cut-off minimum green (default φ_min).
-    #[arg(long)]
-    pub cutoff_min_green: Option<u32>,
-    /// Yellow ticks.
-    #[arg(long)]
-    pub yellow: Option<u32>,
-    /// All-red ticks.
-    #[arg(long)]
-    pub all_red: Option<u32>,
-    /// Maximum green ticks (0: none).
-    #[arg(long)]
-    pub max_green: Option<u32>,
+    /// Controller parameters (the paper's unless given).
+    #[command(flatten)]
+    pub params: crate::param_flags::ParamFlags,
 }
 
 impl NodeArgs {
@@ -240,21 +213,7 @@ impl NodeArgs {
             ..Experiment::A.grid()
         }
         .validate()?;
-        let mut p = paper_params(method, &grid);
-        if let Some(v) = self.period {
-            p.period = Ticks(v);
-        }
-        p.theta = self.theta.unwrap_or(p.theta);
-        p.phi_min = self.phi_min.map_or(p.phi_min, Ticks);
-        p.omega = self.omega.unwrap_or(p.omega);
-        p.mu = self.mu.unwrap_or(p.mu);
-        p.lambda = self.lambda.unwrap_or(p.lambda);
-        p.cutoff_min_green = self.cutoff_min_green.map_or(p.phi_min, Ticks);
-        p.yellow = self.yellow.map_or(p.yellow, Ticks);
-        p.all_red = self.all_red.map_or(p.all_red, Ticks);
-        if let Some(m) = self.max_green {
-            p.max_green = (m > 0).then_some(Ticks(m));
-        }
+        let p = self.params.apply(paper_params(method, &grid));
         Ok(ControlSpec {
             rx: grid.rx,
             ry: grid.ry,
