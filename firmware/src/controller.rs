@@ -66,8 +66,11 @@ pub struct Controller {
     params: Params,
     rule: Rule,
     timing: SignalTiming,
-    /// True until the first step after construction or reset: that tick counts as a change.
+    /// True until the first step after construction or after taking over: that tick counts as
+    /// a change.
     fresh: bool,
+    /// A reset was ordered while lamps were lit: the clearance runs before the rule takes over.
+    clearing: bool,
 }
 
 impl Controller {
@@ -116,11 +119,24 @@ impl Controller {
 
     fn with_rule(method: Method, params: Params, rule: Rule, start: Instant) -> Controller {
         let state = entry_state(&rule, &params, start);
-        Controller { method, params, rule, timing: SignalTiming::starting_in(&params, state), fresh: true }
+        Controller {
+            method,
+            params,
+            rule,
+            timing: SignalTiming::starting_in(&params, state),
+            fresh: true,
+            clearing: false,
+        }
     }
 
     /// One control tick at `now` with this tick's detector `demand`; returns the lamps to show.
     pub fn step(&mut self, now: Instant, demand: &Demand) -> Lamps {
+        if self.clearing {
+            if !self.timing.clear() {
+                return self.timing.lamps();
+            }
+            self.rejoin(now);
+        }
         let began = if self.fresh {
             self.fresh = false;
             true
@@ -148,10 +164,15 @@ impl Controller {
         self.timing.lamps()
     }
 
-    /// Restarts lights and counters as at power-on, at `now` (the paper's reset experiment):
-    /// demand methods return to group A green with `κ = 0`, fixed-time plans restart their
-    /// cycle at `now` with their own offset. Lamps jump; a field cabinet goes through its
-    /// start-up sequence instead.
+    /// The paper's reset experiment at `now`, safe on a running cabinet: the rule restarts as at
+    /// power-on (demand methods `κ = 0`, fixed-time plans restart their cycle at `now` with their
+    /// own offset), but the lamps first finish their clearance. Whatever is green turns yellow
+    /// on the step of `now`, a yellow runs out, then every head is red for the configured
+    /// all-red, at least one tick ([`SignalTiming::clear`]); on the next step the controller
+    /// takes over as after start-up ([`rejoin`](Self::rejoin)): demand methods with group A
+    /// green, fixed-time plans where their restarted cycle stands. A reset during that clearance
+    /// restarts the rule again and never restarts the clearance. A reset before the first step
+    /// (nothing shown yet) restarts at once.
     pub fn reset(&mut self, now: Instant) {
         let rule = match self.rule {
             Rule::FixedTime(plan) => Rule::FixedTime(plan.restarted(now)),
@@ -161,7 +182,18 @@ impl Controller {
             }
             Rule::CutOff => Rule::CutOff,
         };
-        *self = Controller::with_rule(self.method, self.params, rule, now);
+        if self.fresh {
+            *self = Controller::with_rule(self.method, self.params, rule, now);
+        } else {
+            self.rule = rule;
+            self.clearing = true;
+        }
+    }
+
+    /// True while a reset's clearance runs (the rule has not taken over yet).
+    #[must_use]
+    pub const fn is_clearing(&self) -> bool {
+        self.clearing
     }
 
     /// Takes over at `now` after the lamps were dark or red (start-up, a fail-safe reset): the
@@ -175,6 +207,7 @@ impl Controller {
         let state = entry_state(&self.rule, &self.params, now);
         self.timing = SignalTiming::starting_in(&self.params, state);
         self.fresh = true;
+        self.clearing = false;
     }
 
     /// The method this controller runs.

@@ -185,6 +185,36 @@ impl SignalTiming {
         }
     }
 
+    /// Moves time on by one tick through a clearance that ends with every head red: a green
+    /// turns yellow for the configured yellow, a yellow runs out, then every head is red for the
+    /// configured all-red but at least one tick (so no group's yellow is ever followed by a
+    /// green, not even its own). Returns `true` once that all-red is over: the state is left at
+    /// the all-red's last tick, for the caller to take over on this tick.
+    pub const fn clear(&mut self) -> bool {
+        match self.state {
+            SignalState::Green { group, .. } => {
+                self.state = SignalState::Yellow { group, left: self.yellow };
+                false
+            }
+            SignalState::Yellow { group, left } => {
+                self.state = if left.0 > 1 {
+                    SignalState::Yellow { group, left: Ticks(left.0 - 1) }
+                } else {
+                    SignalState::AllRed { next: group.other(), left: at_least_one(self.all_red) }
+                };
+                false
+            }
+            SignalState::AllRed { next, left } => {
+                if left.0 > 1 {
+                    self.state = SignalState::AllRed { next, left: Ticks(left.0 - 1) };
+                    false
+                } else {
+                    true
+                }
+            }
+        }
+    }
+
     /// Ends the current green: its group turns yellow on this tick. Does nothing unless the
     /// timing rests in a green (a change already under way is never restarted).
     pub const fn end_green(&mut self) {
@@ -242,6 +272,21 @@ mod tests {
         t.advance();
         t.end_green();
         assert_eq!(t.state(), SignalState::Yellow { group: Group::A, left: Ticks(1) });
+    }
+
+    #[test]
+    fn a_clearance_runs_the_yellow_then_at_least_one_tick_of_all_red() {
+        for (all_red, reds) in [(0, 1), (2, 2)] {
+            let mut t = SignalTiming::new(&params(2, all_red), Group::B);
+            let mut seen = Vec::new();
+            while !t.clear() {
+                seen.push(t.lamps().b);
+            }
+            let mut expected = vec![Aspect::Yellow, Aspect::Yellow];
+            expected.extend(core::iter::repeat_n(Aspect::Red, reds));
+            assert_eq!(seen, expected, "all-red {all_red}");
+            assert_eq!(t.lamps(), PerGroup::splat(Aspect::Red));
+        }
     }
 
     #[test]

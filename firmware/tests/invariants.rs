@@ -32,28 +32,34 @@ proptest! {
     }
 
     #[test]
-    fn reset_at_any_time_keeps_the_sequence_after_it_safe(
+    fn a_reset_at_any_time_keeps_the_whole_sequence_safe_and_restarts_after_the_clearance(
         method in arb_method(),
         params in arb_params(),
         reset_at in 0usize..300,
         script in prop::collection::vec((arb_approach(), arb_approach()), 300..600),
     ) {
         let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(7)).unwrap();
-        let mut after = Vec::new();
+        let mut lamps = Vec::new();
+        let mut rejoined_at = None;
         for (t, (a, b)) in script.iter().enumerate() {
             if t == reset_at {
                 c.reset(Instant(t as u32));
             }
-            let l = c.step(Instant(t as u32), &Demand::new(*a, *b));
-            if t >= reset_at {
-                after.push(l);
+            lamps.push(c.step(Instant(t as u32), &Demand::new(*a, *b)));
+            if t >= reset_at && rejoined_at.is_none() && !c.is_clearing() {
+                rejoined_at = Some(t);
             }
         }
-        prop_assert_eq!(after[0], Lamps::new(
-            if method.is_fixed_time() { after[0].a } else { Aspect::Green },
-            if method.is_fixed_time() { after[0].b } else { Aspect::Red }));
-        if let Err(e) = check(&after, &params, min_green_of(method, &params)) {
-            prop_assert!(false, "{method} after reset: {e}");
+        // A reset may cut a green short (a minimum green of one tick), never its yellow or the
+        // all-red after it.
+        if let Err(e) = check(&lamps, &params, 1) {
+            prop_assert!(false, "{method} reset on tick {reset_at}: {e}");
+        }
+        let rejoined = rejoined_at.unwrap_or(usize::MAX);
+        let clearance = (params.yellow.get() + params.all_red.get().max(1)) as usize;
+        prop_assert!(rejoined <= reset_at + clearance, "{method}: rejoined on {rejoined}");
+        if !method.is_fixed_time() {
+            prop_assert_eq!(lamps[rejoined], Lamps::new(Aspect::Green, Aspect::Red));
         }
     }
 

@@ -207,29 +207,50 @@ fn cut_off_counts_only_stopped_cars() {
 }
 
 #[test]
-fn reset_returns_demand_methods_to_group_a_green_with_kappa_zero() {
+fn a_reset_during_a_green_clears_it_through_yellow_and_all_red_then_restarts_at_group_a_green() {
     let mut c = controller(Method::SotlPhase, Params::PAPER);
     let _ = run(&mut c, 25, |_| demand(approaching(41), approaching(41)));
     assert_eq!(c.lamps().b, G);
     c.reset(Instant(25));
     assert_eq!(c.kappa(), 0);
-    let l = c.step(Instant(25), &demand(approaching(0), approaching(41)));
-    assert_eq!((l.a, l.b), (G, R));
-    // φ restarts: no change before tick 25 + 20.
     let lamps: Vec<_> =
-        (26..50).map(|t| c.step(Instant(t), &demand(approaching(0), approaching(41)))).collect();
-    let first_yellow = lamps.iter().position(|l| l.a == Y).map(|i| i as u32 + 26);
-    assert_eq!(first_yellow, Some(45));
+        (25..60).map(|t| c.step(Instant(t), &demand(approaching(0), approaching(41)))).collect();
+    let shifted: Vec<_> = changes(&lamps).into_iter().map(|(t, a, b)| (t + 25, a, b)).collect();
+    // B's yellow, one tick of all-red (the paper's all-red is 0; a clearance has at least one),
+    // then A green from tick 27 with φ restarted: its φ_min = 20 ends on tick 47.
+    assert_eq!(shifted, vec![(25, R, Y), (26, R, R), (27, G, R), (47, Y, R), (48, R, G)]);
 }
 
 #[test]
-fn reset_restarts_fixed_time_cycles_at_the_reset_tick() {
+fn a_reset_restarts_fixed_time_cycles_at_the_reset_tick_after_the_clearance() {
     let mut c = controller(Method::Marching, Params::PAPER);
     let _ = run(&mut c, 100, any_demand);
+    assert_eq!(c.lamps().b, G);
     c.reset(Instant(100));
     let lamps: Vec<_> = (100..300).map(|t| c.step(Instant(t), &any_demand(t))).collect();
     let shifted: Vec<_> = changes(&lamps).into_iter().map(|(t, a, b)| (t + 100, a, b)).collect();
-    assert_eq!(shifted, vec![(100, G, R), (182, Y, R), (183, R, G), (265, R, Y), (266, G, R)]);
+    // The restarted cycle serves A from tick 100; the lamps join it once B is cleared.
+    assert_eq!(
+        shifted,
+        vec![(100, R, Y), (101, R, R), (102, G, R), (182, Y, R), (183, R, G), (265, R, Y), (266, G, R)]
+    );
+}
+
+#[test]
+fn a_reset_during_its_own_clearance_never_restarts_the_clearance() {
+    let params = Params { yellow: Ticks(3), all_red: Ticks(2), ..Params::PAPER };
+    let mut c = controller(Method::SotlRequest, params);
+    let _ = run(&mut c, 5, |_| demand(approaching(0), approaching(0)));
+    assert_eq!(c.lamps().a, G);
+    let mut lamps = Vec::new();
+    for t in 5..12 {
+        if t < 10 {
+            c.reset(Instant(t));
+        }
+        lamps.push(c.step(Instant(t), &demand(approaching(0), approaching(0))));
+    }
+    let shifted: Vec<_> = changes(&lamps).into_iter().map(|(t, a, b)| (t + 5, a, b)).collect();
+    assert_eq!(shifted, vec![(5, Y, R), (8, R, R), (10, G, R)]);
 }
 
 #[test]

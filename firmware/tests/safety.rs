@@ -211,3 +211,68 @@ fn a_failed_detector_places_a_recall_so_its_approach_is_never_starved() {
     let gaps: Vec<u32> = b_greens.windows(2).map(|w| w[1] - w[0]).collect();
     assert!(gaps.iter().all(|&g| g <= 120), "B waits at most 120 ticks: {gaps:?}");
 }
+
+#[test]
+fn a_start_up_flash_without_all_red_still_shows_one_tick_of_all_red() {
+    let startup = StartupSequence { flash: Ticks(2), all_red: Ticks(0) };
+    let c = controller(Method::SotlPhase, Params::PAPER);
+    let mut s = Supervisor::new(c, MonitorConfig::PAPER, startup, MonitorSource::Commanded).unwrap();
+    let lamps: Vec<Lamps> = (0..5).map(|t| s.step(Instant(t), &busy(t))).collect();
+    assert_eq!(changes(&lamps), vec![(0, F, F), (2, R, R), (3, G, R)]);
+}
+
+#[test]
+fn leaving_a_flash_order_runs_the_longest_of_the_all_reds_then_rejoins() {
+    let params = Params { yellow: Ticks(2), all_red: Ticks(3), ..Params::PAPER };
+    for (startup_all_red, reds) in [(0, 3), (5, 5)] {
+        let startup = StartupSequence { flash: Ticks(0), all_red: Ticks(startup_all_red) };
+        let mut s = Supervisor::new(
+            controller(Method::SotlPhase, params),
+            MonitorConfig::PAPER,
+            startup,
+            MonitorSource::Commanded,
+        )
+        .unwrap();
+        let mut lamps = Vec::new();
+        for t in 0..60u32 {
+            if (40..43).contains(&t) {
+                s.order_flash();
+            }
+            lamps.push(s.step(Instant(t), &busy(t)));
+        }
+        let after: Vec<_> = changes(&lamps[40..]).into_iter().map(|(t, a, b)| (t + 40, a, b)).collect();
+        assert_eq!(
+            after,
+            vec![(40, F, F), (43, R, R), (43 + reds, G, R)],
+            "start-up all-red {startup_all_red}"
+        );
+        assert_eq!(s.mode(), SupervisorMode::Running, "no false trip after the flash");
+    }
+}
+
+#[test]
+fn a_reset_order_keeps_the_monitors_history_and_is_refused_in_the_fail_safe() {
+    let monitor = MonitorConfig { conflict_trip: Ticks(2), ..MonitorConfig::PAPER };
+    let mut s = supervisor(Method::SotlPhase, monitor, MonitorSource::ReadBack);
+    for t in 0..12 {
+        s.step(Instant(t), &busy(t));
+    }
+    let conflict = PerGroup::splat(LampReading::of(Aspect::Green));
+    assert_eq!(s.observe_readback(conflict), None, "one tick of conflict is below the trip time");
+    assert!(s.reset(Instant(12)));
+    s.step(Instant(12), &busy(12));
+    assert_eq!(s.observe_readback(conflict), Some(MonitorFault::Conflict), "the reset kept the first tick");
+    assert!(!s.reset(Instant(13)), "a reset never leaves the fail-safe");
+    assert_eq!(s.fault(), Some(MonitorFault::Conflict));
+}
+
+#[test]
+fn a_restored_fault_latches_the_fail_safe_until_a_manual_reset() {
+    let mut s = supervisor(Method::SotlPhase, MonitorConfig::PAPER, MonitorSource::Commanded);
+    s.restore_fault(MonitorFault::Conflict);
+    assert_eq!(s.step(Instant(0), &busy(0)), Lamps::splat(F));
+    assert!(!s.reset(Instant(1)));
+    assert_eq!(s.fault(), Some(MonitorFault::Conflict));
+    s.manual_reset();
+    assert_eq!(s.fault(), None);
+}

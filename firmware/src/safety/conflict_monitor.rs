@@ -183,6 +183,23 @@ impl ConflictMonitor {
         self.tripped
     }
 
+    /// Forgets the lamp history (runs of yellow, conflict, darkness) but keeps a latched fault:
+    /// for a supervisor that put every head on flashing red, after which a green's or yellow's
+    /// end is not a short yellow.
+    pub const fn forget_lamp_history(&mut self) {
+        let tripped = self.tripped;
+        *self = ConflictMonitor::new(self.config);
+        self.tripped = tripped;
+    }
+
+    /// Latches `fault` (restored from non-volatile memory after a power cycle) unless a fault
+    /// is latched already.
+    pub const fn latch(&mut self, fault: MonitorFault) {
+        if self.tripped.is_none() {
+            self.tripped = Some(fault);
+        }
+    }
+
     /// Clears a latched fault (the technician's reset button) and forgets the lamp history.
     pub const fn manual_reset(&mut self) {
         *self = ConflictMonitor::new(self.config);

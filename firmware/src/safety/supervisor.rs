@@ -4,6 +4,18 @@
 //! every head flashing red, latched until [`Supervisor::manual_reset`], after which the start-up
 //! sequence runs again. The monitor watches either the commanded lamps (simulation) or the lamps
 //! read back from the drivers (a board calls [`Supervisor::observe_readback`] every tick).
+//!
+//! Every way out of flashing red goes through all-red: the start-up's all-red, never shorter
+//! than the controller's configured all-red nor than one tick, whether the flash was the
+//! start-up's or a master's flash order ([`Supervisor::order_flash`]).
+//!
+//! A reset order ([`Supervisor::reset`], the paper's reset experiment) restarts only the
+//! controller's rule, behind the clearance of whatever was lit ([`Controller::reset`]). The
+//! monitor is never rebuilt or reset by it: its lamp history and a latched fault stay, and only
+//! [`Supervisor::manual_reset`] clears a fault (as the reset button of a NEMA TS2 MMU). The
+//! supervisor lives in RAM: a power cycle builds a new one, so a latched fault survives a power
+//! cycle only where the board stores [`Supervisor::fault`] in non-volatile memory and restores
+//! it with [`Supervisor::restore_fault`] before the first step.
 
 use core::fmt;
 
@@ -107,14 +119,16 @@ impl Supervisor {
         if controller.params().yellow.get() < monitor.min_yellow.get() {
             return Err(SupervisorError::YellowBelowMonitorMinimum);
         }
-        Ok(Supervisor {
+        let mut supervisor = Supervisor {
             controller,
             monitor: ConflictMonitor::new(monitor),
             startup,
             source,
-            mode: first_mode(&startup),
+            mode: SupervisorMode::Running,
             rejoin: false,
-        })
+        };
+        supervisor.mode = supervisor.first_mode();
+        Ok(supervisor)
     }
 
     /// One control tick: returns the lamps to drive.
@@ -124,7 +138,7 @@ impl Supervisor {
                 self.mode = if left.get() > 1 {
                     SupervisorMode::StartupFlash { left: Ticks(left.get() - 1) }
                 } else {
-                    after_flash(&self.startup)
+                    self.after_flash()
                 };
                 self.rejoin = true;
                 PerGroup::splat(Aspect::FlashingRed)
@@ -156,6 +170,43 @@ impl Supervisor {
         }
     }
 
+    /// The paper's reset experiment at `now`, before the step of `now`: the controller's rule
+    /// restarts once the lamps have cleared ([`Controller::reset`]); the monitor keeps its lamp
+    /// history and any fault. Refused (returns `false`) unless running: a reset never cuts the
+    /// start-up or a flash short, and never leaves the fail-safe.
+    pub fn reset(&mut self, now: Instant) -> bool {
+        if self.mode != SupervisorMode::Running {
+            return false;
+        }
+        self.controller.reset(now);
+        true
+    }
+
+    /// Orders flashing red on every head for the next step (a master's flash order). The
+    /// controller pauses; when the orders stop, the start-up's all-red runs (at least the
+    /// configured all-red, at least one tick) and the controller rejoins as after start-up.
+    /// In the fail-safe this changes nothing: it flashes red anyway and stays latched.
+    pub fn order_flash(&mut self) {
+        match self.mode {
+            SupervisorMode::FailSafe(_) | SupervisorMode::StartupFlash { .. } => {}
+            SupervisorMode::Running | SupervisorMode::StartupAllRed { .. } => {
+                // The heads go to flashing red, a stop indication: a green or yellow ending in
+                // it is no short yellow, so the lamp history starts again (a fault stays).
+                self.monitor.forget_lamp_history();
+                self.mode = SupervisorMode::StartupFlash { left: Ticks(1) };
+                self.rejoin = true;
+            }
+        }
+    }
+
+    /// Latches `fault` as if the monitor had just tripped on it: for a board that keeps the
+    /// fault of [`fault`](Self::fault) in non-volatile memory across a power cycle. Only
+    /// [`manual_reset`](Self::manual_reset) clears it.
+    pub fn restore_fault(&mut self, fault: MonitorFault) {
+        self.monitor.latch(fault);
+        self.mode = SupervisorMode::FailSafe(fault);
+    }
+
     /// Feeds the lamps read back from the drivers this tick (with [`MonitorSource::ReadBack`]);
     /// returns the fault when this reading tripped the monitor: drive flashing red at once.
     pub fn observe_readback(&mut self, readings: PerGroup<LampReading>) -> Option<MonitorFault> {
@@ -170,8 +221,25 @@ impl Supervisor {
     /// Clears a latched fault and runs the start-up sequence again (the technician's reset).
     pub fn manual_reset(&mut self) {
         self.monitor.manual_reset();
-        self.mode = first_mode(&self.startup);
+        self.mode = self.first_mode();
         self.rejoin = true;
+    }
+
+    const fn first_mode(&self) -> SupervisorMode {
+        if self.startup.flash.get() > 0 {
+            SupervisorMode::StartupFlash { left: self.startup.flash }
+        } else if self.startup.all_red.get() > 0 {
+            SupervisorMode::StartupAllRed { left: self.startup.all_red }
+        } else {
+            SupervisorMode::Running
+        }
+    }
+
+    /// The all-red after a flash: the start-up's, at least the controller's all-red and at
+    /// least one tick (no head goes from flashing red straight to green).
+    fn after_flash(&self) -> SupervisorMode {
+        let all_red = self.startup.all_red.get().max(self.controller.params().all_red.get()).max(1);
+        SupervisorMode::StartupAllRed { left: Ticks(all_red) }
     }
 
     /// The mode.
@@ -190,21 +258,5 @@ impl Supervisor {
     #[must_use]
     pub const fn controller(&self) -> &Controller {
         &self.controller
-    }
-}
-
-const fn first_mode(startup: &StartupSequence) -> SupervisorMode {
-    if startup.flash.get() > 0 {
-        SupervisorMode::StartupFlash { left: startup.flash }
-    } else {
-        after_flash(startup)
-    }
-}
-
-const fn after_flash(startup: &StartupSequence) -> SupervisorMode {
-    if startup.all_red.get() > 0 {
-        SupervisorMode::StartupAllRed { left: startup.all_red }
-    } else {
-        SupervisorMode::Running
     }
 }
