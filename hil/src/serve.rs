@@ -38,14 +38,17 @@ pub fn serve(link: &mut dyn CanLink, config: &NodeConfig, idle: Duration) -> Res
         if let Some(f) = link.receive_timeout(Duration::from_millis(1))? {
             served.received += 1;
             last_frame = link.now();
-            let _ = node.receive(ms(link.now()), &f, PerGroup::default);
+            node.receive(ms(link.now()), &f, PerGroup::default);
         }
         let now = ms(link.now());
-        let _ = node.poll(now);
+        node.poll(now);
         if now >= next_local {
             next_local = next_local.saturating_add(LOCAL_TICK_MS);
-            let _ = node.local_tick(PerGroup::default);
+            node.local_tick(PerGroup::default);
         }
+        // The served node has no lamp outputs: its lamp-state frames are what the harness
+        // reads. Its lamp queue is emptied, or a full one would stop it stepping.
+        while node.poll_lamps().is_some() {}
         while let Some(f) = node.poll_transmit() {
             link.transmit(&f)?;
             served.sent += 1;

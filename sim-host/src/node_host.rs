@@ -324,7 +324,10 @@ impl NodeHost {
 }
 
 /// Sends `node`'s queued frames to `out`; returns how many lamp states (steps) were among them.
+/// A hosted node has no lamp outputs (its lamp-state frames are what the master reads), so its
+/// queue of lamps to drive is emptied too: a full one would stop it stepping.
 fn drain(node: &mut Node, stats: &mut HostStats, out: &mut impl FnMut(CanFrame)) -> u64 {
+    while node.poll_lamps().is_some() {}
     let lamp = Function::LampState.code();
     let mut steps = 0;
     while let Some(f) = node.poll_transmit() {

@@ -3,7 +3,7 @@
 //!
 //! It runs the node the way the emulated board's main loop does (`firmware/boards/mps2-an386/
 //! src/bin/node.rs`): every received frame goes to `Node::receive` at the current time, the
-//! node's transmit queue is drained after every call; while the master waits, time advances one
+//! node's lamp and transmit queues are drained after every call; while the master waits, time advances one
 //! millisecond at a time, each millisecond calls `Node::poll` (timeouts) and every
 //! [`LOCAL_TICK_MS`] `Node::local_tick` (local mode). Virtual time only moves while the master
 //! waits for a frame, so a run is deterministic and as fast as the node.
@@ -12,7 +12,7 @@ use std::collections::VecDeque;
 use std::time::Duration;
 
 use sotl_board_node::node::{Node, NodeConfig};
-use sotl_firmware::PerGroup;
+use sotl_firmware::{Lamps, PerGroup};
 use sotl_protocol::CanFrame;
 
 use super::{Device, DeviceError};
@@ -26,6 +26,8 @@ pub struct InProcess {
     node: Box<Node>,
     now_ms: u32,
     out: VecDeque<CanFrame>,
+    /// Every lamp state the node handed to its outputs, in order.
+    driven: Vec<Lamps>,
 }
 
 impl InProcess {
@@ -35,10 +37,11 @@ impl InProcess {
     /// [`DeviceError::Config`] when the node refuses the configuration.
     pub fn new(config: &NodeConfig) -> Result<InProcess, DeviceError> {
         let node = Node::new(config).map_err(|e| DeviceError::Config(e.to_string()))?;
-        Ok(InProcess { node: Box::new(node), now_ms: 0, out: VecDeque::new() })
+        Ok(InProcess { node: Box::new(node), now_ms: 0, out: VecDeque::new(), driven: Vec::new() })
     }
 
     fn drain(&mut self) {
+        self.driven.extend(core::iter::from_fn(|| self.node.poll_lamps()));
         while let Some(f) = self.node.poll_transmit() {
             self.out.push_back(f);
         }
@@ -49,6 +52,13 @@ impl InProcess {
     pub fn node(&self) -> &Node {
         &self.node
     }
+
+    /// Every lamp state the node handed to its outputs so far, in order (what a board's pins
+    /// would have shown).
+    #[must_use]
+    pub fn driven_lamps(&self) -> &[Lamps] {
+        &self.driven
+    }
 }
 
 impl Device for InProcess {
@@ -57,7 +67,7 @@ impl Device for InProcess {
     }
 
     fn send(&mut self, frame: &CanFrame) -> Result<(), DeviceError> {
-        let _ = self.node.receive(self.now_ms, frame, PerGroup::default);
+        self.node.receive(self.now_ms, frame, PerGroup::default);
         self.drain();
         Ok(())
     }
@@ -74,9 +84,9 @@ impl Device for InProcess {
             }
             self.now_ms = self.now_ms.wrapping_add(1);
             waited += 1;
-            let _ = self.node.poll(self.now_ms);
+            self.node.poll(self.now_ms);
             if self.now_ms.is_multiple_of(LOCAL_TICK_MS) {
-                let _ = self.node.local_tick(PerGroup::default);
+                self.node.local_tick(PerGroup::default);
             }
             self.drain();
         }

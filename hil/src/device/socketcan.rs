@@ -142,9 +142,11 @@ pub(crate) mod tests {
             use embedded_can::nb::Can;
             self.bus.deliver().unwrap();
             while let Ok(f) = self.node_port.receive() {
-                let _ = self.node.receive(self.now_ms, &f, PerGroup::default);
+                self.node.receive(self.now_ms, &f, PerGroup::default);
+                while self.node.poll_lamps().is_some() {}
             }
-            let _ = self.node.poll(self.now_ms);
+            self.node.poll(self.now_ms);
+            while self.node.poll_lamps().is_some() {}
             // One round per frame: the node's frames keep their transmit order (a board sends
             // them one at a time from its queue), rather than contending in one round, where
             // arbitration would put the lamp state (0x100 + node) before the status (0x280 +

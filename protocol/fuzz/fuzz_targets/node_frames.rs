@@ -1,6 +1,6 @@
 //! The controller node (`sotl-board-node`: what every board runs) fed arbitrary frame sequences
 //! interleaved with clock steps, timeouts, local ticks and lamp read-back: it never panics, the
-//! lamps it returns and the lamp frames it sends never show two conflicting groups permissive
+//! lamps it hands out (`Node::poll_lamps`) and the lamp frames it sends never show two conflicting groups permissive
 //! (green or yellow) at once, a node in fail-safe drives flashing red, and every frame it sends
 //! decodes.
 //!
@@ -25,12 +25,18 @@ fn permissive(a: Aspect) -> bool {
     matches!(a, Aspect::Green | Aspect::Yellow)
 }
 
-fn check(lamps: Option<Lamps>, node: &Node) {
-    if let Some(l) = lamps {
+/// Checks every lamp state the node handed out since the last call (the last one must flash red
+/// in the fail-safe).
+fn check(node: &mut Node) {
+    let mut last: Option<Lamps> = None;
+    while let Some(l) = node.poll_lamps() {
         assert!(!(permissive(l.a) && permissive(l.b)), "conflicting lamps {l:?}");
-        if matches!(node.core().supervisor().mode(), SupervisorMode::FailSafe(_)) {
-            assert_eq!(l, PerGroup::splat(Aspect::FlashingRed), "fail-safe must flash red");
-        }
+        last = Some(l);
+    }
+    if let Some(l) = last
+        && matches!(node.core().supervisor().mode(), SupervisorMode::FailSafe(_))
+    {
+        assert_eq!(l, PerGroup::splat(Aspect::FlashingRed), "fail-safe must flash red");
     }
 }
 
@@ -96,17 +102,17 @@ fuzz_target!(|input: &[u8]| {
     while let Some((&op, tail)) = rest.split_first() {
         rest = tail;
         let arg = op >> 2;
-        let lamps = match op & 3 {
+        match op & 3 {
             0 => {
                 let Some((record, tail)) = next_record(rest) else { break };
                 rest = tail;
                 let frame = if record.seal { sealed(&record.frame) } else { record.frame };
                 now = now.wrapping_add(1);
-                node.receive(now, &frame, || pins(arg))
+                node.receive(now, &frame, || pins(arg));
             }
             1 => {
                 now = now.wrapping_add(u32::from(arg) * 7);
-                node.poll(now)
+                node.poll(now);
             }
             2 => node.local_tick(|| pins(arg)),
             _ => {
@@ -115,14 +121,10 @@ fuzz_target!(|input: &[u8]| {
                     yellow: bits & 2 != 0,
                     green: bits & 4 != 0,
                 };
-                let _ = node
-                    .core_mut()
-                    .supervisor_mut()
-                    .observe_readback(PerGroup::new(reading(arg), reading(arg >> 3)));
-                None
+                let _ = node.observe_readback(PerGroup::new(reading(arg), reading(arg >> 3)));
             }
-        };
-        check(lamps, &node);
+        }
+        check(&mut node);
         drain(&mut node);
     }
 });

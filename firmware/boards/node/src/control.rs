@@ -8,7 +8,7 @@
 
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
 use sotl_firmware::safety::supervisor::MonitorSource;
-use sotl_firmware::safety::{MonitorConfig, StartupSequence, Supervisor, SupervisorError, SupervisorMode};
+use sotl_firmware::safety::{LampReading, MonitorConfig, StartupSequence, Supervisor, SupervisorError};
 use sotl_firmware::{Controller, Demand, Instant, Lamps, Method, Params, ParamsError, PerGroup, Site};
 
 use crate::loops::IntersectionLoops;
@@ -115,24 +115,33 @@ impl ControlCore {
         self.lamps
     }
 
-    /// The paper's reset experiment at tick `now`: the controller restarts its lights and
-    /// counters ([`Controller::reset`]) and the monitor starts watching afresh (the lamps jump).
-    /// Refused (returns `false`) unless the supervisor is running: a reset never clears a
-    /// latched fail-safe or cuts the start-up sequence short. `config` is this core's own.
-    pub fn reset(&mut self, config: &CoreConfig, now: Instant) -> bool {
-        if self.supervisor.mode() != SupervisorMode::Running {
-            return false;
+    /// The paper's reset experiment before the tick `now` ([`Supervisor::reset`]): the
+    /// lamps clear (whatever is green or yellow runs its yellow, then every head is red for the
+    /// configured all-red, at least one tick), then the controller's rule restarts at its start
+    /// state. The monitor is neither rebuilt nor reset. Refused (returns `false`) unless the
+    /// supervisor is running: a reset never clears a latched fail-safe or cuts the start-up
+    /// sequence or a flash order short.
+    pub fn reset(&mut self, now: Instant) -> bool {
+        let accepted = self.supervisor.reset(now);
+        if accepted {
+            self.next = now;
         }
-        let mut controller = *self.supervisor.controller();
-        controller.reset(now);
-        match Supervisor::new(controller, config.monitor, StartupSequence::NONE, config.source) {
-            Ok(s) => {
-                self.supervisor = s;
-                self.next = now;
-                true
-            }
-            Err(_) => false,
-        }
+        accepted
+    }
+
+    /// A master's flash order for the next tick ([`Supervisor::order_flash`]): it shows
+    /// flashing red, and leaving flash goes through all-red before any green.
+    pub fn order_flash(&mut self) {
+        self.supervisor.order_flash();
+    }
+
+    /// Feeds the lamps read back from the drivers ([`Supervisor::observe_readback`]); when this
+    /// reading tripped the monitor, returns the lamps to drive at once (flashing red on every
+    /// head), which are also [`lamps`](Self::lamps) from now on.
+    pub fn observe_readback(&mut self, readings: PerGroup<LampReading>) -> Option<Lamps> {
+        self.supervisor.observe_readback(readings)?;
+        self.lamps = PerGroup::splat(sotl_firmware::Aspect::FlashingRed);
+        Some(self.lamps)
     }
 
     /// The tick the next [`tick`](Self::tick) will be.

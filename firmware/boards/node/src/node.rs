@@ -122,6 +122,11 @@ enum Input {
 /// Frames queued for sending; a board drains them every loop turn.
 pub const TX_QUEUE: usize = 8;
 
+/// Lamp states queued for the outputs; a board drains them every loop turn. One received frame
+/// steps at most two ticks (a late tick and a sync's own with local pins) and a read-back trip
+/// adds one, so a board that drains after every call never finds it full.
+pub const LAMP_QUEUE: usize = 4;
+
 /// One intersection's controller node.
 #[derive(Clone, Debug)]
 pub struct Node {
@@ -152,6 +157,12 @@ pub struct Node {
     ended: bool,
     tx: Deque<CanFrame, TX_QUEUE>,
     tx_overflows: u32,
+    /// Every stepped tick's lamps, oldest first, until the board drives them.
+    lamps: Deque<Lamps, LAMP_QUEUE>,
+    /// Steps not taken because the lamp queue was full, wrapping.
+    refused_steps: u32,
+    /// Detector frames for a bank this node does not serve, ignored, wrapping.
+    unserved_bank_frames: u32,
 }
 
 impl Node {
@@ -165,7 +176,7 @@ impl Node {
 
     /// A node that has seen no frame, around an already built `core` (e.g.
     /// [`ControlCore::with_controller`]); `config.core` must be the configuration `core` was
-    /// built with (a reset sync reuses its monitor settings).
+    /// built with.
     #[must_use]
     pub fn with_core(config: &NodeConfig, core: ControlCore) -> Node {
         Node {
@@ -191,23 +202,19 @@ impl Node {
             ended: false,
             tx: Deque::new(),
             tx_overflows: 0,
+            lamps: Deque::new(),
+            refused_steps: 0,
+            unserved_bank_frames: 0,
         }
     }
 
-    /// Handles one received frame at `now_ms`; returns the lamps to drive when it completed a
-    /// tick. `pins` samples the board's loop inputs ([`DetectorSource::Pins`] only).
-    pub fn receive(
-        &mut self,
-        now_ms: u32,
-        frame: &impl Frame,
-        pins: impl FnOnce() -> PerGroup<LoopSample>,
-    ) -> Option<Lamps> {
+    /// Handles one received frame at `now_ms`; the lamps of every tick it stepped are queued
+    /// for [`poll_lamps`](Self::poll_lamps). `pins` samples the board's loop inputs
+    /// ([`DetectorSource::Pins`] only).
+    pub fn receive(&mut self, now_ms: u32, frame: &impl Frame, pins: impl FnOnce() -> PerGroup<LoopSample>) {
         match Message::parse(frame) {
             Ok(message) => self.receive_message(now_ms, message, pins),
-            Err(e) => {
-                self.stats.record(&Err(RxError::Decode(e)));
-                None
-            }
+            Err(e) => self.stats.record(&Err(RxError::Decode(e))),
         }
     }
 
@@ -219,39 +226,46 @@ impl Node {
         now_ms: u32,
         message: Message,
         pins: impl FnOnce() -> PerGroup<LoopSample>,
-    ) -> Option<Lamps> {
+    ) {
         let message = match self.check(message) {
             Ok(Some(message)) => {
                 let accepted = Ok(Received { message, freshness: Freshness::Unprotected });
                 self.stats.record(&accepted);
                 message
             }
-            Ok(None) => return None,
+            Ok(None) => return,
             Err(e) => {
                 self.stats.record(&Err(e));
-                return None;
+                return;
             }
         };
         match message {
             Message::Sync(s) => self.on_sync(now_ms, &s, pins),
             Message::LoopPresence(p) => {
-                let pending = self.take_pending_for(p.tick)?;
+                let Some(pending) = self.take_pending_for(p.tick) else { return };
                 self.core.set_next_tick(sotl_firmware::Instant(pending.tick));
                 self.card_fault(p.loop_fault, p.card_fault);
-                Some(self.step(pending, Input::Samples(samples_of(p.presence))))
+                self.step(pending, Input::Samples(samples_of(p.presence)));
+            }
+            // A two-group intersection is served by bank AB alone: another bank's counts are
+            // valid traffic of the stream (its counter was checked) that says nothing about this
+            // tick's demand, so the tick keeps waiting for bank AB.
+            Message::DetectorCounts(c) if c.bank != Bank::AB => {
+                self.unserved_bank_frames = self.unserved_bank_frames.wrapping_add(1);
             }
             Message::DetectorCounts(c) => {
-                let pending = self.take_pending_for(c.tick)?;
-                Some(self.step(pending, Input::Counts(demand_of(&c))))
+                let Some(pending) = self.take_pending_for(c.tick) else { return };
+                self.step(pending, Input::Counts(demand_of(&c)));
             }
-            _ => None,
+            _ => {}
         }
     }
 
-    /// A tick of the board's own clock: steps (and returns the lamps) only in local mode.
-    pub fn local_tick(&mut self, pins: impl FnOnce() -> PerGroup<LoopSample>) -> Option<Lamps> {
+    /// A tick of the board's own clock: steps (lamps to [`poll_lamps`](Self::poll_lamps)) only
+    /// in local mode.
+    pub fn local_tick(&mut self, pins: impl FnOnce() -> PerGroup<LoopSample>) {
         if !self.local {
-            return None;
+            return;
         }
         let tick = self.core.next_tick().ticks();
         let input = match self.config.detectors {
@@ -260,13 +274,13 @@ impl Node {
             // recall (served in turn, none starved) until the master returns.
             DetectorSource::LoopPresence | DetectorSource::DetectorCounts => Input::Missing,
         };
-        Some(self.step(Pending { tick, since_ms: 0, flash: false, end: false }, input))
+        self.step(Pending { tick, since_ms: 0, flash: false, end: false }, input);
     }
 
-    /// Timeouts at `now_ms`: a pending tick whose detector frame is late steps without it; a
-    /// master silent past its timeout sends the node into local mode. Returns the lamps when a
-    /// tick was stepped.
-    pub fn poll(&mut self, now_ms: u32) -> Option<Lamps> {
+    /// Timeouts at `now_ms`: a pending tick whose detector frame is late steps without it (its
+    /// lamps to [`poll_lamps`](Self::poll_lamps)); a master silent past its timeout sends the
+    /// node into local mode.
+    pub fn poll(&mut self, now_ms: u32) {
         if let (Some(last), false) = (self.last_sync_ms, self.local)
             && now_ms.wrapping_sub(last) > self.sync_timeout_ms()
         {
@@ -275,18 +289,56 @@ impl Node {
             self.faults.insert(FaultFlags::SYNC_LOST);
             self.report(FaultCode::SyncLost, 0xFF, true, false);
         }
-        let pending = self.pending?;
+        let Some(pending) = self.pending else { return };
         if now_ms.wrapping_sub(pending.since_ms) <= self.config.detector_timeout_ms {
-            return None;
+            return;
         }
         self.pending = None;
         self.frames_missing();
-        Some(self.step(pending, Input::Missing))
+        self.step(pending, Input::Missing);
     }
 
     /// The next frame to send, oldest first.
     pub fn poll_transmit(&mut self) -> Option<CanFrame> {
         self.tx.pop_front()
+    }
+
+    /// The lamps of the next stepped tick to drive, oldest first: a board drives every one, in
+    /// order, after each call that can step ([`receive`](Self::receive), [`poll`](Self::poll),
+    /// [`local_tick`](Self::local_tick), [`observe_readback`](Self::observe_readback)). While
+    /// [`LAMP_QUEUE`] lamp states wait, the node takes no step ([`refused_steps`](Self::refused_steps)).
+    pub fn poll_lamps(&mut self) -> Option<Lamps> {
+        self.lamps.pop_front()
+    }
+
+    /// Feeds the lamps read back from the drivers (a board with
+    /// [`MonitorSource::ReadBack`](sotl_firmware::safety::supervisor::MonitorSource)) after
+    /// driving a lamp state. When this reading tripped the monitor, flashing red on every head
+    /// is queued at once (ahead of any lamp state not driven yet: flashing red is safe after any
+    /// of them), the latched fault report goes out, and the fault is returned.
+    pub fn observe_readback(
+        &mut self,
+        readings: PerGroup<sotl_firmware::safety::LampReading>,
+    ) -> Option<MonitorFault> {
+        let lamps = self.core.observe_readback(readings)?;
+        self.lamps.clear();
+        let _ = self.lamps.push_back(lamps);
+        let fault = self.core.supervisor().fault();
+        self.report_trip();
+        fault
+    }
+
+    /// Steps refused because [`LAMP_QUEUE`] lamp states were waiting to be driven, wrapping.
+    #[must_use]
+    pub const fn refused_steps(&self) -> u32 {
+        self.refused_steps
+    }
+
+    /// Detector frames ignored because they were for a bank this node does not serve (it
+    /// serves bank AB), wrapping; the status frame counts them as malformed.
+    #[must_use]
+    pub const fn unserved_bank_frames(&self) -> u32 {
+        self.unserved_bank_frames
     }
 
     /// True once a sync with the `end` flag was stepped (the master's run is over).
@@ -361,12 +413,7 @@ impl Node {
         }
     }
 
-    fn on_sync(
-        &mut self,
-        now_ms: u32,
-        s: &sync::Repr,
-        pins: impl FnOnce() -> PerGroup<LoopSample>,
-    ) -> Option<Lamps> {
+    fn on_sync(&mut self, now_ms: u32, s: &sync::Repr, pins: impl FnOnce() -> PerGroup<LoopSample>) {
         self.last_sync_ms = Some(now_ms);
         self.period_ms = s.period_ms;
         if self.local {
@@ -379,21 +426,18 @@ impl Node {
             // The previous tick's detector frame never came: step it without, then wait anew.
             self.pending = Some(pending);
             self.frames_missing();
-            let _ = self.step(late, Input::Missing);
+            self.step(late, Input::Missing);
         }
         if s.reset {
-            // The paper's reset experiment: the controller restarts at this sync's tick.
-            let core = self.config.core;
-            if !self.core.reset(&core, sotl_firmware::Instant(s.tick)) {
+            // The paper's reset experiment: the controller's rule restarts at this sync's tick,
+            // behind the clearance of whatever is lit.
+            if !self.core.reset(sotl_firmware::Instant(s.tick)) {
                 self.refused_resets = self.refused_resets.wrapping_add(1);
             }
         }
-        match self.config.detectors {
-            DetectorSource::Pins => {
-                self.pending = None;
-                Some(self.step(pending, Input::Samples(pins())))
-            }
-            DetectorSource::LoopPresence | DetectorSource::DetectorCounts => None,
+        if self.config.detectors == DetectorSource::Pins {
+            self.pending = None;
+            self.step(pending, Input::Samples(pins()));
         }
     }
 
@@ -473,31 +517,30 @@ impl Node {
         }
     }
 
-    fn step(&mut self, pending: Pending, input: Input) -> Lamps {
+    /// Steps `pending`'s tick and queues its lamps; no step when the lamp queue is full.
+    fn step(&mut self, pending: Pending, input: Input) {
+        if self.lamps.is_full() {
+            self.refused_steps = self.refused_steps.wrapping_add(1);
+            return;
+        }
         self.core.set_next_tick(sotl_firmware::Instant(pending.tick));
-        let mut lamps = match input {
+        if pending.flash {
+            self.core.order_flash();
+        }
+        let lamps = match input {
             Input::Samples(s) => self.core.tick(s),
             Input::Counts(d) => self.core.tick_counts(&d),
             // No detector data for this tick: a detector failure, both approaches on recall
             // (the loops are not sampled: what they saw meanwhile is unknown).
             Input::Missing => self.core.tick_counts(&PerGroup::splat(self.config.core.loops.recall)),
         };
-        if pending.flash {
-            lamps = PerGroup::splat(sotl_firmware::Aspect::FlashingRed);
-        }
+        let _ = self.lamps.push_back(lamps);
         if self.last_lamps != Some(lamps) {
             self.last_change_tick = pending.tick;
             self.last_lamps = Some(lamps);
         }
         let mode = self.core.supervisor().mode();
-        if let SupervisorMode::FailSafe(fault) = mode {
-            self.faults.insert(FaultFlags::CONFLICT);
-            if !self.reported_trip {
-                self.reported_trip = true;
-                let (code, detail) = fault_code(fault);
-                self.report(code, detail, true, true);
-            }
-        }
+        self.report_trip();
         let detectors_faulty = [sotl_firmware::Group::A, sotl_firmware::Group::B]
             .iter()
             .any(|&g| self.core.loops().approach(g).failed());
@@ -528,7 +571,18 @@ impl Node {
         if pending.end {
             self.ended = true;
         }
-        lamps
+    }
+
+    /// In the fail-safe: raises the conflict flag and sends the latched fault report once.
+    fn report_trip(&mut self) {
+        if let SupervisorMode::FailSafe(fault) = self.core.supervisor().mode() {
+            self.faults.insert(FaultFlags::CONFLICT);
+            if !self.reported_trip {
+                self.reported_trip = true;
+                let (code, detail) = fault_code(fault);
+                self.report(code, detail, true, true);
+            }
+        }
     }
 
     /// The status frame this node would send now.
@@ -553,7 +607,7 @@ impl Node {
             uptime: U24::wrapping(self.steps),
             crc_errors: low(self.stats.crc),
             sequence_errors: low(self.stats.sequence_errors()),
-            malformed: low(self.stats.malformed()),
+            malformed: low(self.stats.malformed().wrapping_add(self.unserved_bank_frames)),
         }
     }
 
@@ -687,6 +741,27 @@ mod tests {
             self.sync = self.sync.next();
             sync::Repr { counter: self.sync, tick, period_ms: 0, reset, flash: false, end }.emit()
         }
+        fn flash(&mut self, tick: u32) -> CanFrame {
+            self.sync = self.sync.next();
+            sync::Repr { counter: self.sync, tick, period_ms: 0, reset: false, flash: true, end: false }
+                .emit()
+        }
+        /// Zone counts for `bank`: nobody at the first group, `cars` approaching the second.
+        fn counts(&mut self, tick: u32, bank: Bank, cars: u16) -> CanFrame {
+            self.card = self.card.next();
+            detector_counts::Repr {
+                node: NodeId::new(7).unwrap(),
+                counter: self.card,
+                bank,
+                tick: TickEcho::of(tick),
+                counts: [
+                    sotl_protocol::ZoneCounts::saturating(0, 0, 0),
+                    sotl_protocol::ZoneCounts::saturating(cars, 0, 0),
+                ],
+                ..Default::default()
+            }
+            .emit()
+        }
         fn presence(&mut self, tick: u32, samples: PerGroup<LoopSample>) -> CanFrame {
             self.card = self.card.next();
             loop_presence::Repr {
@@ -702,6 +777,36 @@ mod tests {
 
     fn no_pins() -> PerGroup<LoopSample> {
         PerGroup::default()
+    }
+
+    /// Every lamp state the node handed out since the last call, oldest first.
+    fn handed(node: &mut Node) -> Vec<Lamps> {
+        core::iter::from_fn(|| node.poll_lamps()).collect()
+    }
+
+    /// The lamps `node` handed out last since the last call, if any.
+    fn last(node: &mut Node) -> Option<Lamps> {
+        handed(node).last().copied()
+    }
+
+    fn rx(
+        node: &mut Node,
+        now: u32,
+        frame: &CanFrame,
+        pins: impl FnOnce() -> PerGroup<LoopSample>,
+    ) -> Option<Lamps> {
+        node.receive(now, frame, pins);
+        last(node)
+    }
+
+    fn poll(node: &mut Node, now: u32) -> Option<Lamps> {
+        node.poll(now);
+        last(node)
+    }
+
+    fn local(node: &mut Node, pins: impl FnOnce() -> PerGroup<LoopSample>) -> Option<Lamps> {
+        node.local_tick(pins);
+        last(node)
     }
 
     fn drain(node: &mut Node) -> (Vec<lamp_state::Repr>, Vec<Message>) {
@@ -720,17 +825,17 @@ mod tests {
     fn lock_step_over_the_protocol_matches_the_scenario_tick_for_tick() {
         let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
         let mut m = Master::new();
-        assert_eq!(node.local_tick(no_pins), None, "waits for the master");
+        assert_eq!(local(&mut node, no_pins), None, "waits for the master");
         let mut changes = Vec::new();
         let mut statuses = 0;
         for t in 0..30u32 {
             let now = t * 5;
             assert_eq!(
-                node.receive(now, &m.sync(t, t == 29), no_pins),
+                rx(&mut node, now, &m.sync(t, t == 29), no_pins),
                 None,
                 "steps only with its detector frame"
             );
-            let lamps = node.receive(now + 1, &m.presence(t, SOTL_REQUEST.sample(t)), no_pins).unwrap();
+            let lamps = rx(&mut node, now + 1, &m.presence(t, SOTL_REQUEST.sample(t)), no_pins).unwrap();
             let (sent, other) = drain(&mut node);
             assert_eq!(sent.len(), 1);
             assert_eq!(sent[0].tick, TickEcho::of(t));
@@ -759,28 +864,28 @@ mod tests {
         bad.copy_from_slice(sync.data());
         bad[3] ^= 0x10;
         let corrupted = CanFrame::new(sync.id(), &bad).unwrap();
-        assert_eq!(node.receive(0, &corrupted, no_pins), None);
+        assert_eq!(rx(&mut node, 0, &corrupted, no_pins), None);
         assert_eq!(node.stats().crc, 1);
-        node.receive(0, &sync, no_pins);
-        node.receive(0, &sync, no_pins);
+        rx(&mut node, 0, &sync, no_pins);
+        rx(&mut node, 0, &sync, no_pins);
         assert_eq!(node.stats().repeated, 1);
         // Another node's presence frame: valid traffic, not ours, not counted.
         let other = loop_presence::Repr { node: NodeId::new(8).unwrap(), ..Default::default() }.emit();
-        assert_eq!(node.receive(0, &other, no_pins), None);
+        assert_eq!(rx(&mut node, 0, &other, no_pins), None);
         assert_eq!(node.stats().dropped(), 2);
-        assert!(node.receive(1, &m.presence(0, no_pins()), no_pins).is_some());
+        assert!(rx(&mut node, 1, &m.presence(0, no_pins()), no_pins).is_some());
     }
 
     #[test]
     fn a_missing_detector_frame_times_out_and_a_lost_master_means_local_mode() {
         let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
         let mut m = Master::new();
-        node.receive(0, &m.sync(0, false), no_pins);
-        assert_eq!(node.poll(100), None, "within the detector timeout");
-        assert!(node.poll(101).is_some(), "steps without the late frame");
+        rx(&mut node, 0, &m.sync(0, false), no_pins);
+        assert_eq!(poll(&mut node, 100), None, "within the detector timeout");
+        assert!(poll(&mut node, 101).is_some(), "steps without the late frame");
         assert!(node.status().faults.contains(FaultFlags::DETECTOR_FRAMES_MISSING));
         drain(&mut node);
-        assert_eq!(node.poll(1001), None);
+        assert_eq!(poll(&mut node, 1001), None);
         assert!(node.is_local());
         let (_, other) = drain(&mut node);
         assert!(
@@ -788,14 +893,14 @@ mod tests {
                 .iter()
                 .any(|m| matches!(m, Message::FaultReport(r) if r.code == FaultCode::SyncLost && r.active))
         );
-        assert!(node.local_tick(no_pins).is_some());
+        assert!(local(&mut node, no_pins).is_some());
         let (lamps, _) = drain(&mut node);
         assert!(lamps[0].local);
         assert_eq!(node.status().mode, Mode::Local);
         // The master comes back: its tick becomes the node's.
-        node.receive(2000, &m.sync(50, false), no_pins);
+        rx(&mut node, 2000, &m.sync(50, false), no_pins);
         assert!(!node.is_local());
-        node.receive(2001, &m.presence(50, no_pins()), no_pins).unwrap();
+        rx(&mut node, 2001, &m.presence(50, no_pins()), no_pins).unwrap();
         let (lamps, _) = drain(&mut node);
         assert_eq!(lamps.last().unwrap().tick, TickEcho::of(50));
     }
@@ -808,7 +913,7 @@ mod tests {
         let mut yellow_at = None;
         for t in 0..30u32 {
             let now = t * 200;
-            node.receive(now, &m.sync(t, false), no_pins);
+            rx(&mut node, now, &m.sync(t, false), no_pins);
             let lamps = if t < 10 {
                 card = card.next();
                 let empty = detector_counts::Repr {
@@ -817,9 +922,9 @@ mod tests {
                     tick: TickEcho::of(t),
                     ..Default::default()
                 };
-                node.receive(now + 1, &empty.emit(), no_pins).unwrap()
+                rx(&mut node, now + 1, &empty.emit(), no_pins).unwrap()
             } else {
-                node.poll(now + 101).unwrap()
+                poll(&mut node, now + 101).unwrap()
             };
             if lamps.a == sotl_firmware::Aspect::Yellow && yellow_at.is_none() {
                 yellow_at = Some(t);
@@ -829,10 +934,10 @@ mod tests {
         // recall, ⌈θ / φ_min⌉ = 3 vehicles at B's red, κ = 3, 6, ..., 42 ≥ θ = 41 on tick 23.
         assert_eq!(yellow_at, Some(23));
         // The master goes: local mode, still on recall, so the greens keep alternating.
-        assert!(node.poll(30 * 200 + 1001).is_none());
+        assert!(poll(&mut node, 30 * 200 + 1001).is_none());
         assert!(node.is_local());
         let greens: std::vec::Vec<_> = (0..60)
-            .filter_map(|_| node.local_tick(no_pins))
+            .filter_map(|_| local(&mut node, no_pins))
             .filter(|l| l.b == sotl_firmware::Aspect::Green)
             .collect();
         assert!(!greens.is_empty(), "B is served in local mode");
@@ -846,11 +951,11 @@ mod tests {
             sampled.set(sampled.get() + 1);
             PerGroup::default()
         };
-        assert!(node.local_tick(pins).is_some(), "stand-alone before any master");
+        assert!(local(&mut node, pins).is_some(), "stand-alone before any master");
         let mut m = Master::new();
-        assert!(node.receive(0, &m.sync(5, false), pins).is_some());
+        assert!(rx(&mut node, 0, &m.sync(5, false), pins).is_some());
         assert_eq!(sampled.get(), 2);
-        assert!(node.local_tick(pins).is_none(), "synced: the local tick is ignored");
+        assert!(local(&mut node, pins).is_none(), "synced: the local tick is ignored");
     }
 
     #[test]
@@ -860,7 +965,7 @@ mod tests {
         let mut yellow_at = None;
         let mut reports = Vec::new();
         for t in 0..40u32 {
-            node.receive(t, &m.sync(t, false), no_pins);
+            rx(&mut node, t, &m.sync(t, false), no_pins);
             m.card = m.card.next();
             let mut loop_fault = LoopBits::default();
             // B's stop-line loop reported open from tick 5 to 29, no vehicle anywhere.
@@ -872,7 +977,7 @@ mod tests {
                 tick: TickEcho::of(t),
                 ..Default::default()
             };
-            let lamps = node.receive(t, &p.emit(), no_pins).unwrap();
+            let lamps = rx(&mut node, t, &p.emit(), no_pins).unwrap();
             if lamps.a == sotl_firmware::Aspect::Yellow && yellow_at.is_none() {
                 yellow_at = Some(t);
             }
@@ -902,7 +1007,7 @@ mod tests {
         let mut card = AliveCounter::ZERO;
         let mut yellow_at = None;
         for t in 0..20u32 {
-            node.receive(t, &m.sync(t, false), no_pins);
+            rx(&mut node, t, &m.sync(t, false), no_pins);
             card = card.next();
             let counts = detector_counts::Repr {
                 node: NodeId::new(7).unwrap(),
@@ -914,7 +1019,7 @@ mod tests {
                 ],
                 ..Default::default()
             };
-            let lamps = node.receive(t, &counts.emit(), no_pins).unwrap();
+            let lamps = rx(&mut node, t, &counts.emit(), no_pins).unwrap();
             if lamps.a == sotl_firmware::Aspect::Yellow && yellow_at.is_none() {
                 yellow_at = Some(t);
             }
@@ -924,20 +1029,153 @@ mod tests {
     }
 
     #[test]
-    fn a_reset_sync_restarts_kappa_at_its_tick() {
-        // sotl-request scenario, reset at tick 5: κ restarts from n(5) = 3 and reaches θ = 41
-        // on tick 13 (3, 7, 11, 16, 21, 26, 31, 36, 41) instead of 12.
+    fn a_reset_sync_clears_the_green_then_restarts_kappa() {
+        // sotl-request scenario, reset at tick 5 during A's green: A's yellow on 5, all-red on 6,
+        // A green again on 7 with κ restarted from n(7) = 4: 4, 9, 14, ..., 44 ≥ θ = 41 on tick 15
+        // (without the reset: tick 12).
         let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
         let mut m = Master::new();
-        let mut yellow_at = None;
+        let mut changes = Vec::new();
         for t in 0..20u32 {
-            node.receive(t, &m.sync_with(t, false, t == 5), no_pins);
-            let lamps = node.receive(t, &m.presence(t, SOTL_REQUEST.sample(t)), no_pins).unwrap();
-            if lamps.a == sotl_firmware::Aspect::Yellow && yellow_at.is_none() {
+            rx(&mut node, t, &m.sync_with(t, false, t == 5), no_pins);
+            let l = rx(&mut node, t, &m.presence(t, SOTL_REQUEST.sample(t)), no_pins).unwrap();
+            if changes.last().map(|&(_, c)| c) != Some(l) {
+                changes.push((t, l));
+            }
+        }
+        let expected = [
+            (0, lamps(G, R)),
+            (5, lamps(Y, R)),
+            (6, lamps(R, R)),
+            (7, lamps(G, R)),
+            (15, lamps(Y, R)),
+            (16, lamps(R, G)),
+        ];
+        assert_eq!(changes, expected);
+        assert_eq!(node.refused_resets(), 0);
+    }
+
+    use sotl_firmware::Aspect::{FlashingRed as F, Green as G, Red as R, Yellow as Y};
+
+    fn lamps(a: sotl_firmware::Aspect, b: sotl_firmware::Aspect) -> Lamps {
+        PerGroup::new(a, b)
+    }
+
+    fn frame_lamps(l: &lamp_state::Repr) -> Lamps {
+        let aspect = |g| sotl_firmware::Aspect::from_code(l.aspect(g).code()).unwrap();
+        PerGroup::new(aspect(Group::A), aspect(Group::B))
+    }
+
+    #[test]
+    fn a_reset_sync_during_a_green_runs_its_yellow_and_all_red_before_the_restart() {
+        let mut node = Node::new(&config(DetectorSource::DetectorCounts, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        let mut seen = Vec::new();
+        for t in 0..12u32 {
+            rx(&mut node, t, &m.sync_with(t, false, t == 8), no_pins);
+            // Ten cars at B's red: κ = 10 (t + 1) ≥ θ = 41 on tick 4, B green from tick 5.
+            seen.push(rx(&mut node, t, &m.counts(t, Bank::AB, 10), no_pins).unwrap());
+        }
+        assert_eq!(seen[7], lamps(R, G));
+        // The reset on tick 8 clears B (yellow, one tick of all-red), then A is green again.
+        assert_eq!(&seen[8..], &[lamps(R, Y), lamps(R, R), lamps(G, R), lamps(G, R)]);
+        assert_eq!(node.refused_resets(), 0);
+    }
+
+    #[test]
+    fn a_reset_sync_never_clears_what_the_monitor_has_seen() {
+        let mut c = config(DetectorSource::DetectorCounts, LocalStart::AfterSyncLoss);
+        c.core.source = MonitorSource::ReadBack;
+        c.core.monitor.conflict_trip = sotl_firmware::Ticks(2);
+        let mut node = Node::new(&c).unwrap();
+        let mut m = Master::new();
+        let conflict = PerGroup::splat(sotl_firmware::safety::LampReading::of(G));
+        for t in 0..2u32 {
+            rx(&mut node, t, &m.sync_with(t, false, t == 1), no_pins);
+            rx(&mut node, t, &m.counts(t, Bank::AB, 0), no_pins).unwrap();
+            let _ = node.core_mut().supervisor_mut().observe_readback(conflict);
+        }
+        // Two ticks of conflict read back, a reset sync between them: the monitor trips.
+        assert_eq!(node.core().supervisor().fault(), Some(MonitorFault::Conflict));
+    }
+
+    #[test]
+    fn the_lamps_of_a_late_step_reach_the_outputs_in_order() {
+        let mut c = config(DetectorSource::DetectorCounts, LocalStart::AfterSyncLoss);
+        c.core.params.yellow = sotl_firmware::Ticks(3);
+        c.core.params.all_red = sotl_firmware::Ticks(2);
+        let mut node = Node::new(&c).unwrap();
+        let mut m = Master::new();
+        let mut handed_out = Vec::new();
+        let mut framed = Vec::new();
+        for t in 0..20u32 {
+            // Syncs 10 ms apart; the detector frames stop after tick 2, so every sync steps the
+            // tick before it late (the detector timeout is 100 ms).
+            node.receive(10 * t, &m.sync(t, false), no_pins);
+            handed_out.extend(handed(&mut node));
+            if t <= 2 {
+                node.receive(10 * t, &m.counts(t, Bank::AB, 30), no_pins);
+                handed_out.extend(handed(&mut node));
+            }
+            framed.extend(drain(&mut node).0.iter().map(frame_lamps));
+        }
+        assert_eq!(framed.len(), 19, "ticks 0..=18 stepped");
+        assert!(framed.contains(&lamps(Y, R)) && framed.contains(&lamps(R, R)));
+        assert_eq!(handed_out, framed, "every stepped tick's lamps, in order");
+        assert_eq!(node.refused_steps(), 0);
+    }
+
+    #[test]
+    fn a_frame_for_a_bank_the_node_does_not_serve_never_uses_up_the_tick() {
+        let mut node = Node::new(&config(DetectorSource::DetectorCounts, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        let mut yellow_at = None;
+        for t in 0..10u32 {
+            rx(&mut node, t, &m.sync(t, false), no_pins);
+            assert_eq!(rx(&mut node, t, &m.counts(t, Bank::CD, 10), no_pins), None);
+            let l = rx(&mut node, t, &m.counts(t, Bank::AB, 10), no_pins).unwrap();
+            if l.a == Y && yellow_at.is_none() {
                 yellow_at = Some(t);
             }
         }
-        assert_eq!(yellow_at, Some(13));
-        assert_eq!(node.refused_resets(), 0);
+        // As with the bank-AB frames alone: κ = 10 (t + 1) ≥ 41 first on tick 4.
+        assert_eq!(yellow_at, Some(4));
+        assert_eq!(node.unserved_bank_frames(), 10);
+        assert_eq!(node.status().malformed, 10, "the status reports them");
+    }
+
+    #[test]
+    fn leaving_a_flash_order_goes_through_all_red_before_any_green() {
+        let mut node = Node::new(&config(DetectorSource::DetectorCounts, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        let mut seen = Vec::new();
+        for t in 0..10u32 {
+            let sync = if (3..6).contains(&t) { m.flash(t) } else { m.sync(t, false) };
+            rx(&mut node, t, &sync, no_pins);
+            seen.push(rx(&mut node, t, &m.counts(t, Bank::AB, 0), no_pins).unwrap());
+        }
+        assert_eq!(
+            &seen[2..8],
+            &[lamps(G, R), lamps(F, F), lamps(F, F), lamps(F, F), lamps(R, R), lamps(G, R)]
+        );
+    }
+
+    #[test]
+    fn a_read_back_trip_hands_out_flashing_red_at_once() {
+        let mut c = config(DetectorSource::DetectorCounts, LocalStart::AfterSyncLoss);
+        c.core.source = MonitorSource::ReadBack;
+        let mut node = Node::new(&c).unwrap();
+        let mut m = Master::new();
+        rx(&mut node, 0, &m.sync(0, false), no_pins);
+        assert_eq!(rx(&mut node, 0, &m.counts(0, Bank::AB, 0), no_pins), Some(lamps(G, R)));
+        let conflict = PerGroup::splat(sotl_firmware::safety::LampReading::of(G));
+        assert_eq!(node.observe_readback(conflict), Some(MonitorFault::Conflict));
+        assert_eq!(handed(&mut node), vec![lamps(F, F)], "flashing red before the next step");
+        assert_eq!(node.core().lamps(), lamps(F, F));
+        let (_, reports) = drain(&mut node);
+        assert!(
+            reports.iter().any(|m| matches!(m, Message::FaultReport(r) if r.code == FaultCode::ConflictingGreens && r.latched)),
+            "the trip is reported at once"
+        );
     }
 }

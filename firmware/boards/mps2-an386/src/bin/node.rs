@@ -30,10 +30,14 @@ fn send_pending(node: &mut Node) {
     }
 }
 
-fn log_lamps(lamps: Lamps, last: &mut Option<Lamps>, tick: u32) {
-    if *last != Some(lamps) {
-        defmt::info!("tick {=u32}: A {} B {}", tick, lamps.a, lamps.b);
-        *last = Some(lamps);
+/// Drives (logs, on change) every lamp state the node queued, in order.
+fn log_lamps(node: &mut Node, last: &mut Option<Lamps>) {
+    while let Some(lamps) = node.poll_lamps() {
+        if *last != Some(lamps) {
+            let tick = node.core().next_tick().ticks().wrapping_sub(1);
+            defmt::info!("tick {=u32}: A {} B {}", tick, lamps.a, lamps.b);
+            *last = Some(lamps);
+        }
     }
 }
 
@@ -74,9 +78,8 @@ fn main() -> ! {
             match decoder.push(byte) {
                 None => {}
                 Some(Ok(Item::Frame { frame, .. })) => {
-                    if let Some(lamps) = node.receive(clock::millis(), &frame, no_pins) {
-                        log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
-                    }
+                    node.receive(clock::millis(), &frame, no_pins);
+                    log_lamps(&mut node, &mut last_lamps);
                 }
                 Some(Ok(Item::Command(c))) => {
                     defmt::debug!("SLCAN command {}", c);
@@ -88,14 +91,12 @@ fn main() -> ! {
             send_pending(&mut node);
         }
         let now = clock::millis();
-        if let Some(lamps) = node.poll(now) {
-            log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
-        }
+        node.poll(now);
+        log_lamps(&mut node, &mut last_lamps);
         if now.wrapping_sub(next_local) < u32::MAX / 2 {
             next_local = next_local.wrapping_add(LOCAL_TICK_MS);
-            if let Some(lamps) = node.local_tick(no_pins) {
-                log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
-            }
+            node.local_tick(no_pins);
+            log_lamps(&mut node, &mut last_lamps);
         }
         send_pending(&mut node);
         if node.ended() {

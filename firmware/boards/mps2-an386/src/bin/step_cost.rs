@@ -208,8 +208,11 @@ fn run() -> Result<bool, CounterWrapped> {
         let (node_counts, bytes) = cc.measure(|| {
             let mut bytes = 0usize;
             for [s, p] in frames {
-                black_box(node.receive(0, black_box(s), PerGroup::default));
-                black_box(node.receive(0, black_box(p), PerGroup::default));
+                node.receive(0, black_box(s), PerGroup::default);
+                node.receive(0, black_box(p), PerGroup::default);
+                while let Some(lamps) = node.poll_lamps() {
+                    black_box(lamps);
+                }
                 while let Some(out) = node.poll_transmit() {
                     bytes += black_box(sotl_protocol::slcan::encode(&out)).as_bytes().len();
                 }

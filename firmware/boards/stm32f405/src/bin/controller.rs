@@ -2,8 +2,10 @@
 //!
 //! Stand-alone from power-on: TIM2 ticks, the loop inputs feed the controller. When a master's
 //! sync frames arrive, each sync is the tick instead (lock-step), with loop samples from the pins
-//! or from detector frames (`SOTL_DETECTORS`); on sync loss TIM2 takes over again. Every step
-//! drives the lamps and sends this node's lamp-state frame; every 10 steps a status frame.
+//! or from detector frames (`SOTL_DETECTORS`); on sync loss TIM2 takes over again. Every step's
+//! lamps are driven, in order (`Node::poll_lamps`), and this node's lamp-state frame sent; every
+//! 10 steps a status frame. With `lamp-readback` each driven state is read back at once, and a
+//! monitor trip drives flashing red in the same loop turn.
 //! `cargo run --release` flashes it with probe-rs (see the board README).
 #![no_std]
 #![no_main]
@@ -12,8 +14,9 @@
 use embedded_can::Frame as _;
 use sotl_board_node::loop_inputs::LoopInputs;
 use sotl_board_node::node::Node;
+use sotl_board_node::signal_head::SignalHead;
 use sotl_board_stm32f4::config::{self, NODE, SYNC_TIMEOUT_MS, TICK_MS};
-use sotl_board_stm32f4::pins::{Board, SensePin};
+use sotl_board_stm32f4::pins::{Board, LampPin, ReadbackInputs, SensePin};
 use sotl_board_stm32f4::watchdog::HealthWatchdog;
 use sotl_board_stm32f4::{can_bus, tick};
 use sotl_firmware::detector::LoopSample;
@@ -41,6 +44,52 @@ fn accepted_ids(node: NodeId) -> [bxcan::StandardId; 4] {
         raw(Function::Sync, NodeId::MASTER),
     ];
     ids.map(|id| bxcan::StandardId::new(id).unwrap_or(bxcan::StandardId::ZERO))
+}
+
+/// Group A's and group B's signal heads.
+type Heads = (SignalHead<LampPin>, SignalHead<LampPin>);
+/// Group A's and group B's lamp read-back inputs.
+type Readback = (ReadbackInputs, ReadbackInputs);
+
+/// The lamp outputs' state between loop turns.
+struct Outputs {
+    /// The lit half of flashing red, toggled on every lamp state driven.
+    flash_on: bool,
+    /// The lamps driven last (logged on change).
+    last: Option<Lamps>,
+}
+
+impl Outputs {
+    /// Drives every lamp state the node queued, in order; with `lamp-readback`, reads each back
+    /// at once, so a trip's flashing red (queued by the node ahead of anything else) is driven
+    /// in this same call, before the next control step. Returns true when anything was driven.
+    fn drive(&mut self, node: &mut Node, heads: &mut Heads, readback: &mut Readback) -> bool {
+        let mut driven = false;
+        while let Some(lamps) = node.poll_lamps() {
+            driven = true;
+            self.flash_on = !self.flash_on;
+            let shown = (heads.0.show(lamps.a, self.flash_on), heads.1.show(lamps.b, self.flash_on));
+            if let (Err(e), _) | (_, Err(e)) = shown {
+                match e {}
+            }
+            if cfg!(feature = "lamp-readback") {
+                let read = PerGroup::new(readback.0.read(), readback.1.read());
+                if let Some(fault) = node.observe_readback(read) {
+                    defmt::error!("conflict monitor tripped on lamp read-back: {}; flashing red now", fault);
+                }
+            }
+            if self.last != Some(lamps) {
+                defmt::info!(
+                    "lamps: A {} B {}{=str}",
+                    lamps.a,
+                    lamps.b,
+                    if node.is_local() { "" } else { " (synced)" }
+                );
+                self.last = Some(lamps);
+            }
+        }
+        driven
+    }
 }
 
 #[cortex_m_rt::entry]
@@ -74,52 +123,28 @@ fn main() -> ! {
     let mut watchdog = HealthWatchdog::start(dp.IWDG, &dp.DBGMCU, TICK_MS, 4);
     defmt::info!("watchdog: {=u32} ms", watchdog.timeout_ms());
 
-    let mut flash_on = false;
-    let mut last_lamps: Option<Lamps> = None;
+    let mut outputs = Outputs { flash_on: false, last: None };
     let mut last_step_ms = tick::millis();
     let mut ticks_lost = false;
     loop {
         let now = tick::millis();
-        let mut stepped: Option<Lamps> = None;
+        let mut stepped = false;
         while let Some(frame) = can_bus::receive() {
-            if let Some(l) = node.receive(now, &frame, || sample(&mut board.loops)) {
-                stepped = Some(l);
-            }
+            node.receive(now, &frame, || sample(&mut board.loops));
+            stepped |= outputs.drive(&mut node, &mut board.heads, &mut board.readback);
         }
         let due = tick::take_due();
         if due > 1 {
             defmt::warn!("control loop late: {=u32} ticks fell due at once", due);
             ticks_lost = true;
         }
-        if due > 0
-            && let Some(l) = node.local_tick(|| sample(&mut board.loops))
-        {
-            stepped = Some(l);
+        if due > 0 {
+            node.local_tick(|| sample(&mut board.loops));
+            stepped |= outputs.drive(&mut node, &mut board.heads, &mut board.readback);
         }
-        if let Some(l) = node.poll(now) {
-            stepped = Some(l);
-        }
-        if let Some(lamps) = stepped {
-            flash_on = !flash_on;
-            let shown = (board.heads.0.show(lamps.a, flash_on), board.heads.1.show(lamps.b, flash_on));
-            if let (Err(e), _) | (_, Err(e)) = shown {
-                match e {}
-            }
-            if cfg!(feature = "lamp-readback") {
-                let read = PerGroup::new(board.readback.0.read(), board.readback.1.read());
-                if let Some(fault) = node.core_mut().supervisor_mut().observe_readback(read) {
-                    defmt::error!("conflict monitor tripped on lamp read-back: {}", fault);
-                }
-            }
-            if last_lamps != Some(lamps) {
-                defmt::info!(
-                    "lamps: A {} B {}{=str}",
-                    lamps.a,
-                    lamps.b,
-                    if node.is_local() { "" } else { " (synced)" }
-                );
-                last_lamps = Some(lamps);
-            }
+        node.poll(now);
+        stepped |= outputs.drive(&mut node, &mut board.heads, &mut board.readback);
+        if stepped {
             last_step_ms = now;
             ticks_lost = false;
         }
