@@ -18,6 +18,17 @@
 //! - [`safety`]: an independent conflict monitor, the start-up sequence, and the
 //!   [`safety::Supervisor`] that puts a controller behind both (fail-safe: flashing red, latched).
 //!
+//! ## Reset and flash
+//! [`Controller::reset`] (the paper's reset experiment) restarts the rule at once but never jumps
+//! the lamps: whatever is green or yellow runs its configured yellow, every head is red for the
+//! configured all-red (at least one tick, [`SignalTiming::clear`]), then the controller takes over
+//! as after start-up. The simulator's direct path and a node's reset sync both call it, so their
+//! results stay identical. [`safety::Supervisor::reset`] resets only the controller, never the
+//! monitor (a latched fault stays until [`safety::Supervisor::manual_reset`]); leaving flashing
+//! red, after start-up or a flash order ([`safety::Supervisor::order_flash`]), always goes
+//! through all-red. A latched fault lives in RAM and does not survive a power cycle unless the
+//! board stores it and calls [`safety::Supervisor::restore_fault`].
+//!
 //! ## Cargo features
 //! | feature | default | what it does |
 //! |---|---|---|

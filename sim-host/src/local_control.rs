@@ -80,7 +80,9 @@ impl SignalControl for LocalControl {
         Ok(&self.lamps)
     }
 
-    /// Restarts every controller (lights and `κ`). The loops keep their zone counts: the cars
+    /// Restarts every controller's rule (`κ`, fixed-time cycles) behind the clearance of its
+    /// lit lamps ([`Controller::reset`]: yellow, then at least one tick of all-red, never a
+    /// jump). The loops keep their zone counts: the cars
     /// are still there, as in the paper's model (whose detection is exact), and as a board's
     /// control core keeps them (`sotl_board_node::control::ControlCore::reset`), so a reset over
     /// the bus gives the same lamps.

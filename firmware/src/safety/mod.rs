@@ -4,7 +4,9 @@
 //! The monitor is separate from the control logic on purpose (as a NEMA TS2 MMU is separate from
 //! the controller): it sees only lamp readings — the commanded states, or on a board the states
 //! read back from the lamp drivers — and the intersection's conflict rules. A fault trips it into
-//! the fail-safe state (every head flashing red) and latches until a manual reset.
+//! the fail-safe state (every head flashing red) and latches until a manual reset. A reset order
+//! ([`Supervisor::reset`]) restarts the controller behind its clearance and never touches the
+//! monitor; see [`supervisor`] for flash orders and what survives a power cycle.
 
 pub mod conflict_monitor;
 pub mod lamp_reading;

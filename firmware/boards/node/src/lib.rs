@@ -9,7 +9,9 @@
 //! - [`control`]: one intersection's control core: loop samples → zone counts → supervised
 //!   controller (start-up, conflict monitor, fail-safe) → lamps, once per tick.
 //! - [`node`]: the control core behind the sotl CAN protocol: lock-step on sync frames,
-//!   detector frames in, lamp-state / status / fault frames out, local mode on sync loss.
+//!   detector frames in, the lamps of every step queued for the outputs (`Node::poll_lamps`),
+//!   lamp-state / status / fault frames out, local mode on sync loss; reset syncs clear the lamps
+//!   before the rule restarts and never touch the monitor.
 //! - [`loop_inputs`], [`signal_head`]: loop-amplifier inputs and lamp outputs on `embedded-hal`
 //!   pins, for boards with real pins.
 //! - [`lamp_rules`]: the lamp-sequence rules, checked from lamps alone (a test oracle).

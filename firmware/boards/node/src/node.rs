@@ -1,8 +1,11 @@
 //! A sotl controller node: the [`ControlCore`] behind the sotl CAN protocol, sans-IO.
 //!
 //! The board hands in received frames, its millisecond clock, its local ticks and (for a board
-//! with loop inputs on pins) a way to sample them; the node hands back the lamps to drive and the
-//! frames to send ([`Node::poll_transmit`]).
+//! with loop inputs on pins) a way to sample them; the node queues the lamps of every tick it
+//! steps ([`Node::poll_lamps`]) and the frames to send ([`Node::poll_transmit`]). A board drives
+//! every queued lamp state, in order, after each call: a late tick stepped on a sync has lamps
+//! too (its yellow must reach the pins), and the node never steps while [`LAMP_QUEUE`] lamp
+//! states wait ([`Node::refused_steps`]).
 //!
 //! ## Lock-step (the simulator or the HIL harness is the master)
 //! Every tick `t` the master sends [`sync`] for `t`, then this node's
@@ -17,9 +20,21 @@
 //! served as if vehicles were waiting, never starved) and the fault flag is raised. The steps depend
 //! only on the frames, never on timing, so a run is deterministic.
 //!
-//! A sync with `reset` restarts the controller at its tick before that tick is stepped (the
-//! paper's reset experiment, [`ControlCore::reset`]); with `flash` the tick's lamps are
-//! flashing red; with `end` the node reports [`Node::ended`] after stepping it.
+//! A sync with `reset` restarts the controller's rule at its tick before that tick is stepped
+//! (the paper's reset experiment, [`ControlCore::reset`]): whatever is green or yellow first runs
+//! its configured yellow, then every head is red for the configured all-red (at least one tick),
+//! then the rule starts at its start state (demand methods: group A green, `κ = 0`). The conflict
+//! monitor is never rebuilt or reset by a sync: a latched fault stays until a manual reset, and a
+//! reset during start-up, flash or fail-safe is refused ([`Node::refused_resets`]). With `flash`
+//! the tick flashes red and the controller pauses; the first tick without it starts the
+//! start-up's all-red (at least the configured all-red, at least one tick) before any green. With
+//! `end` the node reports [`Node::ended`] after stepping the tick.
+//!
+//! ## Lamp read-back
+//! A board whose monitor watches the lamps read back from the drivers calls
+//! [`Node::observe_readback`] after driving each lamp state. A trip queues flashing red at once,
+//! ahead of anything not yet driven, and sends the latched fault report: the board drives it
+//! before the next control step.
 //!
 //! ## Local mode
 //! Without a sync for [`NodeConfig::sync_timeout_ms`] (3 periods when the sync states its
@@ -44,6 +59,9 @@
 //! Every received frame is decoded and E2E-checked ([`sotl_protocol::Message::parse`], an
 //! [`E2eChecker`] per stream this node listens to); bad CRC, repeated or stale counters and
 //! malformed frames are counted in [`RxStats`] (the status frame reports them) and never acted on.
+//! A [`detector_counts`] frame for a bank this two-group node does not serve (bank CD) is checked,
+//! counted ([`Node::unserved_bank_frames`], reported in the status's malformed count) and
+//! ignored: it never uses up the tick waiting for its bank-AB frame.
 
 use embedded_can::Frame;
 use heapless::Deque;
