@@ -316,6 +316,28 @@ impl Node {
         self.step(pending, Input::Missing);
     }
 
+    /// The earliest board time (the same wrapping millisecond clock as `now_ms`) at which
+    /// [`poll`](Self::poll) has something to do: the pending tick's detector timeout, or the
+    /// master's sync timeout; `None` when only a frame or a local tick can change anything. A
+    /// board may sleep until then (local ticks are its own timer's).
+    #[must_use]
+    pub fn poll_timeout(&self) -> Option<u32> {
+        let detector =
+            self.pending.map(|p| p.since_ms.wrapping_add(self.config.detector_timeout_ms).wrapping_add(1));
+        let sync = match (self.last_sync_ms, self.local) {
+            (Some(last), false) => Some(last.wrapping_add(self.sync_timeout_ms()).wrapping_add(1)),
+            _ => None,
+        };
+        match (detector, sync) {
+            // Both lie ahead of the same recent sync, so the nearer one is the smaller distance.
+            (Some(d), Some(s)) => {
+                let base = self.last_sync_ms.unwrap_or(0);
+                Some(if d.wrapping_sub(base) <= s.wrapping_sub(base) { d } else { s })
+            }
+            (d, s) => d.or(s),
+        }
+    }
+
     /// The next frame to send, oldest first.
     pub fn poll_transmit(&mut self) -> Option<CanFrame> {
         self.tx.pop_front()
@@ -921,6 +943,26 @@ mod tests {
         rx(&mut node, 2001, &m.presence(50, no_pins()), no_pins).unwrap();
         let (lamps, _) = drain(&mut node);
         assert_eq!(lamps.last().unwrap().tick, TickEcho::of(50));
+    }
+
+    #[test]
+    fn poll_timeout_names_the_first_time_poll_acts_even_across_the_clock_wrap() {
+        let mut node = Node::new(&config(DetectorSource::LoopPresence, LocalStart::AfterSyncLoss)).unwrap();
+        let mut m = Master::new();
+        assert_eq!(node.poll_timeout(), None, "nothing to wait for before the first sync");
+        let start = u32::MAX - 40;
+        node.receive(start, &m.sync(0, false), no_pins);
+        // Detector timeout 100 ms, sync timeout 1000 ms: the detector frame is due first.
+        let due = start.wrapping_add(101);
+        assert_eq!(node.poll_timeout(), Some(due));
+        node.poll(due.wrapping_sub(1));
+        assert_eq!(handed(&mut node), vec![], "not yet");
+        node.poll(due);
+        assert_eq!(handed(&mut node).len(), 1, "stepped without the frame at the deadline");
+        assert_eq!(node.poll_timeout(), Some(start.wrapping_add(1001)), "then the sync timeout");
+        node.poll(start.wrapping_add(1001));
+        assert!(node.is_local());
+        assert_eq!(node.poll_timeout(), None);
     }
 
     #[test]
