@@ -276,3 +276,17 @@ fn a_restored_fault_latches_the_fail_safe_until_a_manual_reset() {
     s.manual_reset();
     assert_eq!(s.fault(), None);
 }
+
+#[test]
+fn a_manual_reset_without_a_start_up_sequence_still_leaves_the_flash_through_all_red() {
+    let c = controller(Method::SotlPhase, Params::PAPER);
+    let mut s =
+        Supervisor::new(c, MonitorConfig::PAPER, StartupSequence::NONE, MonitorSource::ReadBack).unwrap();
+    assert_eq!(s.step(Instant(0), &busy(0)), Lamps::new(G, R));
+    let conflict = PerGroup::splat(LampReading::of(Aspect::Green));
+    assert_eq!(s.observe_readback(conflict), Some(MonitorFault::Conflict));
+    assert_eq!(s.step(Instant(1), &busy(1)), Lamps::splat(F));
+    s.manual_reset();
+    let lamps: Vec<Lamps> = (2..5).map(|t| s.step(Instant(t), &busy(t))).collect();
+    assert_eq!(lamps, vec![Lamps::splat(R), Lamps::new(G, R), Lamps::new(G, R)]);
+}

@@ -219,9 +219,15 @@ impl Supervisor {
     }
 
     /// Clears a latched fault and runs the start-up sequence again (the technician's reset).
+    /// The heads were flashing red, so without a start-up flash the start-up's all-red still
+    /// runs (at least one tick) before any green.
     pub fn manual_reset(&mut self) {
         self.monitor.manual_reset();
-        self.mode = self.first_mode();
+        self.mode = if self.startup.flash.get() > 0 {
+            SupervisorMode::StartupFlash { left: self.startup.flash }
+        } else {
+            self.after_flash()
+        };
         self.rejoin = true;
     }
 
