@@ -1238,4 +1238,149 @@ mod tests {
             "the trip is reported at once"
         );
     }
+
+    /// The lamp-sequence rules every handed-out lamp state must keep (for one node's config):
+    /// a deliberately small, local check of what the reset, late-step, bank and flash defects
+    /// broke.
+    struct HandedOut {
+        yellow: u32,
+        all_red: u32,
+        prev: Option<Lamps>,
+        yellow_run: [u32; 2],
+        all_red_run: u32,
+    }
+
+    impl HandedOut {
+        fn new(params: &sotl_firmware::Params) -> HandedOut {
+            HandedOut {
+                yellow: params.yellow.get(),
+                all_red: params.all_red.get(),
+                prev: None,
+                yellow_run: [0; 2],
+                all_red_run: u32::MAX,
+            }
+        }
+
+        fn see(&mut self, l: Lamps) -> Result<(), String> {
+            let perm = |a: sotl_firmware::Aspect| matches!(a, G | Y);
+            if perm(l.a) && perm(l.b) {
+                return Err(format!("conflicting {l:?}"));
+            }
+            if let Some(p) = self.prev {
+                for (i, (was, now, other_was)) in [(p.a, l.a, p.b), (p.b, l.b, p.a)].into_iter().enumerate() {
+                    match (was, now) {
+                        (G | Y, R) if self.yellow_run[i] < self.yellow => {
+                            return Err(format!(
+                                "group {i}: {was:?} -> red after {} ticks of yellow",
+                                self.yellow_run[i]
+                            ));
+                        }
+                        (Y, G) => return Err(format!("group {i}: yellow -> green")),
+                        (R | F, Y) => return Err(format!("group {i}: {was:?} -> yellow")),
+                        (F, G) => return Err(format!("group {i}: flashing red -> green")),
+                        (R, G) if other_was == Y && self.all_red > 0 => {
+                            return Err(format!("group {i}: green with no all-red"));
+                        }
+                        (R, G) if other_was == R && self.all_red_run < self.all_red.max(1) => {
+                            return Err(format!(
+                                "group {i}: green after {} ticks of all-red",
+                                self.all_red_run
+                            ));
+                        }
+                        _ => {}
+                    }
+                }
+            }
+            for (i, a) in [l.a, l.b].into_iter().enumerate() {
+                self.yellow_run[i] = if a == Y { self.yellow_run[i] + 1 } else { 0 };
+            }
+            let all_red = l == lamps(R, R);
+            self.all_red_run = match (all_red, self.prev) {
+                (true, None) => u32::MAX,
+                (true, Some(_)) => self.all_red_run.saturating_add(1),
+                (false, _) => 0,
+            };
+            self.prev = Some(l);
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn random_frames_with_resets_flash_banks_and_late_syncs_keep_the_handed_out_lamps_safe() {
+        let mut rng = crate::rng::SplitMix64::new(9);
+        let mut below = |n: u64| rng.next() % n;
+        for run in 0..300u32 {
+            let mut c = config(
+                if run % 3 == 0 { DetectorSource::Pins } else { DetectorSource::DetectorCounts },
+                LocalStart::AfterSyncLoss,
+            );
+            c.core.method = Method::ALL[below(7) as usize];
+            c.core.params.yellow = sotl_firmware::Ticks(1 + below(4) as u32);
+            c.core.params.all_red = sotl_firmware::Ticks(below(4) as u32);
+            c.core.monitor.min_yellow = c.core.params.yellow;
+            c.core.startup = StartupSequence {
+                flash: sotl_firmware::Ticks(below(4) as u32),
+                all_red: sotl_firmware::Ticks(below(4) as u32),
+            };
+            let mut node = Node::new(&c).unwrap();
+            let mut rules = HandedOut::new(&c.core.params);
+            let mut m = Master::new();
+            let (mut now, mut tick, mut flashing) = (0u32, 0u32, false);
+            for op in 0..400 {
+                now = now.wrapping_add(1 + below(20) as u32);
+                match below(10) {
+                    0..=3 => {
+                        tick = if below(20) == 0 {
+                            tick.wrapping_add(below(50) as u32)
+                        } else {
+                            tick.wrapping_add(1)
+                        };
+                        if below(10) == 0 {
+                            flashing = !flashing;
+                        }
+                        m.sync = m.sync.next();
+                        let sync = sync::Repr {
+                            counter: m.sync,
+                            tick,
+                            period_ms: 0,
+                            reset: below(15) == 0,
+                            flash: flashing,
+                            end: false,
+                        };
+                        let cars = below(20) as u16;
+                        node.receive(now, &sync.emit(), || samples_of(bits_of_cars(cars)));
+                    }
+                    4..=6 => {
+                        let bank = if below(6) == 0 { Bank::CD } else { Bank::AB };
+                        let echo = if below(5) == 0 { tick.wrapping_sub(1) } else { tick };
+                        let frame = m.counts(echo, bank, below(20) as u16);
+                        node.receive(now, &frame, no_pins);
+                    }
+                    7 => {
+                        now = now.wrapping_add(below(300) as u32);
+                        node.poll(now);
+                    }
+                    _ => node.local_tick(no_pins),
+                }
+                for l in handed(&mut node) {
+                    if let Err(e) = rules.see(l) {
+                        panic!("run {run} op {op} ({:?}, {:?}): {e}", c.core.method, c.core.params);
+                    }
+                }
+                assert!(
+                    !matches!(node.core().supervisor().mode(), SupervisorMode::FailSafe(_)),
+                    "run {run} op {op}: the monitor tripped on a correct controller"
+                );
+            }
+            assert_eq!(node.refused_steps(), 0, "a caller that drains never fills the lamp queue");
+        }
+    }
+
+    /// Loop bits with `cars & 1` on A's entry loop and `cars & 2` on B's queue loop.
+    fn bits_of_cars(cars: u16) -> LoopBits {
+        let mut bits = LoopBits::default();
+        bits.set(Group::A, LoopKind::Entry, cars & 1 != 0);
+        bits.set(Group::B, LoopKind::Queue, cars & 2 != 0);
+        bits
+    }
 }
