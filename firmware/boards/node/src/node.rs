@@ -27,7 +27,9 @@
 //! monitor is never rebuilt or reset by a sync: a latched fault stays until a manual reset, and a
 //! reset during start-up, flash or fail-safe is refused ([`Node::refused_resets`]). With `flash`
 //! the tick flashes red and the controller pauses; the first tick without it starts the
-//! start-up's all-red (at least the configured all-red, at least one tick) before any green. With
+//! start-up's all-red (at least the configured all-red, at least one tick) before any green
+//! (the supervisor runs a flash order as a start-up flash, so meanwhile the status says
+//! [`Mode::Startup`]). With
 //! `end` the node reports [`Node::ended`] after stepping the tick.
 //!
 //! ## Lamp read-back
