@@ -6,8 +6,8 @@
 
 use std::time::Duration;
 
+use sotl_board_node::clock::Millis;
 use sotl_board_node::node::{Node, NodeConfig};
-use sotl_firmware::PerGroup;
 
 use crate::device::DeviceError;
 use crate::device::inproc::LOCAL_TICK_MS;
@@ -38,13 +38,13 @@ pub fn serve(link: &mut dyn CanLink, config: &NodeConfig, idle: Duration) -> Res
         if let Some(f) = link.receive_timeout(Duration::from_millis(1))? {
             served.received += 1;
             last_frame = link.now();
-            node.receive(ms(link.now()), &f, PerGroup::default);
+            node.handle_frame(Millis::new(ms(link.now())), &f);
         }
         let now = ms(link.now());
-        node.poll(now);
+        node.handle_timeout(Millis::new(now));
         if now >= next_local {
             next_local = next_local.saturating_add(LOCAL_TICK_MS);
-            node.local_tick(PerGroup::default);
+            node.handle_local_tick();
         }
         // The served node has no lamp outputs: its lamp-state frames are what the harness
         // reads. Its lamp queue is emptied, or a full one would stop it stepping.

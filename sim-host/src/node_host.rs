@@ -13,13 +13,14 @@
 //! changes a lamp in normal operation. A node brought up again after a restart
 //! ([`NodeHost::restart`]) goes through [`NodeOptions::restart_startup`] first, as a cabinet does.
 
+use sotl_board_node::clock::Millis;
 use sotl_board_node::control::{ControlCore, CoreConfig};
 use sotl_board_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_bus::Filter;
-use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
+use sotl_firmware::detector::LoopApproachConfig;
 use sotl_firmware::safety::supervisor::MonitorSource;
 use sotl_firmware::safety::{MonitorConfig, StartupSequence};
-use sotl_firmware::{Controller, PerGroup, Ticks};
+use sotl_firmware::{Controller, Ticks};
 use sotl_protocol::frames::{detector_counts, loop_presence, sync};
 use sotl_protocol::{CanFrame, Function, Message, Node as NodeId, RxStats};
 
@@ -98,10 +99,6 @@ impl core::fmt::Debug for NodeHost {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.debug_struct("NodeHost").field("nodes", &self.nodes.len()).field("stats", &self.stats).finish()
     }
-}
-
-fn no_pins() -> PerGroup<LoopSample> {
-    PerGroup::default()
 }
 
 impl NodeHost {
@@ -229,8 +226,8 @@ impl NodeHost {
             return;
         }
         match sync {
-            Some(Some(m)) => h.node.receive_message(now_ms, m, no_pins),
-            Some(None) | None => h.node.receive(now_ms, frame, no_pins),
+            Some(Some(m)) => h.node.handle_message(Millis::new(now_ms), m),
+            Some(None) | None => h.node.handle_frame(Millis::new(now_ms), frame),
         };
         let steps = drain(&mut h.node, &mut self.stats, out);
         if sync.is_some() {
@@ -244,7 +241,7 @@ impl NodeHost {
     /// master is silent go to local mode.
     pub fn poll(&mut self, now_ms: u32, out: &mut impl FnMut(CanFrame)) {
         for h in self.nodes.iter_mut().filter(|h| !h.down) {
-            h.node.poll(now_ms);
+            h.node.handle_timeout(Millis::new(now_ms));
             self.stats.detector_timeouts += drain(&mut h.node, &mut self.stats, out);
         }
     }
@@ -252,7 +249,7 @@ impl NodeHost {
     /// One tick of the nodes' own clocks: nodes in local mode step (and send their lamps).
     pub fn local_tick(&mut self, out: &mut impl FnMut(CanFrame)) {
         for h in self.nodes.iter_mut().filter(|h| !h.down && h.node.is_local()) {
-            h.node.local_tick(no_pins);
+            h.node.handle_local_tick();
             self.stats.local_steps += drain(&mut h.node, &mut self.stats, out);
         }
     }

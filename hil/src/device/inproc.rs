@@ -11,8 +11,9 @@
 use std::collections::VecDeque;
 use std::time::Duration;
 
+use sotl_board_node::clock::Millis;
 use sotl_board_node::node::{Node, NodeConfig};
-use sotl_firmware::{Lamps, PerGroup};
+use sotl_firmware::Lamps;
 use sotl_protocol::CanFrame;
 
 use super::{Device, DeviceError};
@@ -67,7 +68,7 @@ impl Device for InProcess {
     }
 
     fn send(&mut self, frame: &CanFrame) -> Result<(), DeviceError> {
-        self.node.receive(self.now_ms, frame, PerGroup::default);
+        self.node.handle_frame(Millis::new(self.now_ms), frame);
         self.drain();
         Ok(())
     }
@@ -84,9 +85,9 @@ impl Device for InProcess {
             }
             self.now_ms = self.now_ms.wrapping_add(1);
             waited += 1;
-            self.node.poll(self.now_ms);
+            self.node.handle_timeout(Millis::new(self.now_ms));
             if self.now_ms.is_multiple_of(LOCAL_TICK_MS) {
-                self.node.local_tick(PerGroup::default);
+                self.node.handle_local_tick();
             }
             self.drain();
         }

@@ -115,9 +115,9 @@ pub(crate) mod tests {
     //! The node on the in-process virtual bus of `sotl-bus`, as a [`CanLink`] test double.
 
     use super::*;
+    use sotl_board_node::clock::Millis;
     use sotl_board_node::node::{Node, NodeConfig};
     use sotl_bus::{BusConfig, EndpointConfig, SharedBus, SharedEndpoint};
-    use sotl_firmware::PerGroup;
 
     /// The harness's endpoint of a virtual bus whose other endpoint is a native node, stepped
     /// whenever the harness waits; virtual time in milliseconds as in the in-process device.
@@ -142,10 +142,10 @@ pub(crate) mod tests {
             use embedded_can::nb::Can;
             self.bus.deliver().unwrap();
             while let Ok(f) = self.node_port.receive() {
-                self.node.receive(self.now_ms, &f, PerGroup::default);
+                self.node.handle_frame(Millis::new(self.now_ms), &f);
                 while self.node.poll_lamps().is_some() {}
             }
-            self.node.poll(self.now_ms);
+            self.node.handle_timeout(Millis::new(self.now_ms));
             while self.node.poll_lamps().is_some() {}
             // One round per frame: the node's frames keep their transmit order (a board sends
             // them one at a time from its queue), rather than contending in one round, where

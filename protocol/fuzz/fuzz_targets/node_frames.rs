@@ -7,11 +7,13 @@
 //! Input: 4 configuration bytes (method, detector source and local start, start-up sequence,
 //! timing profile), then operations, each an op byte: `op & 3` = 0 a frame record follows
 //! (`sotl_protocol_fuzz::next_record`; sealed records get a valid CRC), 1 the clock moves on
-//! by `(op >> 2) * 7` ms and the node polls its timeouts, 2 a local tick, 3 a lamp read-back
-//! of `op >> 2`. Loop pins (for the pin-sampling source) read `op >> 2`'s bits.
+//! by `(op >> 2) * 7` ms and the node handles its timeouts, 2 a local tick, 3 a lamp read-back
+//! of `op >> 2`. Loop pins (for the pin-sampling source) read `op >> 2`'s bits, handed in before each frame and
+//! local tick.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
+use sotl_board_node::clock::Millis;
 use sotl_board_node::control::CoreConfig;
 use sotl_board_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
@@ -98,7 +100,7 @@ fuzz_target!(|input: &[u8]| {
         heartbeat_ticks: 1 + u32::from(cfg[1] >> 5),
     };
     let Ok(mut node) = Node::new(&config) else { return };
-    let mut now = 0u32;
+    let mut now = Millis::ZERO;
     while let Some((&op, tail)) = rest.split_first() {
         rest = tail;
         let arg = op >> 2;
@@ -107,14 +109,18 @@ fuzz_target!(|input: &[u8]| {
                 let Some((record, tail)) = next_record(rest) else { break };
                 rest = tail;
                 let frame = if record.seal { sealed(&record.frame) } else { record.frame };
-                now = now.wrapping_add(1);
-                node.receive(now, &frame, || pins(arg));
+                now = now.after(1);
+                node.handle_samples(now, pins(arg));
+                node.handle_frame(now, &frame);
             }
             1 => {
-                now = now.wrapping_add(u32::from(arg) * 7);
-                node.poll(now);
+                now = now.after(u32::from(arg) * 7);
+                node.handle_timeout(now);
             }
-            2 => node.local_tick(|| pins(arg)),
+            2 => {
+                node.handle_samples(now, pins(arg));
+                node.handle_local_tick();
+            }
             _ => {
                 let reading = |bits: u8| LampReading {
                     red: bits & 1 != 0,

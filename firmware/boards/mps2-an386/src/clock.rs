@@ -1,15 +1,15 @@
-//! SysTick as the board's millisecond clock and as a cycle counter.
+//! SysTick as the board's millisecond clock (advancing the node's [`MillisCounter`], the counter
+//! both boards share) and as a cycle counter.
 //!
 //! The core clock of the MPS2-AN386 is 25 MHz ([`CORE_HZ`]); QEMU clocks SysTick from it
 //! (`CLKSOURCE = 1`). Without `-icount`, QEMU's virtual clock follows host time, so
 //! [`millis`] is wall time as the host sees it; with `-icount shift=N` every instruction takes
 //! `2^N` ns of virtual time, which is what [`CycleCounter`] measures.
 
-use core::sync::atomic::{AtomicU32, Ordering};
-
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::exception;
+use sotl_board_node::clock::{Millis, MillisCounter};
 
 /// Core clock of the MPS2-AN386 FPGA image, Hz.
 pub const CORE_HZ: u32 = 25_000_000;
@@ -20,7 +20,7 @@ const RELOAD_1MS: u32 = CORE_HZ / 1000 - 1;
 /// SysTick's counter is 24 bits wide.
 const SYST_MAX: u32 = 0x00FF_FFFF;
 
-static MILLIS: AtomicU32 = AtomicU32::new(0);
+static MILLIS: MillisCounter = MillisCounter::new();
 
 /// Starts SysTick as a 1 kHz interrupt that counts [`millis`].
 pub fn start_millis(syst: &mut SYST) {
@@ -32,15 +32,15 @@ pub fn start_millis(syst: &mut SYST) {
     syst.enable_counter();
 }
 
-/// Milliseconds since [`start_millis`], wrapping after 2³² ms (49.7 days).
+/// The time since [`start_millis`], wrapping after 2³² ms (49.7 days).
 #[must_use]
-pub fn millis() -> u32 {
-    MILLIS.load(Ordering::Relaxed)
+pub fn millis() -> Millis {
+    MILLIS.now()
 }
 
 #[exception]
 fn SysTick() {
-    MILLIS.fetch_add(1, Ordering::Relaxed);
+    MILLIS.tick();
 }
 
 /// SysTick as a free-running down-counter of core cycles, for measurements shorter than

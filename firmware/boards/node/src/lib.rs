@@ -32,6 +32,7 @@
 )]
 
 pub mod args;
+pub mod clock;
 pub mod control;
 pub mod lamp_rules;
 pub mod loop_inputs;

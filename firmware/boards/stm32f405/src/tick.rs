@@ -3,9 +3,11 @@
 //! The TIM2 update interrupt only counts due ticks ([`take_due`] hands them to the control
 //! loop), so the control step runs in thread mode, never inside an interrupt. A count above 1
 //! when the loop takes it means a tick was late: the loop reports it and withholds the
-//! watchdog's feed.
+//! watchdog's feed. SysTick advances the node's [`MillisCounter`], the counter both boards share.
 
 use core::sync::atomic::{AtomicU32, Ordering};
+
+use sotl_board_node::clock::{Millis, MillisCounter};
 
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
@@ -17,7 +19,7 @@ use stm32f4xx_hal::rcc::{Clocks, Rcc};
 use stm32f4xx_hal::timer::{Counter, Event, Flag};
 
 static DUE: AtomicU32 = AtomicU32::new(0);
-static MILLIS: AtomicU32 = AtomicU32::new(0);
+static MILLIS: MillisCounter = MillisCounter::new();
 
 /// Timer interrupt state: the counter, handed to the interrupt once.
 /// TIM2 counts at 10 kHz: the prescaler (TIM2 clock 84 MHz / 10 kHz = 8400) fits its 16 bits,
@@ -77,13 +79,13 @@ pub fn start_millis(mut syst: SYST, clocks: &Clocks) {
     syst.enable_counter();
 }
 
-/// Milliseconds since [`start_millis`], wrapping after 2³² ms (49.7 days).
+/// The time since [`start_millis`], wrapping after 2³² ms (49.7 days).
 #[must_use]
-pub fn millis() -> u32 {
-    MILLIS.load(Ordering::Relaxed)
+pub fn millis() -> Millis {
+    MILLIS.now()
 }
 
 #[exception]
 fn SysTick() {
-    MILLIS.fetch_add(1, Ordering::Relaxed);
+    MILLIS.tick();
 }

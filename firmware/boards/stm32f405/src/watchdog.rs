@@ -7,6 +7,7 @@
 //! IWDG resets the chip after [`HealthWatchdog::timeout_ms`]; after the reset the start-up
 //! sequence (flashing red, all-red) runs again. The IWDG is frozen while a debugger halts the core.
 
+use sotl_board_node::clock::Millis;
 use stm32f4xx_hal::pac::{DBGMCU, IWDG};
 use stm32f4xx_hal::prelude::*;
 use stm32f4xx_hal::watchdog::IndependentWatchdog;
@@ -27,10 +28,10 @@ impl HealthWatchdog {
         HealthWatchdog { iwdg, timeout_ms }
     }
 
-    /// Called every main-loop turn: feeds the IWDG when the last step at `last_step_ms` is at
-    /// most `max_gap_ms` old at `now_ms` and no tick was lost (`ticks_lost`). Returns whether it fed.
-    pub fn service(&mut self, now_ms: u32, last_step_ms: u32, max_gap_ms: u32, ticks_lost: bool) -> bool {
-        let healthy = !ticks_lost && now_ms.wrapping_sub(last_step_ms) <= max_gap_ms;
+    /// Called every main-loop turn: feeds the IWDG when the last step at `last_step` is at
+    /// most `max_gap_ms` old at `now` and no tick was lost (`ticks_lost`). Returns whether it fed.
+    pub fn service(&mut self, now: Millis, last_step: Millis, max_gap_ms: u32, ticks_lost: bool) -> bool {
+        let healthy = !ticks_lost && now.since(last_step) <= max_gap_ms;
         if healthy {
             self.iwdg.feed();
         }

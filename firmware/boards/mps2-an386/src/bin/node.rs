@@ -18,7 +18,7 @@
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
 use sotl_board_mps2_an386::{clock, node_args, uart};
 use sotl_board_node::node::Node;
-use sotl_firmware::{Lamps, PerGroup};
+use sotl_firmware::Lamps;
 use sotl_protocol::slcan::{self, Decoder, Item};
 
 /// The local-mode control period, ms.
@@ -71,14 +71,13 @@ fn main() -> ! {
 
     let mut decoder = Decoder::new();
     let mut last_lamps = None;
-    let mut next_local = clock::millis().wrapping_add(LOCAL_TICK_MS);
-    let no_pins = PerGroup::default;
+    let mut next_local = clock::millis().after(LOCAL_TICK_MS);
     loop {
         while let Some(byte) = uart::read_byte() {
             match decoder.push(byte) {
                 None => {}
                 Some(Ok(Item::Frame { frame, .. })) => {
-                    node.receive(clock::millis(), &frame, no_pins);
+                    node.handle_frame(clock::millis(), &frame);
                     log_lamps(&mut node, &mut last_lamps);
                 }
                 Some(Ok(Item::Command(c))) => {
@@ -91,11 +90,11 @@ fn main() -> ! {
             send_pending(&mut node);
         }
         let now = clock::millis();
-        node.poll(now);
+        node.handle_timeout(now);
         log_lamps(&mut node, &mut last_lamps);
-        if now.wrapping_sub(next_local) < u32::MAX / 2 {
-            next_local = next_local.wrapping_add(LOCAL_TICK_MS);
-            node.local_tick(no_pins);
+        if now.reached(next_local) {
+            next_local = next_local.after(LOCAL_TICK_MS);
+            node.handle_local_tick();
             log_lamps(&mut node, &mut last_lamps);
         }
         send_pending(&mut node);

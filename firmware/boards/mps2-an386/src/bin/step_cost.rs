@@ -24,6 +24,7 @@ use core::hint::black_box;
 use cortex_m::peripheral::Peripherals;
 use sotl_board_mps2_an386::clock::{CORE_HZ, CounterWrapped, CycleCounter};
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
+use sotl_board_node::clock::Millis;
 use sotl_board_node::loops::IntersectionLoops;
 use sotl_board_node::node::{Node, bits_of};
 use sotl_board_node::rng::SplitMix64;
@@ -208,8 +209,8 @@ fn run() -> Result<bool, CounterWrapped> {
         let (node_counts, bytes) = cc.measure(|| {
             let mut bytes = 0usize;
             for [s, p] in frames {
-                node.receive(0, black_box(s), PerGroup::default);
-                node.receive(0, black_box(p), PerGroup::default);
+                node.handle_frame(Millis::ZERO, black_box(s));
+                node.handle_frame(Millis::ZERO, black_box(p));
                 while let Some(lamps) = node.poll_lamps() {
                     black_box(lamps);
                 }

@@ -2,9 +2,10 @@
 //!
 //! Stand-alone from power-on: TIM2 ticks, the loop inputs feed the controller. When a master's
 //! sync frames arrive, each sync is the tick instead (lock-step), with loop samples from the pins
-//! or from detector frames (`SOTL_DETECTORS`); on sync loss TIM2 takes over again. Every step's
-//! lamps are driven, in order (`Node::poll_lamps`), and this node's lamp-state frame sent; every
-//! 10 steps a status frame. With `lamp-readback` each driven state is read back at once, and a
+//! or from detector frames (`SOTL_DETECTORS`); on sync loss TIM2 takes over again. Every loop
+//! turn reads the loop inputs once and hands them to the node (`Node::handle_samples`) before
+//! that turn's frames and local tick. Every step's lamps are driven, in order
+//! (`Node::poll_lamps`), and this node's lamp-state frame sent; every 10 steps a status frame. With `lamp-readback` each driven state is read back at once, and a
 //! monitor trip drives flashing red in the same loop turn.
 //! `cargo run --release` flashes it with probe-rs (see the board README).
 #![no_std]
@@ -124,13 +125,14 @@ fn main() -> ! {
     defmt::info!("watchdog: {=u32} ms", watchdog.timeout_ms());
 
     let mut outputs = Outputs { flash_on: false, last: None };
-    let mut last_step_ms = tick::millis();
+    let mut last_step = tick::millis();
     let mut ticks_lost = false;
     loop {
         let now = tick::millis();
         let mut stepped = false;
+        node.handle_samples(now, sample(&mut board.loops));
         while let Some(frame) = can_bus::receive() {
-            node.receive(now, &frame, || sample(&mut board.loops));
+            node.handle_frame(now, &frame);
             stepped |= outputs.drive(&mut node, &mut board.heads, &mut board.readback);
         }
         let due = tick::take_due();
@@ -139,13 +141,13 @@ fn main() -> ! {
             ticks_lost = true;
         }
         if due > 0 {
-            node.local_tick(|| sample(&mut board.loops));
+            node.handle_local_tick();
             stepped |= outputs.drive(&mut node, &mut board.heads, &mut board.readback);
         }
-        node.poll(now);
+        node.handle_timeout(now);
         stepped |= outputs.drive(&mut node, &mut board.heads, &mut board.readback);
         if stepped {
-            last_step_ms = now;
+            last_step = now;
             ticks_lost = false;
         }
         while let Some(frame) = node.poll_transmit() {
@@ -160,7 +162,7 @@ fn main() -> ! {
             }
         }
         let max_gap = if node.is_local() { 2 * TICK_MS } else { SYNC_TIMEOUT_MS + TICK_MS };
-        watchdog.service(now, last_step_ms, max_gap, ticks_lost);
+        watchdog.service(now, last_step, max_gap, ticks_lost);
         cortex_m::interrupt::free(|_| {
             if !tick::is_due() && !can_bus::has_received() {
                 cortex_m::asm::wfi();

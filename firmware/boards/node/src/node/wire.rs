@@ -1,0 +1,88 @@
+//! Conversions between the protocol's frame fields and the controller's values: aspects,
+//! loop-presence bits and zone counts.
+
+use sotl_firmware::detector::LoopSample;
+use sotl_firmware::{ApproachDemand, Demand, PerGroup};
+use sotl_protocol::frames::detector_counts;
+use sotl_protocol::{Aspect as WireAspect, Bank, Group, LoopBits, LoopKind};
+
+/// A controller aspect as the lamp-state frame carries it.
+pub(super) fn wire(a: sotl_firmware::Aspect) -> WireAspect {
+    WireAspect::from_code(a.code()).unwrap_or(WireAspect::FlashingRed)
+}
+/// The two groups' loop samples from a presence frame's bits.
+#[must_use]
+pub fn samples_of(bits: LoopBits) -> PerGroup<LoopSample> {
+    let approach = |g: Group| LoopSample {
+        entry: bits.get(g, LoopKind::Entry),
+        near: bits.get(g, LoopKind::Near),
+        queue: bits.get(g, LoopKind::Queue),
+        stop: bits.get(g, LoopKind::StopLine),
+    };
+    PerGroup::new(approach(Group::A), approach(Group::B))
+}
+
+/// The presence bits of two groups' loop samples (what a loop card or the harness sends).
+#[must_use]
+pub fn bits_of(samples: PerGroup<LoopSample>) -> LoopBits {
+    let mut bits = LoopBits::default();
+    for (g, s) in [(Group::A, samples.a), (Group::B, samples.b)] {
+        bits.set(g, LoopKind::Entry, s.entry);
+        bits.set(g, LoopKind::Near, s.near);
+        bits.set(g, LoopKind::Queue, s.queue);
+        bits.set(g, LoopKind::StopLine, s.stop);
+    }
+    bits
+}
+
+/// The bank-AB zone counts of a detector-counts frame as the controller's demand.
+pub(super) fn demand_of(c: &detector_counts::Repr) -> Demand {
+    let d = |z: sotl_protocol::ZoneCounts| ApproachDemand {
+        approaching: z.approaching(),
+        near: z.near(),
+        stopped: z.stopped(),
+    };
+    let [first, second] = c.counts;
+    match c.bank {
+        Bank::AB => PerGroup::new(d(first), d(second)),
+        // A two-group intersection has no C and D: their counts change nothing.
+        Bank::CD => PerGroup::default(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sotl_firmware::Aspect;
+    use sotl_protocol::{TickEcho, ZoneCounts};
+
+    #[test]
+    fn presence_bits_and_loop_samples_convert_both_ways() {
+        let mut bits = LoopBits::default();
+        bits.set(Group::A, LoopKind::Entry, true);
+        bits.set(Group::B, LoopKind::StopLine, true);
+        let s = samples_of(bits);
+        assert!(s.a.entry && !s.a.stop && s.b.stop && !s.b.entry);
+        assert_eq!(bits_of(s), bits);
+    }
+
+    #[test]
+    fn every_controller_aspect_has_its_wire_code() {
+        for a in [Aspect::Red, Aspect::Yellow, Aspect::Green, Aspect::FlashingRed] {
+            assert_eq!(wire(a).code(), a.code());
+        }
+    }
+
+    #[test]
+    fn bank_ab_counts_are_the_two_groups_demand_and_bank_cd_counts_nothing() {
+        let mut c = detector_counts::Repr {
+            tick: TickEcho::of(0),
+            counts: [ZoneCounts::saturating(1, 2, 3), ZoneCounts::saturating(4, 0, 0)],
+            ..Default::default()
+        };
+        let d = demand_of(&c);
+        assert_eq!((d.a.approaching, d.a.near, d.a.stopped, d.b.approaching), (1, 2, 3, 4));
+        c.bank = Bank::CD;
+        assert_eq!(demand_of(&c), PerGroup::default());
+    }
+}
