@@ -153,32 +153,10 @@ impl LockStep {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::CoreConfig;
-    use sotl_firmware::detector::LoopApproachConfig;
-    use sotl_firmware::safety::supervisor::MonitorSource;
-    use sotl_firmware::safety::{MonitorConfig, StartupSequence};
-    use sotl_firmware::{Method, Params, Site};
-    use sotl_protocol::Node as NodeId;
+    use crate::node::tests::config;
 
     fn lock_step(detectors: DetectorSource, local_start: LocalStart) -> LockStep {
-        LockStep::new(&NodeConfig {
-            node: NodeId::new(7).unwrap(),
-            core: CoreConfig {
-                method: Method::SotlRequest,
-                params: Params::PAPER,
-                site: Site::default(),
-                monitor: MonitorConfig::PAPER,
-                source: MonitorSource::Commanded,
-                startup: StartupSequence::NONE,
-                loops: LoopApproachConfig::simulation(Params::PAPER.lambda),
-                seed: 7,
-            },
-            detectors,
-            local_start,
-            sync_timeout_ms: 1000,
-            detector_timeout_ms: 100,
-            heartbeat_ticks: 10,
-        })
+        LockStep::new(&config(detectors, local_start))
     }
 
     fn sync(tick: u32, period_ms: u16) -> sync::Repr {

@@ -7,7 +7,8 @@ use sotl_firmware::safety::{MonitorConfig, StartupSequence};
 use sotl_firmware::{Method, Params, Site};
 use sotl_protocol::{Bank, LoopKind};
 
-fn config(detectors: DetectorSource, local_start: LocalStart) -> NodeConfig {
+/// The configuration of the node tests (node 7, sotl-request, timeouts 1000 ms and 100 ms).
+pub(super) fn config(detectors: DetectorSource, local_start: LocalStart) -> NodeConfig {
     NodeConfig {
         node: NodeId::new(7).unwrap(),
         core: CoreConfig {
