@@ -64,7 +64,7 @@ tools/vcan-vm.sh -b "$SIM" -b "$NODE" -f "$W/sil.conf:/t/sil.conf" -f "$W/sil.en
 echo "sil-vm: VM done in $(( $(date +%s) - t1 ))s"
 R=$OUT/sil-check
 
-python3 -c 'import cantools' 2>/dev/null || python3 -m pip install -q cantools
+PY=$(bash tools/python-env.sh)  # pinned cantools in the project's .venv
 while read -r name args; do
   # 4. the VM's direct run and its run over vcan0 are the host's direct run
   for k in direct bus; do
@@ -77,13 +77,13 @@ while read -r name args; do
     f=$R/$name.$log.log
     "$SIM" candump-decode --strict --quiet "$f" --expect-out "$W/$name.$log.expect" \
       || fail "$name: $log log does not decode cleanly"
-    python3 protocol/tools/check_dbc.py --quiet "$f" --expect "$W/$name.$log.expect" \
+    "$PY" protocol/tools/check_dbc.py --quiet "$f" --expect "$W/$name.$log.expect" \
       || fail "$name: cantools disagrees with the project's decoder on the $log log"
   done
   echo "sil-vm: $name: host, VM direct and VM over vcan0 byte-identical; $(wc -l <"$R/$name.candump.log") captured frames decoded alike by cantools and the project"
 done <"$W/sil.conf"
 "$SIM" candump-decode --strict --quiet "$R/interop.log" --expect-out "$W/interop.expect" || fail "interop log"
-python3 protocol/tools/check_dbc.py --quiet "$R/interop.log" --expect "$W/interop.expect" || fail "interop: cantools disagrees"
+"$PY" protocol/tools/check_dbc.py --quiet "$R/interop.log" --expect "$W/interop.expect" || fail "interop: cantools disagrees"
 echo "sil-vm: throughput in the VM (TCG, $VM_SMP vCPUs):"
 sed 's/^/  /' "$R/bench.txt"
 echo "sil-vm: PASS ($(( $(date +%s) - t0 ))s)"

@@ -26,6 +26,8 @@ setup() {
   rustup toolchain install >/dev/null
   rustup target list --installed
   bash tools/install-deps.sh
+  # the pinned Python packages (tools/requirements.txt) in the project's own .venv
+  bash tools/python-env.sh
 }
 
 host_checks() {

@@ -37,7 +37,7 @@ R=$OUT/bus-check
 "$BIN" decode-protocol "$VM_WORK/protocol.log" "$R/candump-protocol.log" "$VM_WORK/decoded.expect"
 # ... and python cantools decodes the captured log with the DBC: it must agree with the values the
 # encoder put in and with what the project's decoder read out.
-python3 -c 'import cantools' 2>/dev/null || python3 -m pip install -q cantools
-python3 protocol/tools/check_dbc.py --quiet "$R/candump-protocol.log" --expect "$VM_WORK/protocol.expect"
-python3 protocol/tools/check_dbc.py --quiet "$R/candump-protocol.log" --expect "$VM_WORK/decoded.expect"
+PY=$(bash tools/python-env.sh)  # pinned cantools in the project's .venv
+"$PY" protocol/tools/check_dbc.py --quiet "$R/candump-protocol.log" --expect "$VM_WORK/protocol.expect"
+"$PY" protocol/tools/check_dbc.py --quiet "$R/candump-protocol.log" --expect "$VM_WORK/decoded.expect"
 echo "test-vcan: 1 passed, 0 failed (SocketCAN on vcan0 in the VM, $(( $(date +%s) - t0 ))s)"

@@ -19,9 +19,11 @@ if ! cargo +nightly --version >/dev/null 2>&1; then
     echo "smoke.sh: FAIL: no nightly toolchain (cargo +nightly); cargo-fuzz needs it" >&2
     exit 1
 fi
-if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
-    echo "smoke.sh: installing cargo-fuzz (cargo install)" >&2
-    cargo +nightly install cargo-fuzz --locked
+# cargo-fuzz is pinned: the version CI was last run with.
+CARGO_FUZZ_VERSION=0.13.2
+if ! cargo +nightly fuzz --version 2>/dev/null | grep -q " $CARGO_FUZZ_VERSION"; then
+    echo "smoke.sh: installing cargo-fuzz $CARGO_FUZZ_VERSION (cargo install)" >&2
+    cargo +nightly install cargo-fuzz --version "$CARGO_FUZZ_VERSION" --locked
 fi
 
 target_dir="${CARGO_TARGET_DIR:-$here/target}"

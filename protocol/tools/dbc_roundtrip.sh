@@ -4,29 +4,26 @@
 #
 #   protocol/tools/dbc_roundtrip.sh
 #
-# Installs cantools from PyPI (python3 -m pip) when it is missing.
+# cantools comes from the project's pinned Python environment (tools/python-env.sh).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-python3 -c 'import cantools' 2>/dev/null || {
-    echo "dbc_roundtrip: installing cantools from PyPI" >&2
-    python3 -m pip install --quiet cantools
-}
+PY=$(bash "$root/tools/python-env.sh")
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 cd "$root"
 cargo run -q -p sotl-protocol --example candump_log -- \
     --ticks 100 --nodes 100 --seed 1 --out "$tmp/sotl.log" --expect "$tmp/sotl.expect"
-python3 "$here/check_dbc.py" "$tmp/sotl.log" --expect "$tmp/sotl.expect" --quiet
+"$PY" "$here/check_dbc.py" "$tmp/sotl.log" --expect "$tmp/sotl.expect" --quiet
 # And a corrupted frame must be caught.
-python3 - "$tmp/sotl.log" "$tmp/bad.log" <<'PY'
+"$PY" - "$tmp/sotl.log" "$tmp/bad.log" <<'PY'
 import sys
 lines = open(sys.argv[1]).read().splitlines(keepends=True)
 head, data = lines[1].rstrip("\n").split("#")
 lines[1] = "%s#%02X%s\n" % (head, int(data[:2], 16) ^ 0x01, data[2:])  # flip one bit of a DetectorCounts CRC
 open(sys.argv[2], "w").writelines(lines)
 PY
-if python3 "$here/check_dbc.py" "$tmp/bad.log" --quiet 2>/dev/null; then
+if "$PY" "$here/check_dbc.py" "$tmp/bad.log" --quiet 2>/dev/null; then
     echo "dbc_roundtrip: FAIL: a corrupted frame was not detected" >&2
     exit 1
 fi
