@@ -15,6 +15,8 @@
 //! - [`signal`]: [`SignalTiming`], the only thing that changes lamps: green → yellow →
 //!   all-red → other green, never two groups permissive.
 //! - [`Controller`]: one intersection, a method and its timing.
+//! - [`site`]: a real intersection ([`site::Intersection`]): signal groups, conflict and
+//!   intergreen matrices, phases and detectors, validated; not yet run by the controller.
 //! - [`safety`]: an independent conflict monitor, the start-up sequence, and the
 //!   [`safety::Supervisor`] that puts a controller behind both (fail-safe: flashing red, latched).
 //!
@@ -56,6 +58,7 @@ pub mod methods;
 pub mod params;
 pub mod safety;
 pub mod signal;
+pub mod site;
 pub mod time;
 
 pub use controller::Controller;

@@ -1,0 +1,77 @@
+//! A set of signal groups as a bit mask: the groups of a phase.
+
+use crate::site::ids::GroupId;
+
+/// A set of up to [`GroupSet::CAPACITY`] signal groups; bit `i` stands for `GroupId(i)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct GroupSet(u64);
+
+impl GroupSet {
+    /// The most groups a set can hold, and so the most groups a site can have: 64.
+    pub const CAPACITY: usize = 64;
+
+    /// The empty set.
+    pub const EMPTY: GroupSet = GroupSet(0);
+
+    /// The set whose bit `i` is set for every `GroupId(i)` it holds.
+    #[must_use]
+    pub const fn from_bits(bits: u64) -> GroupSet {
+        GroupSet(bits)
+    }
+
+    /// The bit mask.
+    #[must_use]
+    pub const fn bits(self) -> u64 {
+        self.0
+    }
+
+    /// The set with `group` added; a group at or beyond [`GroupSet::CAPACITY`] is `None`.
+    #[must_use]
+    pub const fn with(self, group: GroupId) -> Option<GroupSet> {
+        if group.index() < GroupSet::CAPACITY { Some(GroupSet(self.0 | 1 << group.0)) } else { None }
+    }
+
+    /// True when `group` is in the set.
+    #[must_use]
+    pub const fn contains(self, group: GroupId) -> bool {
+        group.index() < GroupSet::CAPACITY && self.0 & (1 << group.0) != 0
+    }
+
+    /// True when the set holds no group.
+    #[must_use]
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The number of groups in the set.
+    #[must_use]
+    pub const fn len(self) -> u32 {
+        self.0.count_ones()
+    }
+
+    /// The groups in the set, lowest index first.
+    pub fn iter(self) -> impl Iterator<Item = GroupId> {
+        (0..GroupSet::CAPACITY as u8).map(GroupId).filter(move |g| self.contains(*g))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_set_holds_exactly_the_groups_added() {
+        let set = GroupSet::EMPTY.with(GroupId(0)).and_then(|s| s.with(GroupId(63))).unwrap();
+        assert!(set.contains(GroupId(0)) && set.contains(GroupId(63)));
+        assert!(!set.contains(GroupId(1)));
+        assert_eq!(set.len(), 2);
+        assert_eq!(set.iter().collect::<Vec<_>>(), [GroupId(0), GroupId(63)]);
+    }
+
+    #[test]
+    fn a_group_beyond_the_capacity_is_refused_not_wrapped() {
+        assert_eq!(GroupSet::EMPTY.with(GroupId(64)), None);
+        assert!(!GroupSet::from_bits(u64::MAX).contains(GroupId(64)));
+    }
+}
