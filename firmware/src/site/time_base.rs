@@ -65,13 +65,13 @@ impl TickLength {
     /// `time` in whole ticks, or `None` when it is not a whole number of ticks.
     #[must_use]
     pub const fn ticks(self, time: Millis) -> Option<Ticks> {
-        if time.0 % self.0 == 0 { Some(Ticks(time.0 / self.0)) } else { None }
+        if time.0.is_multiple_of(self.0) { Some(Ticks(time.0 / self.0)) } else { None }
     }
 
     /// True when `time` is a whole number of ticks.
     #[must_use]
     pub const fn fits(self, time: Millis) -> bool {
-        time.0 % self.0 == 0
+        time.0.is_multiple_of(self.0)
     }
 }
 
