@@ -14,9 +14,9 @@ pub enum SiteFileError {
     Syntax {
         /// The line of the error, when the parser names a position.
         line: Option<usize>,
-        /// The parser's error (its message shows the line and column).
+        /// The parser's error (its message shows the line and column); boxed, as it is large.
         #[source]
-        source: toml::de::Error,
+        source: Box<toml::de::Error>,
     },
     /// A name that no group (phase, loop) of the file has.
     #[error("line {line}: {used_by} names {what} `{name}`, which the file does not define")]

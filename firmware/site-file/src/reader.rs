@@ -23,8 +23,10 @@ use crate::units::{metres, seconds};
 pub fn read_str_sized<const G: usize, const P: usize, const L: usize>(
     text: &str,
 ) -> Result<SiteFile<G, P, L>, SiteFileError> {
-    let raw: RawSite = toml::from_str(text)
-        .map_err(|source| SiteFileError::Syntax { line: source.span().map(|s| line_of(text, &s)), source })?;
+    let raw: RawSite = toml::from_str(text).map_err(|source| SiteFileError::Syntax {
+        line: source.span().map(|s| line_of(text, &s)),
+        source: Box::new(source),
+    })?;
     let mut reader = Reader { text, spans: Spans::default(), names: Names::default() };
     let mut site = reader.header(&raw.site)?;
     for group in &raw.group {
@@ -152,7 +154,12 @@ impl Reader<'_> {
                 })?
             }
             _ => {
-                return Err(self.bad(&h.tick.span(), item.to_owned(), "tick", "must be seconds or \"paper\""));
+                return Err(self.bad(
+                    &h.tick.span(),
+                    item.to_owned(),
+                    "tick",
+                    "must be seconds or \"paper\"",
+                ));
             }
         };
         let mut site = Intersection::new(tick);

@@ -23,8 +23,9 @@
 //!   lamp-sequence rule set or a conflict monitor.
 //!
 //! With the default capacities (32 groups, 16 phases, 64 loops) an [`Intersection`] takes
-//! 4 648 bytes on a 64-bit host (the unit test `default_capacities_fit_a_board` prints it and
-//! checks the 5 KiB bound): the 2 KiB intergreen and 1 KiB conflict matrices dominate. Host tools read sites from TOML files
+//! 4 640 bytes on `thumbv7em-none-eabihf` (4 648 on a 64-bit host; the unit test
+//! `default_capacities_fit_a_board` prints it and checks a 5 KiB bound), and a
+//! [`SafetyProgram`] 3 720 bytes: the 2 KiB intergreen and 1 KiB conflict matrices dominate. Host tools read sites from TOML files
 //! with the `sotl-site-file` package (`firmware/site-file/`).
 
 pub mod aspect_sequence;
