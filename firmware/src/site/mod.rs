@@ -28,6 +28,28 @@
 //! [`SafetyProgram`] 3 720 bytes: the 2 KiB intergreen and 1 KiB conflict matrices dominate. Host tools read sites from TOML files
 //! with the `sotl-site-file` package (`firmware/site-file/`).
 
+//!
+//! ## Example
+//! ```
+//! use sotl_firmware::site::*;
+//! let mut site: Intersection = Intersection::new(TickLength::FIELD);
+//! let main = site.add_group(SignalGroup::vehicle(Millis(4000), Millis(1500)))?;
+//! let side = site.add_group(SignalGroup::vehicle(Millis(3500), Millis(2000)))?;
+//! site.set_conflict_pair(main, side, Conflict::Forbidden)?;
+//! site.fill_intergreens_from_clearances()?; // NEMA: yellow + red clearance
+//! for group in [main, side] {
+//!     let groups = GroupSet::EMPTY.with(group).ok_or(SiteError::UnknownGroup(group))?;
+//!     site.add_phase(Phase { groups, min_green: Millis(7000), max_green: Some(Millis(40_000)) })?;
+//! }
+//! let program = site.safety_program()?; // validates first
+//! assert_eq!(program.intergreen(main, side), Some(sotl_firmware::Ticks(55)));
+//! // A phase holding both groups is refused, naming them.
+//! let both = GroupSet::from_bits(0b11);
+//! site.add_phase(Phase { groups: both, min_green: Millis(7000), max_green: None })?;
+//! assert_eq!(site.validate(), Err(SiteError::PhaseHoldsForbiddenPair { phase: PhaseId(2), a: main, b: side }));
+//! # Ok::<(), SiteError>(())
+//! ```
+
 pub mod aspect_sequence;
 pub mod conflict;
 pub mod detector;

@@ -24,8 +24,8 @@ pub struct Phase {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum PhaseOrder {
-    /// The phases in the order they are listed, round and round; a phase without demand is
-    /// skipped (a fixed-time plan serves every phase).
+    /// The phases in the order they are listed, round and round, skipping a phase without
+    /// demand.
     #[default]
     CyclicSkipping,
     /// The next phase is the one with the most demand, whatever the list order.
