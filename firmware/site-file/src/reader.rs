@@ -75,6 +75,8 @@ struct Spans {
     /// The `[intergreen]` value from `a` to `b`.
     intergreens: HashMap<(GroupId, GroupId), Range<usize>>,
     phases: Vec<PhaseSpans>,
+    /// Each loop's `name` field.
+    loop_names: Vec<Range<usize>>,
     /// Each loop's `group` field.
     loop_groups: Vec<Range<usize>>,
 }
@@ -410,6 +412,7 @@ impl Reader<'_> {
         site.add_detector(Detector { kind, group, lane })
             .map_err(|source| self.invalid_at(&d.name.span(), item, source))?;
         self.names.loops.push(d.name.get_ref().clone());
+        self.spans.loop_names.push(d.name.span());
         self.spans.loop_groups.push(d.group.span());
         Ok(())
     }
@@ -425,11 +428,11 @@ impl Reader<'_> {
         let first = match what {
             "group" => self.spans.groups.get(first).map(|g| g.name.clone()),
             "phase" => self.spans.phases.get(first).map(|p| p.name.clone()),
-            _ => None,
+            _ => self.spans.loop_names.get(first).cloned(),
         };
         Err(SiteFileError::DuplicateName {
             line: self.line(&name.span()),
-            first: first.map_or(0, |span| self.line(&span)),
+            first: first.map_or(1, |span| self.line(&span)),
             what,
             name: name.get_ref().clone(),
         })

@@ -313,6 +313,21 @@ fn a_name_defined_twice_is_refused_with_both_lines() {
     let second = line_after(&text, "red_clearance = 2.0", "name = \"A\"");
     assert!(matches!(err, SiteFileError::DuplicateName { what: "group", .. }), "{err}");
     assert_eq!(err.to_string(), format!("line {second}: group `A` is defined twice (first on line {first})"));
+    let text = broken("name = \"B-advance\"", "name = \"A-stop\"");
+    let err = read_str(&text).unwrap_err();
+    let (first, second) =
+        (line_of(&text, "name = \"A-stop\""), line_after(&text, "group = \"A\"", "name = \"A-stop\""));
+    assert_eq!(
+        err.to_string(),
+        format!("line {second}: loop `A-stop` is defined twice (first on line {first})")
+    );
+}
+
+#[test]
+fn a_zero_pedestrian_clearance_is_refused_even_for_a_zero_length_crossing() {
+    let text = broken("flashing_dont_walk = 10.0", "flashing_dont_walk = 0.0")
+        .replace("crossing_length = 10.0", "crossing_length = 0.0");
+    refused(&text, SiteError::PedestrianClearanceTooShort(P), line_of(&text, "flashing_dont_walk"));
 }
 
 #[test]

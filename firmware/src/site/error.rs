@@ -24,7 +24,7 @@ pub enum SiteError {
     ZeroYellow(GroupId),
     /// A pedestrian walk is shorter than 7 s.
     WalkTooShort(GroupId),
-    /// A pedestrian flashing don't-walk is shorter than the crossing at 1.07 m/s.
+    /// A pedestrian flashing don't-walk is zero or shorter than the crossing at 1.07 m/s.
     PedestrianClearanceTooShort(GroupId),
     /// A flash mode that does not suit the group: a pedestrian group not dark, a vehicle group
     /// dark.

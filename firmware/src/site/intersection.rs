@@ -281,6 +281,12 @@ mod tests {
         assert_eq!(site.set_conflict(a, ghost, Conflict::Forbidden), Err(SiteError::UnknownGroup(ghost)));
         assert_eq!(site.set_intergreen(ghost, a, Millis(4000)), Err(SiteError::UnknownGroup(ghost)));
         assert_eq!(site.conflict(a, ghost), None);
+        let b = site.add_group(SignalGroup::vehicle(Millis(3000), Millis(1000))).unwrap();
+        assert_eq!(
+            site.set_intergreen(a, b, Millis(65_535)),
+            Err(SiteError::TimeOutOfRange(TimeItem::Intergreen(a, b)))
+        );
+        assert_eq!(site.intergreen(a, b), None, "a refused intergreen leaves the cell unset");
     }
 
     #[test]

@@ -80,13 +80,14 @@ impl PedestrianTiming {
         self.walk.0 >= PedestrianTiming::MIN_WALK.0
     }
 
-    /// True when the flashing don't-walk lets a pedestrian who left at the end of the walk
-    /// cross the whole length at 1.07 m/s.
+    /// True when the flashing don't-walk is not zero and lets a pedestrian who left at the end
+    /// of the walk cross the whole length at 1.07 m/s.
     #[must_use]
     pub const fn clearance_is_long_enough(&self) -> bool {
         // fdw_ms / 1000 ≥ length_cm / 107, in integers.
-        self.flashing_dont_walk.0 as u64 * PedestrianTiming::WALKING_SPEED_CM_S as u64
-            >= self.crossing_length.0 as u64 * 1000
+        self.flashing_dont_walk.0 > 0
+            && self.flashing_dont_walk.0 as u64 * PedestrianTiming::WALKING_SPEED_CM_S as u64
+                >= self.crossing_length.0 as u64 * 1000
     }
 }
 
@@ -193,6 +194,7 @@ mod tests {
         assert!(!crossing(7000, 14_900, 1600).clearance_is_long_enough());
         assert!(crossing(7000, 14_954, 1600).clearance_is_long_enough());
         assert!(!crossing(7000, 14_953, 1600).clearance_is_long_enough());
+        assert!(!crossing(7000, 0, 0).clearance_is_long_enough(), "a clearance is never zero");
     }
 
     #[test]
