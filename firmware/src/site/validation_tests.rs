@@ -221,3 +221,92 @@ fn every_error_names_what_is_wrong() {
     let e = SiteError::TimeNotOnTick(TimeItem::Intergreen(A, B));
     assert_eq!(e.to_string(), "the intergreen from group 0 to group 1 is not a whole number of ticks");
 }
+
+mod random_sites {
+    use super::*;
+    use proptest::collection::vec;
+    use proptest::prelude::*;
+
+    type Random = Intersection<8, 16, 8>;
+
+    /// A random site of `n` vehicle groups: conflicts from `cells` (made symmetric unless
+    /// `asymmetric`), clearance intergreens if `fill`, a few explicit intergreens, a phase per
+    /// group and more phases from random bit masks.
+    fn random_site(
+        n: usize,
+        cells: &[u8],
+        asymmetric: bool,
+        fill: bool,
+        extra: &[(usize, usize, u32)],
+        masks: &[u8],
+    ) -> Random {
+        let mut site = Random::new(TickLength::FIELD);
+        site.set_min_intergreen(Millis(3000));
+        for i in 0..n {
+            let yellow = Millis(3000 + 100 * (i as u32 % 4));
+            site.add_group(SignalGroup::vehicle(yellow, Millis(1000))).unwrap();
+        }
+        let relation =
+            |c: u8| [Conflict::None, Conflict::Permissive, Conflict::Forbidden][usize::from(c % 3)];
+        for i in 0..n {
+            for j in i + 1..n {
+                let c = relation(cells[i * 8 + j]);
+                site.set_conflict_pair(GroupId(i as u8), GroupId(j as u8), c).unwrap();
+            }
+        }
+        if asymmetric {
+            site.set_conflict(GroupId(1), GroupId(0), relation(cells[63])).unwrap();
+        }
+        if fill {
+            site.fill_intergreens_from_clearances().unwrap();
+        }
+        for &(i, j, t) in extra {
+            let _ = site.set_intergreen(GroupId((i % n) as u8), GroupId((j % n) as u8), Millis(t * 50));
+        }
+        let singles = (0..n).map(|i| 1u8 << i);
+        for mask in singles.chain(masks.iter().copied()) {
+            let groups = GroupSet::from_bits(u64::from(mask) & ((1 << n) - 1));
+            site.add_phase(Phase { groups, min_green: Millis(5000), max_green: None }).unwrap();
+        }
+        site
+    }
+
+    proptest! {
+        #[test]
+        fn a_site_that_validates_keeps_every_rule_of_the_model(
+            n in 2usize..8,
+            cells in vec(any::<u8>(), 64),
+            asymmetric in any::<bool>(),
+            fill in any::<bool>(),
+            extra in vec((0usize..8, 0usize..8, 0u32..200), 0..2),
+            masks in vec(any::<u8>(), 0..3),
+        ) {
+            let site = random_site(n, &cells, asymmetric, fill, &extra, &masks);
+            let Ok(program) = site.safety_program() else { return Ok(()) };
+            let ids = || (0..n).map(|i| GroupId(i as u8));
+            for a in ids() {
+                prop_assert!(site.phases().iter().any(|p| p.groups.contains(a)), "{a} is served");
+                for b in ids() {
+                    prop_assert_eq!(program.conflict(a, b), program.conflict(b, a));
+                    if program.conflict(a, b) == Some(Conflict::Forbidden) {
+                        let ig = program.intergreen(a, b).unwrap();
+                        prop_assert!(ig >= program.groups[a.index()].clearance, "{a} -> {b} covers the yellow");
+                        prop_assert!(ig >= Ticks(30), "{a} -> {b} is at least the minimum");
+                        for phase in site.phases() {
+                            prop_assert!(!(phase.groups.contains(a) && phase.groups.contains(b)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_random_sites_include_valid_ones() {
+        // The property above is not vacuous: a symmetric, filled site with one phase per group
+        // validates.
+        let cells = [2u8; 64];
+        let site = random_site(4, &cells, false, true, &[], &[]);
+        assert_eq!(site.validate(), Ok(()));
+    }
+}
