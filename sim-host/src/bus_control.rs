@@ -42,7 +42,7 @@ use sotl_protocol::{
 };
 
 use crate::control::{Readings, SignalControl};
-use crate::error::SimError;
+use crate::error::{ConfigError, SimError};
 use crate::layout::Layout;
 use crate::node_spec::{MAX_NODES, index_of, node_of};
 
@@ -159,9 +159,9 @@ pub struct BusStats {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum BusControlError {
-    /// The interface failed.
+    /// The interface failed ([`Link::Error`], generic over the link, hence boxed).
     #[error("CAN link: {0}")]
-    Link(String),
+    Link(#[source] Box<dyn std::error::Error + Send + Sync>),
     /// In a strict run, a controller did not answer a tick.
     #[error("node {node} sent no lamp state for tick {tick}")]
     Silent {
@@ -243,12 +243,13 @@ pub fn check_counts_fit(layout: &Layout, omega: u16) -> Result<(), SimError> {
     let longest = layout.approaches.iter().map(|a| a.zone.len()).max().unwrap_or(0);
     let near = longest.min(usize::from(omega));
     if longest > usize::from(ZoneCounts::MAX_APPROACHING) || near > usize::from(ZoneCounts::MAX_NEAR) {
-        return Err(SimError::Config(format!(
-            "zone counts over the bus: blocks of up to {longest} patches (near zone {near}) exceed the \
-             DetectorCounts frame's {} approaching / {} near vehicles; use --detectors loop, shorter blocks, or --bus direct",
-            ZoneCounts::MAX_APPROACHING,
-            ZoneCounts::MAX_NEAR
-        )));
+        return Err(ConfigError::CountsDoNotFit {
+            longest,
+            near,
+            max_approaching: ZoneCounts::MAX_APPROACHING,
+            max_near: ZoneCounts::MAX_NEAR,
+        }
+        .into());
     }
     Ok(())
 }
@@ -260,9 +261,7 @@ impl<L: Link> BusControl<L> {
     /// [`SimError::Config`] for more intersections than one bus addresses.
     pub fn new(link: L, intersections: usize, config: BusControlConfig) -> Result<BusControl<L>, SimError> {
         if intersections > MAX_NODES {
-            return Err(SimError::Config(format!(
-                "{intersections} intersections: one bus addresses at most {MAX_NODES} nodes"
-            )));
+            return Err(ConfigError::TooManyNodes { intersections, max: MAX_NODES }.into());
         }
         let nodes: Vec<NodeId> = (0..intersections).filter_map(node_of).collect();
         let idle = Driver {
@@ -309,12 +308,12 @@ impl<L: Link> BusControl<L> {
     /// # Errors
     /// When the link fails.
     pub fn finish(&mut self) -> Result<(), BusControlError> {
-        self.link.finish().map_err(|e| BusControlError::Link(e.to_string()))
+        self.link.finish().map_err(|e| BusControlError::Link(Box::new(e)))
     }
 
     fn send(&mut self, frame: &CanFrame) -> Result<(), BusControlError> {
         self.stats.sent += 1;
-        self.link.send(frame).map_err(|e| BusControlError::Link(e.to_string()))
+        self.link.send(frame).map_err(|e| BusControlError::Link(Box::new(e)))
     }
 
     fn detector_frames(&mut self, now: u32, readings: Readings<'_>) -> Result<(), BusControlError> {
@@ -498,7 +497,7 @@ impl<L: Link> SignalControl for BusControl<L> {
         let t = now.ticks();
         self.tick = t;
         self.stats.ticks += 1;
-        self.link.begin(t).map_err(|e| BusControlError::Link(e.to_string()))?;
+        self.link.begin(t).map_err(|e| BusControlError::Link(Box::new(e)))?;
         self.sync_counter = self.sync_counter.next();
         let s = sync::Repr {
             counter: self.sync_counter,
@@ -516,7 +515,7 @@ impl<L: Link> SignalControl for BusControl<L> {
                 break;
             }
             while let Some(f) =
-                self.link.recv(wait, self.missing > 0).map_err(|e| BusControlError::Link(e.to_string()))?
+                self.link.recv(wait, self.missing > 0).map_err(|e| BusControlError::Link(Box::new(e)))?
             {
                 self.on_frame(&f);
             }

@@ -29,7 +29,7 @@ use sotl_bus::{
 use sotl_protocol::{CanFrame, Node as NodeId};
 
 use crate::bus_control::{Link, Wait};
-use crate::error::SimError;
+use crate::error::{ConfigError, ControlError, SimError};
 use crate::node_host::{HostStats, NodeHost};
 use crate::node_restart::NodeRestart;
 
@@ -87,32 +87,34 @@ impl VirtualLink {
     /// `late_ms` is when, after a tick's start, the nodes' timeouts are run for missing answers.
     ///
     /// # Errors
-    /// [`SimError::Config`] for a loss outside `[0, 1]`, [`SimError::Io`] when the candump file
+    /// [`SimError::Config`] for a loss outside `[0, 1]`, [`SimError::File`] when the candump file
     /// cannot be created.
     pub fn new(
         hosts: Vec<NodeHost>,
         late_ms: u32,
         options: &VirtualOptions,
     ) -> Result<VirtualLink, SimError> {
-        let loss = Probability::new(options.frame_loss)
-            .ok_or_else(|| SimError::Config(format!("frame loss {} is not in [0, 1]", options.frame_loss)))?;
+        let loss = Probability::new(options.frame_loss).ok_or_else(|| ConfigError::OutOfRange {
+            field: "--frame-loss",
+            value: options.frame_loss.to_string(),
+            bound: "in [0, 1]",
+        })?;
         let mut bus = VirtualBus::new(BusConfig::DEFAULT.with_seed(options.seed).with_loss(loss));
         let many = EndpointConfig::new().with_rx_capacity(1 << 14).with_tx_capacity(1 << 12);
-        let master = bus
-            .add_endpoint(many.clone())
-            .ok_or_else(|| SimError::Config("virtual bus: no endpoint left".into()))?;
+        let master =
+            bus.add_endpoint(many.clone()).ok_or(ConfigError::Conflict("virtual bus: no endpoint left"))?;
         let mut with_ep = Vec::with_capacity(hosts.len());
         let mut nodes = Vec::new();
         for h in hosts {
             let ep = bus
                 .add_endpoint(many.clone().with_filters(&h.filters()))
-                .ok_or_else(|| SimError::Config("virtual bus: no endpoint left".into()))?;
+                .ok_or(ConfigError::Conflict("virtual bus: no endpoint left"))?;
             nodes.extend(h.ids());
             with_ep.push((ep, h));
         }
         nodes.sort_unstable();
         if let Some(path) = &options.candump {
-            let tap = CandumpTap::create(path, "vcan0", CANDUMP_EPOCH)?;
+            let tap = CandumpTap::create(path, "vcan0", CANDUMP_EPOCH).map_err(SimError::file(path))?;
             bus.set_tap(Some(Box::new(tap)));
         }
         Ok(VirtualLink {
@@ -378,6 +380,8 @@ pub struct SocketCanLink {
     log: Option<CandumpWriter<BufWriter<File>>>,
     children: Option<Children>,
     log_error: Option<std::io::Error>,
+    /// The candump log's file (for its errors).
+    log_path: PathBuf,
 }
 
 impl core::fmt::Debug for SocketCanLink {
@@ -394,11 +398,38 @@ pub enum SocketLinkError {
     #[error(transparent)]
     Socket(#[from] SocketCanError),
     /// Writing the candump log failed.
-    #[error("candump log: {0}")]
-    Log(#[from] std::io::Error),
-    /// A node process failed.
-    #[error("node process {0}")]
-    Node(String),
+    #[error("candump log {}: {source}", path.display())]
+    Log {
+        /// The log file.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Node processes that failed or did not exit after the end sync.
+    #[error("node processes: {}", failed.iter().map(ToString::to_string).collect::<Vec<_>>().join("; "))]
+    Nodes {
+        /// Each failed process.
+        failed: Vec<NodeExit>,
+    },
+}
+
+/// How one `sotl-node` process of a SocketCAN run ended, when it did not end well.
+#[derive(Debug)]
+pub struct NodeExit {
+    /// Its node list (`--nodes`).
+    pub nodes: String,
+    /// Its exit status; `None` when it had to be stopped.
+    pub status: Option<std::process::ExitStatus>,
+}
+
+impl core::fmt::Display for NodeExit {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self.status {
+            Some(s) => write!(f, "nodes {}: {s}", self.nodes),
+            None => write!(f, "nodes {}: did not exit after the end sync", self.nodes),
+        }
+    }
 }
 
 impl SocketCanLink {
@@ -407,15 +438,19 @@ impl SocketCanLink {
     /// clock).
     ///
     /// # Errors
-    /// [`SimError::Control`] when the interface cannot be opened, [`SimError::Io`] for the log.
+    /// [`SimError::Control`] when the interface cannot be opened, [`SimError::File`] for the log.
     pub fn open(
         interface: &str,
         lamp_timeout: Duration,
         candump: Option<&Path>,
     ) -> Result<SocketCanLink, SimError> {
-        let sock = SocketCan::open(interface).map_err(|e| SimError::Control(e.to_string()))?;
+        let sock = SocketCan::open(interface)
+            .map_err(|source| ControlError::Open { interface: interface.to_owned(), source })?;
         let log = match candump {
-            Some(p) => Some(CandumpWriter::new(BufWriter::new(File::create(p)?), interface)),
+            Some(p) => Some(CandumpWriter::new(
+                BufWriter::new(File::create(p).map_err(SimError::file(p))?),
+                interface,
+            )),
             None => None,
         };
         Ok(SocketCanLink {
@@ -426,6 +461,7 @@ impl SocketCanLink {
             log,
             children: None,
             log_error: None,
+            log_path: candump.map(Path::to_owned).unwrap_or_default(),
         })
     }
 
@@ -460,7 +496,7 @@ impl SocketCanLink {
                 .stdout(Stdio::piped())
                 .stderr(Stdio::inherit())
                 .spawn()
-                .map_err(|e| SimError::Control(format!("starting {}: {e}", bin.display())))?;
+                .map_err(|source| ControlError::Spawn { bin: bin.to_owned(), source })?;
             children.procs.push((list, child));
         }
         self.children = Some(children);
@@ -471,7 +507,7 @@ impl SocketCanLink {
                 r.read_line(&mut line).ok().map(|_| line)
             });
             if ready.as_deref().map(str::trim) != Some("ready") {
-                return Err(SimError::Control(format!("node process for nodes {list} did not get ready")));
+                return Err(ControlError::NotReady { nodes: list.clone() }.into());
             }
         }
         Ok(())
@@ -521,11 +557,11 @@ impl Link for SocketCanLink {
     }
 
     fn finish(&mut self) -> Result<(), SocketLinkError> {
-        if let Some(e) = self.log_error.take() {
-            return Err(e.into());
+        if let Some(source) = self.log_error.take() {
+            return Err(SocketLinkError::Log { path: self.log_path.clone(), source });
         }
         if let Some(w) = self.log.as_mut() {
-            w.flush()?;
+            w.flush().map_err(|source| SocketLinkError::Log { path: self.log_path.clone(), source })?;
         }
         let Some(children) = self.children.take() else { return Ok(()) };
         let deadline = WallClock::now() + Duration::from_secs(30);
@@ -544,11 +580,10 @@ impl Link for SocketCanLink {
             };
             match status {
                 Some(s) if s.success() => {}
-                Some(s) => failed.push(format!("{list}: {s}")),
-                None => failed.push(format!("{list}: did not exit after the end sync")),
+                status => failed.push(NodeExit { nodes: list, status }),
             }
         }
-        if failed.is_empty() { Ok(()) } else { Err(SocketLinkError::Node(failed.join("; "))) }
+        if failed.is_empty() { Ok(()) } else { Err(SocketLinkError::Nodes { failed }) }
     }
 }
 

@@ -19,7 +19,7 @@ use sotl_protocol::RxStats;
 use crate::bus_control::{Borrowed, BusControl, BusControlConfig, BusStats, check_counts_fit};
 use crate::bus_link::{HandOverLink, SocketCanLink, VirtualLink, VirtualOptions};
 use crate::config::{Detectors, RunConfig};
-use crate::error::SimError;
+use crate::error::{ConfigError, ControlError, SimError};
 use crate::layout::Layout;
 use crate::node_host::{HostStats, NodeHost, NodeOptions};
 use crate::node_restart::NodeRestart;
@@ -46,9 +46,12 @@ impl std::str::FromStr for BusKind {
             "virtual" => Ok(BusKind::Virtual),
             _ => match s.strip_prefix("socketcan:") {
                 Some(iface) if !iface.is_empty() => Ok(BusKind::SocketCan(iface.to_owned())),
-                _ => Err(SimError::Config(format!(
-                    "--bus {s:?}: expected direct, virtual or socketcan:IFACE (e.g. socketcan:vcan0)"
-                ))),
+                _ => Err(ConfigError::Syntax {
+                    flag: "--bus",
+                    text: s.to_owned(),
+                    form: "direct, virtual or socketcan:IFACE (e.g. socketcan:vcan0)",
+                }
+                .into()),
             },
         }
     }
@@ -215,9 +218,10 @@ impl BusArgs {
         match self.kind()? {
             BusKind::Direct => {
                 if self.candump.is_some() || self.faults() {
-                    return Err(SimError::Config(
-                        "--candump, --frame-loss and --node-restart need the bus: --bus virtual (the default), or socketcan for --candump".into(),
-                    ));
+                    return Err(ConfigError::Conflict(
+                        "--candump, --frame-loss and --node-restart need the bus: --bus virtual (the default), or socketcan for --candump",
+                    )
+                    .into());
                 }
                 Ok((run(config, keep_series)?, None))
             }
@@ -227,10 +231,10 @@ impl BusArgs {
             }
             BusKind::SocketCan(iface) => {
                 if self.faults() {
-                    return Err(SimError::Config(
-                        "--frame-loss and --node-restart are played on the virtual bus (--bus virtual)"
-                            .into(),
-                    ));
+                    return Err(ConfigError::Conflict(
+                        "--frame-loss and --node-restart are played on the virtual bus (--bus virtual)",
+                    )
+                    .into());
                 }
                 let (out, report) = run_socketcan(config, &iface, self, keep_series)?;
                 Ok((out, Some(report)))
@@ -249,7 +253,7 @@ fn prepare(config: &RunConfig) -> Result<(ControlSpec, Vec<sotl_protocol::Node>)
     let n = layout.intersections.len();
     let nodes: Vec<_> = (0..n).filter_map(node_of).collect();
     if nodes.len() != n {
-        return Err(SimError::Config(format!("{n} intersections: one bus addresses at most 127 nodes")));
+        return Err(ConfigError::TooManyNodes { intersections: n, max: 127 }.into());
     }
     Ok((ControlSpec::of(&config), nodes))
 }
@@ -276,6 +280,9 @@ pub fn run_virtual(
     keep_series: bool,
 ) -> Result<(RunOutput, BusReport), SimError> {
     let (spec, nodes) = prepare(config)?;
+    if let Some(restart) = &args.node_restart {
+        restart.check(&nodes)?;
+    }
     let hosts_wanted = args.virtual_hosts.clamp(1, nodes.len().max(1));
     let per = nodes.len().div_ceil(hosts_wanted).max(1);
     let options = NodeOptions::VIRTUAL;
@@ -294,7 +301,7 @@ pub fn run_virtual(
     )?;
     let mut control = BusControl::new(link, nodes.len(), master_config(config, args, args.period_ms))?;
     let out = run_with(config, Borrowed(&mut control), keep_series)?;
-    control.finish().map_err(|e| SimError::Control(e.to_string()))?;
+    control.finish().map_err(ControlError::Bus)?;
     let master = *control.stats();
     let link = control.link();
     let report = BusReport {
@@ -325,7 +332,7 @@ pub fn run_handover(config: &RunConfig, keep_series: bool) -> Result<RunOutput, 
     let link = HandOverLink::new(host, args.period_ms, options.detector_timeout_ms + 10);
     let mut control = BusControl::new(link, nodes.len(), master_config(config, &args, args.period_ms))?;
     let out = run_with(config, Borrowed(&mut control), keep_series)?;
-    control.finish().map_err(|e| SimError::Control(e.to_string()))?;
+    control.finish().map_err(ControlError::Bus)?;
     Ok(out)
 }
 
@@ -369,7 +376,7 @@ pub fn run_socketcan(
     }
     let mut control = BusControl::new(link, nodes.len(), master_config(config, args, 0))?;
     let out = run_with(config, Borrowed(&mut control), keep_series)?;
-    control.finish().map_err(|e| SimError::Control(e.to_string()))?;
+    control.finish().map_err(ControlError::Bus)?;
     let report = BusReport {
         kind: format!("socketcan:{iface}"),
         master: *control.stats(),
@@ -467,7 +474,10 @@ fn thread_cpu_ns() -> Option<u64> {
 /// [`SimError`] for a bad configuration, a failing path, or results that differ between paths.
 pub fn bench(args: &BenchBusArgs) -> Result<Vec<BenchLine>, SimError> {
     let experiment = args.experiment.parse()?;
-    let method = args.method.parse().map_err(|e| SimError::Config(format!("{e}: {:?}", args.method)))?;
+    let method = args
+        .method
+        .parse()
+        .map_err(|source| ConfigError::UnknownMethod { name: args.method.clone(), source })?;
     let mut config = RunConfig::paper(experiment, method, args.cars, args.ticks, 1);
     config.params = crate::sweep::paper_params(method, &config.grid);
     if args.loops {
@@ -487,7 +497,7 @@ pub fn bench(args: &BenchBusArgs) -> Result<Vec<BenchLine>, SimError> {
                 cpu_rates.push(f64::from(cfg.ticks) / ((c1.saturating_sub(c0)) as f64 / 1e9).max(1e-9));
             }
             if cfg.ticks == config.ticks && out.summary != reference {
-                return Err(SimError::Control(format!("{path}: results differ from the direct path")));
+                return Err(ControlError::Differs { path: path.to_owned() }.into());
             }
             rates.push(f64::from(cfg.ticks) / wall.max(1e-9));
         }
@@ -512,7 +522,7 @@ pub fn bench(args: &BenchBusArgs) -> Result<Vec<BenchLine>, SimError> {
             if let Some(direct) = &check
                 && out.summary != direct.summary
             {
-                return Err(SimError::Control("socketcan: results differ from the direct path".into()));
+                return Err(ControlError::Differs { path: "socketcan".to_owned() }.into());
             }
             Ok(out)
         })?;

@@ -28,6 +28,34 @@ use crate::error::SimError;
 /// The project's DBC, built in.
 pub const SOTL_DBC: &str = include_str!("../../protocol/sotl.dbc");
 
+/// A DBC this decoder cannot read; each variant names the message or signal at fault.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DbcError {
+    /// The text is no DBC (the `can-dbc` parser's error).
+    #[error("DBC: {0}")]
+    Parse(#[from] can_dbc::DbcError),
+    /// A message with a 29-bit id (the protocol has none).
+    #[error("DBC: message {0} has an extended id")]
+    ExtendedId(String),
+    /// A signal in Motorola byte order (the catalogue is Intel only).
+    #[error("DBC: {0} is Motorola order")]
+    Motorola(String),
+    /// A signal that is empty or does not lie within the 64 bits of a classic frame.
+    #[error("DBC: {signal} (start bit {start_bit}, {size} bits) lies outside 64 bits")]
+    OutsideFrame {
+        /// The signal.
+        signal: String,
+        /// Its start bit.
+        start_bit: u64,
+        /// Its width.
+        size: u64,
+    },
+    /// A signal that is both multiplexed and a multiplexor.
+    #[error("DBC: {0} uses extended multiplexing")]
+    ExtendedMultiplexing(String),
+}
+
 /// The id bits that select a message (function); the rest is the node.
 const FUNCTION_MASK: u16 = 0x780;
 
@@ -137,29 +165,34 @@ impl DbcDecoder {
     /// Parses DBC text.
     ///
     /// # Errors
-    /// [`SimError::Config`] when it does not parse, or uses what this decoder does not read
-    /// (Motorola byte order, extended multiplexing, extended ids, signals past 64 bits).
-    pub fn parse(text: &str) -> Result<DbcDecoder, SimError> {
-        let dbc = Dbc::try_from(text).map_err(|e| SimError::Config(format!("DBC: {e}")))?;
+    /// [`DbcError`] when it does not parse, or uses what this decoder does not read (Motorola
+    /// byte order, extended multiplexing, extended ids, signals past 64 bits, whatever their
+    /// start bit: `start_bit + size` is checked without wrapping).
+    pub fn parse(text: &str) -> Result<DbcDecoder, DbcError> {
+        let dbc = Dbc::try_from(text)?;
         let mut messages = Vec::new();
         for m in &dbc.messages {
             let MessageId::Standard(id) = m.id else {
-                return Err(SimError::Config(format!("DBC: message {} has an extended id", m.name)));
+                return Err(DbcError::ExtendedId(m.name.clone()));
             };
             let mut signals = Vec::new();
             for s in &m.signals {
                 if s.byte_order != ByteOrder::LittleEndian {
-                    return Err(SimError::Config(format!("DBC: {} is Motorola order", s.name)));
+                    return Err(DbcError::Motorola(s.name.clone()));
                 }
-                if s.size == 0 || s.size > 64 || s.start_bit + s.size > 64 {
-                    return Err(SimError::Config(format!("DBC: {} lies outside 64 bits", s.name)));
+                if s.size == 0 || s.start_bit.checked_add(s.size).is_none_or(|end| end > 64) {
+                    return Err(DbcError::OutsideFrame {
+                        signal: s.name.clone(),
+                        start_bit: s.start_bit,
+                        size: s.size,
+                    });
                 }
                 let mux = match s.multiplexer_indicator {
                     MultiplexIndicator::Plain => Mux::Plain,
                     MultiplexIndicator::Multiplexor => Mux::Switch,
                     MultiplexIndicator::MultiplexedSignal(v) => Mux::When(v),
                     MultiplexIndicator::MultiplexorAndMultiplexedSignal(_) => {
-                        return Err(SimError::Config(format!("DBC: {} uses extended multiplexing", s.name)));
+                        return Err(DbcError::ExtendedMultiplexing(s.name.clone()));
                     }
                 };
                 let values = dbc
@@ -193,6 +226,7 @@ impl DbcDecoder {
     /// Only if the built-in DBC were broken (a test proves it is not).
     pub fn sotl() -> Result<DbcDecoder, SimError> {
         DbcDecoder::parse(SOTL_DBC)
+            .map_err(|source| SimError::Dbc { path: PathBuf::from("protocol/sotl.dbc"), source })
     }
 
     /// Decodes `frame` by the DBC alone.
@@ -340,7 +374,8 @@ impl fmt::Display for DecodeSummary {
 /// in the `--expect` format to `expect`.
 ///
 /// # Errors
-/// [`SimError::Io`] when reading or writing fails.
+/// [`SimError::Io`] when reading or writing fails (a line that is not UTF-8 is no error: it
+/// is counted as a bad line).
 pub fn decode_log(
     dbc: &DbcDecoder,
     input: impl BufRead,
@@ -350,9 +385,24 @@ pub fn decode_log(
 ) -> Result<DecodeSummary, SimError> {
     let mut sum = DecodeSummary::default();
     let mut line_text = String::new();
-    for (n, line) in input.lines().enumerate() {
-        let line = line?;
-        let lineno = n + 1;
+    let mut input = input;
+    let mut bytes = Vec::new();
+    for lineno in 1.. {
+        bytes.clear();
+        if input.read_until(b'\n', &mut bytes)? == 0 {
+            break;
+        }
+        let Ok(line) = std::str::from_utf8(&bytes) else {
+            // One bad byte loses this line only: counted, shown escaped, and the log goes on.
+            sum.bad_lines += 1;
+            writeln!(
+                err,
+                "line {lineno}: not UTF-8: {}",
+                String::from_utf8_lossy(&bytes).trim_end().escape_debug()
+            )?;
+            continue;
+        };
+        let line = line.trim_end_matches(['\n', '\r']);
         if line.trim().is_empty() {
             continue;
         }
@@ -420,19 +470,20 @@ pub fn decode_log(
 /// [`SimError`] for an unreadable log or DBC, or a failed write.
 pub fn run_decode(args: &DecodeArgs) -> Result<DecodeSummary, SimError> {
     let dbc = match &args.dbc {
-        Some(p) => DbcDecoder::parse(&std::fs::read_to_string(p)?)?,
+        Some(p) => DbcDecoder::parse(&std::fs::read_to_string(p).map_err(SimError::file(p))?)
+            .map_err(|source| SimError::Dbc { path: p.clone(), source })?,
         None => DbcDecoder::sotl()?,
     };
     let input: Box<dyn BufRead> = if args.log.as_os_str() == "-" {
         Box::new(std::io::stdin().lock())
     } else {
-        Box::new(std::io::BufReader::new(std::fs::File::open(&args.log)?))
+        Box::new(std::io::BufReader::new(std::fs::File::open(&args.log).map_err(SimError::file(&args.log))?))
     };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut err = std::io::stderr().lock();
     let mut expect = match &args.expect_out {
-        Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p)?)),
+        Some(p) => Some((p, std::io::BufWriter::new(std::fs::File::create(p).map_err(SimError::file(p))?))),
         None => None,
     };
     let sum = decode_log(
@@ -440,11 +491,11 @@ pub fn run_decode(args: &DecodeArgs) -> Result<DecodeSummary, SimError> {
         input,
         if args.quiet { None } else { Some(&mut out) },
         &mut err,
-        expect.as_mut().map(|w| w as &mut dyn Write),
+        expect.as_mut().map(|(_, w)| w as &mut dyn Write),
     )?;
     out.flush()?;
-    if let Some(w) = expect.as_mut() {
-        w.flush()?;
+    if let Some((p, w)) = expect.as_mut() {
+        w.flush().map_err(SimError::file(p.as_path()))?;
     }
     Ok(sum)
 }

@@ -5,7 +5,7 @@
 
 use sotl_firmware::{Method, Params, Ticks};
 
-use crate::error::SimError;
+use crate::error::{ConfigError, SimError};
 
 /// Positions and speeds are integers in thousandths of a patch: `SCALE` = one patch.
 ///
@@ -95,33 +95,51 @@ impl GridConfig {
     /// # Errors
     /// [`SimError::Config`] naming the first bad field.
     pub fn validate(self) -> Result<GridConfig, SimError> {
-        let bad = |m: &str| Err(SimError::Config(m.to_owned()));
-        if self.rx == 0 || self.ry == 0 || self.rx > 4000 || self.ry > 4000 {
-            return bad("r_x and r_y must be in 1..=4000");
+        let bad = |field: &'static str, value: &dyn std::fmt::Display, bound: &'static str| {
+            Err(ConfigError::OutOfRange { field, value: value.to_string(), bound }.into())
+        };
+        for (field, v) in [("r_x", self.rx), ("r_y", self.ry)] {
+            if v == 0 || v > 4000 {
+                return bad(field, &v, "in 1..=4000");
+            }
         }
-        if self.vertical_roads == 0 || self.horizontal_roads == 0 {
-            return bad("the grid needs at least one vertical and one horizontal road");
+        if self.vertical_roads == 0 || u32::from(self.vertical_roads) > 2 * u32::from(self.rx) + 1 {
+            return bad(
+                "vertical roads",
+                &self.vertical_roads,
+                "at least 1 and at most the 2·r_x + 1 patches across",
+            );
         }
-        if u32::from(self.vertical_roads) > 2 * u32::from(self.rx) + 1
-            || u32::from(self.horizontal_roads) > 2 * u32::from(self.ry) + 1
-        {
-            return bad("more roads than patches across the world");
+        if self.horizontal_roads == 0 || u32::from(self.horizontal_roads) > 2 * u32::from(self.ry) + 1 {
+            return bad(
+                "horizontal roads",
+                &self.horizontal_roads,
+                "at least 1 and at most the 2·r_y + 1 patches across",
+            );
         }
-        if u32::from(self.vertical_roads) * u32::from(self.horizontal_roads) > 16_000 {
-            return bad("at most 16000 intersections");
+        let crossings = u32::from(self.vertical_roads) * u32::from(self.horizontal_roads);
+        if crossings > 16_000 {
+            return bad("intersections", &crossings, "at most 16000");
         }
         if self.acceleration == 0 || u32::from(self.acceleration) > SCALE {
-            return bad("acceleration must be in (0, 1] patch/tick²");
+            return bad("acceleration", &self.acceleration, "in 1..=1000 thousandths of a patch/tick²");
         }
         let unit = |v: f64| (0.0..=1.0).contains(&v);
-        if !unit(self.p_turn) || !unit(self.turn_keep) {
-            return bad("p_turn and turn_keep must be in [0, 1]");
-        }
-        if !unit(self.shares.vertical) || !unit(self.shares.southbound) || !unit(self.shares.eastbound) {
-            return bad("direction shares must be in [0, 1]");
+        for (field, v) in [
+            ("p_turn", self.p_turn),
+            ("turn_keep", self.turn_keep),
+            ("share_vertical", self.shares.vertical),
+            ("share_southbound", self.shares.southbound),
+            ("share_eastbound", self.shares.eastbound),
+        ] {
+            if !unit(v) {
+                return bad(field, &v, "in [0, 1]");
+            }
         }
         if self.inflow && self.boundary == Boundary::Torus {
-            return bad("inflow needs the open boundary (a torus has no road ends)");
+            return Err(
+                ConfigError::Conflict("inflow needs the open boundary (a torus has no road ends)").into()
+            );
         }
         Ok(self)
     }
@@ -184,7 +202,7 @@ impl core::str::FromStr for Experiment {
         match s.to_ascii_lowercase().as_str() {
             "a" => Ok(Experiment::A),
             "b" => Ok(Experiment::B),
-            other => Err(SimError::Config(format!("unknown experiment {other:?} (a or b)"))),
+            _ => Err(ConfigError::UnknownExperiment(s.to_owned()).into()),
         }
     }
 }
@@ -253,18 +271,35 @@ impl RunConfig {
     /// Checks ranges; returns the configuration unchanged when it is usable.
     ///
     /// # Errors
-    /// [`SimError::Config`] or [`SimError::Params`] naming the first bad field.
+    /// [`SimError::Config`] or [`SimError::Params`] naming the first bad field: among them no
+    /// ticks, and a warm-up that covers the whole run (both would average over nothing).
     pub fn validate(self) -> Result<RunConfig, SimError> {
         self.grid.validate()?;
         self.params.validate()?;
+        if self.ticks == 0 {
+            return Err(ConfigError::NoTicks.into());
+        }
+        if self.warmup >= self.ticks {
+            return Err(ConfigError::WarmupCoversRun { warmup: self.warmup, ticks: self.ticks }.into());
+        }
         if !(0.0..=1.0).contains(&self.faulty) {
-            return Err(SimError::Config("faulty fraction must be in [0, 1]".into()));
+            return Err(ConfigError::OutOfRange {
+                field: "--faulty",
+                value: self.faulty.to_string(),
+                bound: "in [0, 1]",
+            }
+            .into());
         }
         if self.reset_every == Some(0) {
-            return Err(SimError::Config("reset-every must be at least 1 tick".into()));
+            return Err(ConfigError::OutOfRange {
+                field: "--reset-every",
+                value: "0".into(),
+                bound: "at least 1",
+            }
+            .into());
         }
         if self.grid.inflow && self.cars == 0 {
-            return Err(SimError::Config("inflow needs c_max >= 1".into()));
+            return Err(ConfigError::Conflict("inflow needs c_max (--cars) >= 1").into());
         }
         Ok(self)
     }

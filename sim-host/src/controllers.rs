@@ -5,7 +5,7 @@
 
 use sotl_firmware::{Controller, FixedTimePlan, Instant, Method, Params, Ticks};
 
-use crate::error::SimError;
+use crate::error::{ConfigError, SimError};
 use crate::layout::Layout;
 use crate::seed::{self, Stream};
 
@@ -28,7 +28,12 @@ pub fn build_controllers(
     cars: u32,
 ) -> Result<Vec<Controller>, SimError> {
     if !(0.0..=1.0).contains(&faulty) {
-        return Err(SimError::Config("faulty fraction must be in [0, 1]".into()));
+        return Err(ConfigError::OutOfRange {
+            field: "--faulty",
+            value: faulty.to_string(),
+            bound: "in [0, 1]",
+        }
+        .into());
     }
     let n = layout.intersections.len();
     let mut rng = seed::stream(seed, cars, Stream::Control);

@@ -10,7 +10,7 @@ use sotl_firmware::{Group, Site};
 
 use crate::cell_info::{CellInfo, NONE};
 use crate::config::{Boundary, Directions, GridConfig};
-use crate::error::SimError;
+use crate::error::{ConfigError, SimError};
 
 /// `next` value of a road's last cell on an open boundary: the car leaves the world.
 pub const EXIT: u32 = u32::MAX;
@@ -191,7 +191,7 @@ impl Layout {
         }
         let n_cells = cell_xy.len();
         if n_cells > MAX_CELLS {
-            return Err(SimError::Config(format!("{n_cells} road cells; at most {MAX_CELLS}")));
+            return Err(ConfigError::TooManyCells { cells: n_cells, max: MAX_CELLS }.into());
         }
 
         // Slots: one per physical road patch, in order of first appearance.
@@ -270,10 +270,7 @@ impl Layout {
                 }
                 let entry_is_intersection = cell == road.first && grid.boundary == Boundary::Open;
                 if zone.is_empty() && !entry_is_intersection {
-                    return Err(SimError::Config(format!(
-                        "roads too dense: intersections at ({}, {}) and the one before it touch",
-                        x.x, x.y
-                    )));
+                    return Err(ConfigError::RoadsTooDense { x: x.x, y: x.y }.into());
                 }
                 approaches.push(Approach { intersection: u32::try_from(id).unwrap_or(NONE), group, zone });
             }

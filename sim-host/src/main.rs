@@ -11,9 +11,11 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use sotl_firmware::{Method, Params};
-use sotl_sim::sweep::{CarsRange, SweepSpec, paper_params, run_sweep, write_csv};
+use sotl_sim::output::{check_dir, check_file};
+use sotl_sim::sweep::{CarsRange, SweepSpec, fraction_range, paper_params, run_sweep, seed_range, write_csv};
 use sotl_sim::{
-    Boundary, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, plot, run, write_series,
+    Boundary, ConfigError, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, plot, run,
+    write_series,
 };
 
 #[derive(Parser, Debug)]
@@ -321,18 +323,28 @@ fn main() -> Result<()> {
 }
 
 fn parse_method(s: &str) -> Result<Method> {
-    s.trim().parse::<Method>().map_err(|e| anyhow::anyhow!("{e}: {s:?}"))
+    s.trim()
+        .parse::<Method>()
+        .map_err(|source| ConfigError::UnknownMethod { name: s.to_owned(), source }.into())
 }
 
 fn cmd_run(a: &RunArgs) -> Result<()> {
     let method = parse_method(&a.method)?;
     let cfg = a.model.config(method, a.cars, a.seed)?;
+    if let Some(path) = &a.series {
+        check_file("--series", path)?;
+    }
+    if let Some(stem) = &a.series_plot {
+        for ext in ["png", "svg"] {
+            check_file("--series-plot", &stem.with_extension(ext))?;
+        }
+    }
     let start = WallClock::now();
     let (out, bus) = a.bus.run(&cfg, a.series.is_some() || a.series_plot.is_some())?;
     let wall = start.elapsed().as_secs_f64();
     if let (Some(path), Some(series)) = (&a.series, &out.series) {
-        let f = File::create(path).with_context(|| format!("creating {}", path.display()))?;
-        write_series(BufWriter::new(f), series)?;
+        let f = File::create(path).with_context(|| format!("--series {}", path.display()))?;
+        write_series(BufWriter::new(f), series).with_context(|| format!("--series {}", path.display()))?;
     }
     if let (Some(stem), Some(series)) = (&a.series_plot, &out.series) {
         let reset = cfg.reset_every.map_or(String::new(), |n| format!(", reset every {n} ticks"));
@@ -375,9 +387,7 @@ fn sweep_spec(model: &ModelArgs, methods: &[String], cars: &str, seeds: u32, see
         methods.iter().map(|m| parse_method(m)).collect::<Result<_>>()?
     };
     let range: CarsRange = cars.parse()?;
-    if seeds == 0 {
-        bail!("--seeds must be at least 1");
-    }
+    let seeds = seed_range(seed, seeds)?;
     // Validates the model options once, with the first method.
     let base = model.config(methods[0], range.from, seed)?;
     let params = methods.iter().map(|&m| model.params(m, &base.grid)).collect();
@@ -387,21 +397,11 @@ fn sweep_spec(model: &ModelArgs, methods: &[String], cars: &str, seeds: u32, see
         methods,
         params,
         cars: range.values(),
-        seeds: (0..u64::from(seeds)).map(|k| seed + k).collect(),
+        seeds,
         faulty: vec![base.faulty],
     };
+    spec.check_size()?;
     Ok(spec)
-}
-
-/// `FROM:TO:STEP` of fractions in `[0, 1]`, both ends included (e.g. `0:1:0.1`).
-fn fraction_range(s: &str) -> Result<Vec<f64>> {
-    let parts: Vec<f64> = s.split(':').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>()?;
-    let [from, to, step] = parts[..] else { bail!("{s:?} is not FROM:TO:STEP") };
-    if !(0.0..=1.0).contains(&from) || !(from..=1.0).contains(&to) || step <= 0.0 {
-        bail!("{s:?}: need 0 <= FROM <= TO <= 1 and STEP > 0");
-    }
-    let n = ((to - from) / step + 1e-9).floor() as u32;
-    Ok((0..=n).map(|k| ((from + f64::from(k) * step) * 1e9).round() / 1e9).collect())
 }
 
 fn cmd_sweep(a: &SweepArgs) -> Result<()> {
@@ -411,7 +411,10 @@ fn cmd_sweep(a: &SweepArgs) -> Result<()> {
         if spec.cars.len() > 1 && spec.faulty.len() > 1 {
             bail!("--faulty-sweep plots against the faulty fraction: give a single --cars value");
         }
+        spec.check_size()?;
     }
+    let csv_path = a.out.join("results.csv");
+    check_dir("--out", &a.out, "results.csv")?;
     let n = spec.runs().len();
     let bar = if a.quiet { ProgressBar::hidden() } else { ProgressBar::new(n as u64) };
     bar.set_style(
@@ -422,9 +425,9 @@ fn cmd_sweep(a: &SweepArgs) -> Result<()> {
     let rows = run_sweep(&spec, a.threads, &|_| bar.inc(1))?;
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    let csv_path = a.out.join("results.csv");
-    write_csv(BufWriter::new(File::create(&csv_path)?), &rows)?;
+    let csv = File::create(&csv_path).with_context(|| format!("--out: creating {}", csv_path.display()))?;
+    write_csv(BufWriter::new(csv), &rows)
+        .with_context(|| format!("--out: writing {}", csv_path.display()))?;
     let mut files = vec![csv_path];
     if !a.no_plots {
         files.extend(plot::plot_sweep(&a.out, spec.experiment, &spec.methods, &rows)?);
@@ -438,15 +441,14 @@ fn cmd_sweep(a: &SweepArgs) -> Result<()> {
 }
 
 fn cmd_plot(a: &PlotArgs) -> Result<()> {
-    let f = File::open(&a.csv).with_context(|| format!("opening {}", a.csv.display()))?;
-    let rows = sotl_sim::sweep::read_csv(std::io::BufReader::new(f))?;
-    let Some(first) = rows.first() else { bail!("{} has no rows", a.csv.display()) };
-    if rows.iter().any(|r| r.experiment != first.experiment) {
-        bail!("{} mixes experiments", a.csv.display());
-    }
+    let f = File::open(&a.csv).with_context(|| format!("--csv: opening {}", a.csv.display()))?;
+    let rows =
+        sotl_sim::sweep::read_csv(std::io::BufReader::new(f)).with_context(|| a.csv.display().to_string())?;
+    let experiment = sotl_sim::sweep::experiment_of(&rows).with_context(|| a.csv.display().to_string())?;
     let out = a.out.clone().unwrap_or_else(|| a.csv.parent().map(PathBuf::from).unwrap_or_default());
+    check_dir("--out", &out, "avg_speed.png")?;
     let methods = sotl_sim::sweep::methods_of(&rows);
-    for f in plot::plot_sweep(&out, first.experiment, &methods, &rows)? {
+    for f in plot::plot_sweep(&out, experiment, &methods, &rows)? {
         println!("wrote {}", f.display());
     }
     Ok(())

@@ -24,7 +24,7 @@ use sotl_protocol::frames::{detector_counts, loop_presence, sync};
 use sotl_protocol::{CanFrame, Function, Message, Node as NodeId, RxStats};
 
 use crate::config::Detectors;
-use crate::error::SimError;
+use crate::error::{ConfigError, SimError};
 use crate::node_spec::{ControlSpec, index_of};
 
 /// How the hosted nodes are configured beyond the controller itself.
@@ -120,13 +120,9 @@ impl NodeHost {
             options,
         };
         for &id in ids {
-            let index = index_of(id).filter(|&i| i < controllers.len()).ok_or_else(|| {
-                SimError::Config(format!(
-                    "node {} is no intersection of this grid ({} intersections)",
-                    id.get(),
-                    controllers.len()
-                ))
-            })?;
+            let index = index_of(id)
+                .filter(|&i| i < controllers.len())
+                .ok_or(ConfigError::NoSuchNode { node: id.get(), intersections: controllers.len() })?;
             if host.slot[usize::from(id.get())] != u8::MAX {
                 continue;
             }
@@ -155,7 +151,7 @@ impl NodeHost {
             };
             let controller = controllers[index];
             let core = ControlCore::with_controller(&config.core, controller)
-                .map_err(|e| SimError::Config(format!("node {}: {e}", id.get())))?;
+                .map_err(|source| ConfigError::Node { node: id.get(), source })?;
             host.slot[usize::from(id.get())] = u8::try_from(host.nodes.len()).unwrap_or(u8::MAX);
             host.nodes.push(Hosted {
                 id,

@@ -16,7 +16,7 @@ use core::str::FromStr;
 
 use sotl_protocol::Node as NodeId;
 
-use crate::error::SimError;
+use crate::error::{ConfigError, SimError};
 
 /// Which node restarts when, and for how long it stays down.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,14 +62,32 @@ impl NodeRestart {
     }
 }
 
+impl NodeRestart {
+    /// Checks that a `NODE@TICK` restart names one of the run's `nodes`: on any other node it
+    /// would silently do nothing.
+    ///
+    /// # Errors
+    /// [`ConfigError::NoSuchNode`].
+    pub fn check(&self, nodes: &[NodeId]) -> Result<(), ConfigError> {
+        match *self {
+            NodeRestart::Once { node, .. } if !nodes.contains(&node) => {
+                Err(ConfigError::NoSuchNode { node: node.get(), intersections: nodes.len() })
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
 impl FromStr for NodeRestart {
     type Err = SimError;
 
     fn from_str(s: &str) -> Result<NodeRestart, SimError> {
         let bad = || {
-            SimError::Config(format!(
-                "--node-restart {s:?}: expected EVERY[:DOWN] (e.g. 500:10) or NODE@TICK[:DOWN] (e.g. 7@1000:20)"
-            ))
+            SimError::from(ConfigError::Syntax {
+                flag: "--node-restart",
+                text: s.to_owned(),
+                form: "EVERY[:DOWN] (e.g. 500:10) or NODE@TICK[:DOWN] (e.g. 7@1000:20)",
+            })
         };
         let num = |v: &str| v.trim().parse::<u32>().map_err(|_| bad());
         let (head, down) = match s.split_once(':') {
@@ -142,5 +160,15 @@ mod tests {
         assert_eq!(once.at(7, &nodes), Some((n(2), 10)));
         assert_eq!(once.at(8, &nodes), None);
         assert_eq!(NodeRestart::Once { node: n(9), tick: 7, down: 3 }.at(7, &nodes), None);
+    }
+
+    #[test]
+    fn a_restart_of_a_node_the_run_does_not_have_is_refused() {
+        let nodes: Vec<NodeId> = (1..=100).map(n).collect();
+        let r: NodeRestart = "101@5:10".parse().unwrap();
+        let e = r.check(&nodes).unwrap_err();
+        assert!(matches!(e, ConfigError::NoSuchNode { node: 101, intersections: 100 }), "{e}");
+        assert!("100@5:10".parse::<NodeRestart>().unwrap().check(&nodes).is_ok());
+        assert!("50:10".parse::<NodeRestart>().unwrap().check(&nodes).is_ok());
     }
 }

@@ -17,7 +17,7 @@ use sotl_protocol::Node as NodeId;
 
 use crate::config::{Detectors, Experiment, GridConfig, RunConfig};
 use crate::controllers::build_controllers;
-use crate::error::SimError;
+use crate::error::{ConfigError, SimError};
 use crate::layout::Layout;
 use crate::sweep::paper_params;
 
@@ -202,8 +202,11 @@ impl NodeArgs {
     /// # Errors
     /// [`SimError::Config`] for an unknown method or a bad geometry.
     pub fn spec(&self) -> Result<ControlSpec, SimError> {
-        let method: Method =
-            self.method.trim().parse().map_err(|e| SimError::Config(format!("{e}: {:?}", self.method)))?;
+        let method: Method = self
+            .method
+            .trim()
+            .parse()
+            .map_err(|source| ConfigError::UnknownMethod { name: self.method.clone(), source })?;
         let r = |axis: Option<u16>| axis.or(self.r).unwrap_or(80);
         let grid = GridConfig {
             rx: r(self.rx),
@@ -238,7 +241,11 @@ impl NodeArgs {
 /// [`SimError::Config`] for a malformed list or an address outside `1..=127`.
 pub fn parse_nodes(list: &str) -> Result<Vec<NodeId>, SimError> {
     let bad = || {
-        SimError::Config(format!("node list {list:?}: expected e.g. 1-100 or 1,3,5-9 (addresses 1..=127)"))
+        SimError::from(ConfigError::Syntax {
+            flag: "--nodes",
+            text: list.to_owned(),
+            form: "e.g. 1-100 or 1,3,5-9 (addresses 1..=127)",
+        })
     };
     let addr = |s: &str| -> Result<u8, SimError> {
         s.trim().parse::<u8>().ok().filter(|n| (1..=127).contains(n)).ok_or_else(bad)

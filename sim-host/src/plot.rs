@@ -21,8 +21,12 @@ static REGISTER: Once = Once::new();
 fn register_font() -> Result<(), SimError> {
     let mut result = Ok(());
     REGISTER.call_once(|| {
-        result = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
-            .map_err(|_| SimError::Plot("embedded font does not parse".into()));
+        result = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).map_err(|_| {
+            SimError::Plot {
+                path: PathBuf::from("sim-host/assets/DejaVuSans.ttf"),
+                source: "the embedded font does not parse".into(),
+            }
+        });
     });
     result
 }
@@ -102,7 +106,7 @@ pub fn figures(experiment: Experiment) -> Vec<Figure> {
 /// Draws every figure of the sweep into `dir` as PNG and SVG; returns the files written.
 ///
 /// # Errors
-/// [`SimError::Plot`] when drawing fails, [`SimError::Io`] when `dir` cannot be written.
+/// [`SimError::Plot`] when drawing fails, [`SimError::File`] when `dir` cannot be made.
 pub fn plot_sweep(
     dir: &Path,
     experiment: Experiment,
@@ -110,7 +114,7 @@ pub fn plot_sweep(
     rows: &[SweepRow],
 ) -> Result<Vec<PathBuf>, SimError> {
     register_font()?;
-    std::fs::create_dir_all(dir)?;
+    std::fs::create_dir_all(dir).map_err(SimError::file(dir))?;
     let mut written = Vec::new();
     for fig in figures(experiment) {
         let axis = XAxis::of(rows);
@@ -123,8 +127,8 @@ pub fn plot_sweep(
         let title = format!("Experiment {}: {}", experiment.name().to_uppercase(), fig.label);
         let png = dir.join(format!("{}.png", fig.stem));
         let svg = dir.join(format!("{}.svg", fig.stem));
-        draw(BitMapBackend::new(&png, (900, 600)).into_drawing_area(), &title, x_label, &fig, &lines)?;
-        draw(SVGBackend::new(&svg, (900, 600)).into_drawing_area(), &title, x_label, &fig, &lines)?;
+        draw(BitMapBackend::new(&png, (900, 600)).into_drawing_area(), &png, &title, x_label, &fig, &lines)?;
+        draw(SVGBackend::new(&svg, (900, 600)).into_drawing_area(), &svg, &title, x_label, &fig, &lines)?;
         written.push(png);
         written.push(svg);
     }
@@ -135,7 +139,7 @@ pub fn plot_sweep(
 /// reset experiment) as `stem.png` and `stem.svg`; returns the files written.
 ///
 /// # Errors
-/// [`SimError::Plot`] when drawing fails, [`SimError::Io`] when the directory cannot be made.
+/// [`SimError::Plot`] when drawing fails, [`SimError::File`] when the directory cannot be made.
 pub fn plot_series(
     stem: &Path,
     title: &str,
@@ -143,18 +147,19 @@ pub fn plot_series(
 ) -> Result<Vec<PathBuf>, SimError> {
     register_font()?;
     if let Some(dir) = stem.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
+        std::fs::create_dir_all(dir).map_err(SimError::file(dir))?;
     }
     let speed: Vec<(f64, f64)> = series.iter().map(|m| (f64::from(m.tick), m.mean_speed)).collect();
     let stopped: Vec<(f64, f64)> = series.iter().map(|m| (f64::from(m.tick), m.stopped_fraction)).collect();
     let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
-    draw_series(BitMapBackend::new(&png, (1200, 500)).into_drawing_area(), title, &speed, &stopped)?;
-    draw_series(SVGBackend::new(&svg, (1200, 500)).into_drawing_area(), title, &speed, &stopped)?;
+    draw_series(BitMapBackend::new(&png, (1200, 500)).into_drawing_area(), &png, title, &speed, &stopped)?;
+    draw_series(SVGBackend::new(&svg, (1200, 500)).into_drawing_area(), &svg, title, &speed, &stopped)?;
     Ok(vec![png, svg])
 }
 
 fn draw_series<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
+    path: &Path,
     title: &str,
     speed: &[(f64, f64)],
     stopped: &[(f64, f64)],
@@ -162,7 +167,10 @@ fn draw_series<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| SimError::Plot(e.to_string());
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| SimError::Plot {
+        path: path.to_owned(),
+        source: Box::new(e),
+    };
     root.fill(&WHITE).map_err(err)?;
     let x_max = speed.last().map_or(1.0, |p| p.0.max(1.0));
     let mut chart = ChartBuilder::on(&root)
@@ -209,6 +217,7 @@ fn colour(m: Method) -> RGBColor {
 
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
+    path: &Path,
     title: &str,
     x_label: &str,
     fig: &Figure,
@@ -217,7 +226,10 @@ fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| SimError::Plot(e.to_string());
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| SimError::Plot {
+        path: path.to_owned(),
+        source: Box::new(e),
+    };
     root.fill(&WHITE).map_err(err)?;
     let xs = || lines.iter().flat_map(|(_, p)| p.iter().map(|&(x, _)| x));
     let x_min = xs().fold(f64::INFINITY, f64::min);

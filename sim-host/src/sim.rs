@@ -40,7 +40,7 @@ use sotl_firmware::{ApproachDemand, Aspect, Demand, Instant, PerGroup};
 use crate::cell_info::{CellInfo, NONE};
 use crate::config::{Boundary, Detectors, RunConfig, SCALE};
 use crate::control::{Readings, SignalControl};
-use crate::error::SimError;
+use crate::error::{ConfigError, ControlError, SimError};
 use crate::layout::{EXIT, Layout};
 use crate::metrics::{TickMetrics, TickSums};
 use crate::seed::{self, Pcg64Mcg, Stream};
@@ -124,10 +124,7 @@ impl<C: SignalControl> Sim<C> {
         let layout = Layout::new(&config.grid)?;
         let n = layout.intersections.len();
         if control.intersections() != n {
-            return Err(SimError::Control(format!(
-                "controller side serves {} intersections, the grid has {n}",
-                control.intersections()
-            )));
+            return Err(ControlError::Intersections { served: control.intersections(), grid: n }.into());
         }
         let patches = layout.road_patches();
         if config.cars > patches {
@@ -231,7 +228,7 @@ impl<C: SignalControl> Sim<C> {
             && self.tick > 0
             && self.tick.is_multiple_of(every)
         {
-            self.control.reset(now).map_err(|e| SimError::Control(e.to_string()))?;
+            self.control.reset(now).map_err(|e| ControlError::Backend(Box::new(e)))?;
         }
         for (d, z) in self.demands.iter_mut().zip(self.zones.chunks_exact(2)) {
             // Each count is a 16-bit lane of the packed u64.
@@ -244,13 +241,11 @@ impl<C: SignalControl> Sim<C> {
                 Readings::Loops(&self.samples)
             }
         };
-        let lamps = self.control.step(now, readings).map_err(|e| SimError::Control(e.to_string()))?;
+        let lamps = self.control.step(now, readings).map_err(|e| ControlError::Backend(Box::new(e)))?;
         if lamps.len() != self.demands.len() {
-            return Err(SimError::Control(format!(
-                "{} lamps returned for {} intersections",
-                lamps.len(),
-                self.demands.len()
-            )));
+            return Err(
+                ControlError::LampCount { returned: lamps.len(), intersections: self.demands.len() }.into()
+            );
         }
         for (b, l) in self.blocked.chunks_exact_mut(2).zip(lamps) {
             b[0] = u8::from(l.a != Aspect::Green);
@@ -426,13 +421,13 @@ impl<C: SignalControl> Sim<C> {
     /// [`SimError::Config`] when `id` or `cell` does not exist or the target patch is taken.
     pub fn set_car(&mut self, id: usize, cell: u32, frac: u16, speed: u16) -> Result<(), SimError> {
         let Some(&old) = self.cars.get(id) else {
-            return Err(SimError::Config(format!("no car {id}")));
+            return Err(ConfigError::NoCar(id).into());
         };
         if cell as usize >= self.layout.cells() || u32::from(frac) >= SCALE || u32::from(speed) > SCALE {
-            return Err(SimError::Config("cell, frac or speed out of range".into()));
+            return Err(ConfigError::Placement("cell, frac or speed out of range").into());
         }
         if cell != old.cell && self.occ[cell as usize] != FREE {
-            return Err(SimError::Config("target patch is occupied".into()));
+            return Err(ConfigError::Placement("target patch is occupied").into());
         }
         let (old_info, info) = (self.layout.info[old.cell as usize], self.layout.info[cell as usize]);
         self.zones[old_info.approach() as usize] -= zone_delta(old_info, old.speed == 0, self.omega);

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use sotl_firmware::{Method, Params};
 
 use crate::config::{Detectors, Experiment, GridConfig, RunConfig};
-use crate::error::SimError;
+use crate::error::{ConfigError, ResultsError, SimError};
 use crate::metrics::RunSummary;
 use crate::run::run;
 
@@ -41,24 +41,92 @@ impl CarsRange {
 impl FromStr for CarsRange {
     type Err = SimError;
     fn from_str(s: &str) -> Result<CarsRange, SimError> {
-        let bad = || SimError::Config(format!("cars range {s:?} is not FROM:TO:STEP (e.g. 20:2000:20)"));
+        let bad = || ConfigError::Syntax {
+            flag: "--cars",
+            text: s.to_owned(),
+            form: "FROM:TO:STEP (e.g. 20:2000:20)",
+        };
         let parts: Vec<&str> = s.split(':').collect();
         let num = |p: &str| p.trim().parse::<u32>().map_err(|_| bad());
-        match parts.as_slice() {
+        let r = match parts.as_slice() {
             [one] => {
                 let v = num(one)?;
-                Ok(CarsRange { from: v, to: v, step: 1 })
+                CarsRange { from: v, to: v, step: 1 }
             }
             [from, to, step] => {
                 let r = CarsRange { from: num(from)?, to: num(to)?, step: num(step)? };
                 if r.step == 0 || r.from > r.to {
-                    return Err(bad());
+                    return Err(bad().into());
                 }
-                Ok(r)
+                r
             }
-            _ => Err(bad()),
+            _ => return Err(bad().into()),
+        };
+        let count = u64::from((r.to - r.from) / r.step) + 1;
+        if count > MAX_AXIS_VALUES {
+            return Err(ConfigError::TooManyValues {
+                flag: "--cars",
+                text: s.to_owned(),
+                count,
+                max: MAX_AXIS_VALUES,
+            }
+            .into());
         }
+        Ok(r)
     }
+}
+
+/// The most values a sweep axis (`--cars`, `--faulty-sweep`) may hold: 100 times the paper's
+/// 100 car counts, far below what would exhaust memory.
+pub const MAX_AXIS_VALUES: u64 = 10_000;
+
+/// The most runs one sweep may hold (methods × cars × faulty fractions × seeds).
+pub const MAX_RUNS: u64 = 1_000_000;
+
+/// Seeds `first .. first + seeds`.
+///
+/// # Errors
+/// [`ConfigError`] for no seeds, or a last seed past `u64::MAX`.
+pub fn seed_range(first: u64, seeds: u32) -> Result<Vec<u64>, ConfigError> {
+    if seeds == 0 {
+        return Err(ConfigError::OutOfRange { field: "--seeds", value: "0".into(), bound: "at least 1" });
+    }
+    if u64::from(seeds) > MAX_RUNS {
+        return Err(ConfigError::TooManyRuns { runs: u64::from(seeds), max: MAX_RUNS });
+    }
+    first.checked_add(u64::from(seeds) - 1).ok_or(ConfigError::SeedOverflow { seed: first, seeds })?;
+    Ok((0..u64::from(seeds)).map(|k| first + k).collect())
+}
+
+/// `FROM:TO:STEP` of faulty fractions in `[0, 1]`, both ends included (e.g. `0:1:0.1`), each
+/// rounded to 10⁻⁹.
+///
+/// # Errors
+/// [`ConfigError`] for another form, ends outside `0 <= FROM <= TO <= 1`, a step that is not
+/// positive, or more than [`MAX_AXIS_VALUES`] values.
+pub fn fraction_range(s: &str) -> Result<Vec<f64>, ConfigError> {
+    let bad = || ConfigError::Syntax {
+        flag: "--faulty-sweep",
+        text: s.to_owned(),
+        form: "FROM:TO:STEP with 0 <= FROM <= TO <= 1 and STEP > 0 (e.g. 0:1:0.1)",
+    };
+    let parts: Vec<f64> =
+        s.split(':').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
+    let [from, to, step] = parts[..] else { return Err(bad()) };
+    if !(0.0..=1.0).contains(&from) || !(from..=1.0).contains(&to) || !(step > 0.0) || !step.is_finite() {
+        return Err(bad());
+    }
+    let n = ((to - from) / step + 1e-9).floor();
+    if n + 1.0 > MAX_AXIS_VALUES as f64 {
+        return Err(ConfigError::TooManyValues {
+            flag: "--faulty-sweep",
+            text: s.to_owned(),
+            count: (n + 1.0).min(u64::MAX as f64) as u64,
+            max: MAX_AXIS_VALUES,
+        });
+    }
+    let n = n as u32;
+    Ok((0..=n).map(|k| ((from + f64::from(k) * step) * 1e9).round() / 1e9).collect())
 }
 
 /// What a sweep runs.
@@ -101,6 +169,20 @@ impl SweepSpec {
             seeds: (0..u64::from(seeds)).map(|k| first_seed + k).collect(),
             faulty: vec![0.0],
         }
+    }
+
+    /// Checks that the sweep holds at most [`MAX_RUNS`] runs (before any is allocated).
+    ///
+    /// # Errors
+    /// [`ConfigError::TooManyRuns`].
+    pub fn check_size(&self) -> Result<(), ConfigError> {
+        let runs = [self.methods.len(), self.cars.len(), self.faulty.len(), self.seeds.len()]
+            .iter()
+            .fold(1u64, |n, &k| n.saturating_mul(k as u64));
+        if runs > MAX_RUNS {
+            return Err(ConfigError::TooManyRuns { runs, max: MAX_RUNS });
+        }
+        Ok(())
     }
 
     /// The runs, in canonical order: method, cars, faulty fraction, seed.
@@ -171,7 +253,7 @@ pub fn run_sweep(
         Some(n) => rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build()
-            .map_err(|e| SimError::Config(format!("thread pool: {e}")))?
+            .map_err(ConfigError::ThreadPool)?
             .install(work)?,
         None => work()?,
     };
@@ -238,47 +320,80 @@ pub fn write_csv(out: impl Write, rows: &[SweepRow]) -> Result<(), SimError> {
 /// Reads rows written by [`write_csv`] back (for re-plotting): the summary columns and the run
 /// columns the CSV holds; the rest of each configuration is the experiment's paper default.
 ///
+/// Every value is checked as it would be drawn: numbers finite, `detectors` `ideal` or `loop`,
+/// `faulty` in `[0, 1]`, a known experiment and method.
+///
 /// # Errors
-/// [`SimError::Csv`] for unreadable CSV, [`SimError::Config`] for a row that does not parse.
+/// [`SimError::Csv`] for unreadable CSV, [`SimError::Results`] naming the row and column of a
+/// field that does not parse or is out of range.
 pub fn read_csv(input: impl std::io::Read) -> Result<Vec<SweepRow>, SimError> {
     let mut r = csv::Reader::from_reader(input);
     let headers = r.headers()?.clone();
-    let col = |name: &str| {
-        headers
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| SimError::Config(format!("CSV has no column {name:?}")))
-    };
+    let col =
+        |name: &'static str| headers.iter().position(|h| h == name).ok_or(ResultsError::MissingColumn(name));
     let idx: Vec<usize> = CSV_HEADER.iter().map(|h| col(h)).collect::<Result<_, _>>()?;
     let mut rows = Vec::new();
     for (line, rec) in r.records().enumerate() {
-        let rec = rec?;
-        let bad = |what: &str| SimError::Config(format!("CSV row {}: bad {what}", line + 2));
-        let field = |k: usize| rec.get(idx[k]).ok_or_else(|| bad(CSV_HEADER[k]));
-        let num = |k: usize| field(k)?.parse::<f64>().map_err(|_| bad(CSV_HEADER[k]));
-        let int = |k: usize| field(k)?.parse::<u64>().map_err(|_| bad(CSV_HEADER[k]));
-        let experiment: Experiment = field(0)?.parse()?;
-        let method: Method = field(1)?.parse().map_err(|_| bad("method"))?;
-        let narrow = |k: usize| int(k).and_then(|v| u32::try_from(v).map_err(|_| bad(CSV_HEADER[k])));
-        let mut config = RunConfig::paper(experiment, method, narrow(2)?, narrow(11)?, int(3)?);
-        config.params = paper_params(method, &config.grid);
-        config.warmup = narrow(12)?;
-        config.faulty = num(13)?;
-        config.detectors = if field(14)? == "loop" { Detectors::Loop } else { Detectors::Ideal };
-        let summary = RunSummary {
-            ticks: config.ticks.saturating_sub(config.warmup),
-            avg_speed: num(4)?,
-            stopped_fraction: num(5)?,
-            avg_wait: num(6)?,
-            avg_cars: num(7)?,
-            throughput: num(8)?,
-            avg_delay: num(9)?,
-            trips: int(10)?,
-            car_steps: int(15)?,
-        };
-        rows.push(SweepRow { experiment, config, summary });
+        rows.push(read_row(&rec?, &idx, line + 2)?);
     }
     Ok(rows)
+}
+
+/// One record of `results.csv`, row `row` (the header is row 1).
+fn read_row(rec: &csv::StringRecord, idx: &[usize], row: usize) -> Result<SweepRow, ResultsError> {
+    let field = |k: usize| rec.get(idx[k]).unwrap_or("");
+    let bad = |k: usize, expected: &'static str| ResultsError::BadField {
+        row,
+        column: CSV_HEADER[k],
+        value: field(k).to_owned(),
+        expected,
+    };
+    let num = |k: usize| {
+        field(k).parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| bad(k, "a finite number"))
+    };
+    let int = |k: usize| field(k).parse::<u64>().map_err(|_| bad(k, "a whole number"));
+    let narrow = |k: usize| field(k).parse::<u32>().map_err(|_| bad(k, "a whole number below 2^32"));
+    let experiment: Experiment = field(0).parse().map_err(|_| bad(0, "a or b"))?;
+    let method: Method = field(1).parse().map_err(|_| bad(1, "a method name"))?;
+    let mut config = RunConfig::paper(experiment, method, narrow(2)?, narrow(11)?, int(3)?);
+    config.params = paper_params(method, &config.grid);
+    config.warmup = narrow(12)?;
+    config.faulty =
+        num(13).ok().filter(|f| (0.0..=1.0).contains(f)).ok_or_else(|| bad(13, "a fraction in [0, 1]"))?;
+    config.detectors = match field(14) {
+        "ideal" => Detectors::Ideal,
+        "loop" => Detectors::Loop,
+        _ => return Err(bad(14, "ideal or loop")),
+    };
+    let summary = RunSummary {
+        ticks: config.ticks.saturating_sub(config.warmup),
+        avg_speed: num(4)?,
+        stopped_fraction: num(5)?,
+        avg_wait: num(6)?,
+        avg_cars: num(7)?,
+        throughput: num(8)?,
+        avg_delay: num(9)?,
+        trips: int(10)?,
+        car_steps: int(15)?,
+    };
+    Ok(SweepRow { experiment, config, summary })
+}
+
+/// The experiment of rows to plot together: all rows must share it.
+///
+/// # Errors
+/// [`ResultsError::Empty`] for no rows, [`ResultsError::MixedExperiments`] naming the first row
+/// of another experiment.
+pub fn experiment_of(rows: &[SweepRow]) -> Result<Experiment, ResultsError> {
+    let first = rows.first().ok_or(ResultsError::Empty)?.experiment;
+    match rows.iter().position(|r| r.experiment != first) {
+        Some(i) => Err(ResultsError::MixedExperiments {
+            row: i + 2,
+            first: first.name(),
+            found: rows[i].experiment.name(),
+        }),
+        None => Ok(first),
+    }
 }
 
 /// The methods of `rows` in first-seen order.
