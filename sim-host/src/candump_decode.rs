@@ -600,4 +600,34 @@ garbage
         }
         assert!(DbcDecoder::parse("not a dbc").is_err());
     }
+
+    #[test]
+    fn a_start_bit_near_u64_max_is_refused_not_wrapped() {
+        // start_bit + size wraps to 3 in u64: a wrapping check would take it for a signal at bit 3.
+        let start = u64::MAX - 4;
+        let text = SOTL_DBC.replacen(" SG_ CRC : 0|8@1+", &format!(" SG_ CRC : {start}|8@1+"), 1);
+        assert_ne!(text, SOTL_DBC);
+        match DbcDecoder::parse(&text) {
+            Err(DbcError::OutsideFrame { signal, start_bit, size }) => {
+                assert_eq!((signal.as_str(), start_bit, size), ("CRC", start, 8));
+            }
+            other => panic!("accepted or refused for another reason: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_line_that_is_not_utf8_is_counted_and_the_rest_of_the_log_is_decoded() {
+        let good = "(1.000000) vcan0 000#0000000000000000";
+        let mut log = format!("{good}\n").into_bytes();
+        log.extend_from_slice(b"(1.5) vcan0 \xff\x1b[31m#00\n");
+        log.extend_from_slice(format!("{good}\n{good}\n").as_bytes());
+        let dbc = DbcDecoder::sotl().unwrap();
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        let sum = decode_log(&dbc, &log[..], Some(&mut out), &mut err, None).unwrap();
+        assert_eq!(sum.bad_lines, 1);
+        assert_eq!(sum.frames, 3, "the frames after the bad line are decoded too");
+        let err = String::from_utf8(err).unwrap();
+        assert!(err.contains("line 2: not UTF-8"), "{err}");
+        assert!(!err.contains('\u{1b}'), "a control character printed raw: {err}");
+    }
 }
