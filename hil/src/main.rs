@@ -84,13 +84,23 @@ fn run(
     verdicts_path: Option<&PathBuf>,
     files: &[PathBuf],
 ) -> Result<bool> {
+    // Everything that would fail after minutes of running is checked before the first scenario.
     if let Some(dir) = &options.log_dir {
-        std::fs::create_dir_all(dir).with_context(|| format!("create {}", dir.display()))?;
+        std::fs::create_dir_all(dir).with_context(|| format!("--log {}: cannot create", dir.display()))?;
     }
+    if let Some(p) = junit_path {
+        suite::check_writable("--junit", p)?;
+    }
+    if let Some(p) = verdicts_path {
+        suite::check_writable("--verdicts", p)?;
+    }
+    suite::check_device(device, options)?;
+    let loaded: Vec<_> = files.iter().map(|path| (path, Scenario::load(path))).collect();
+    suite::unique_names(loaded.iter().filter_map(|(p, s)| Some((p.as_path(), s.as_ref().ok()?))))?;
     let mut results = Vec::new();
-    for path in files {
-        let result = match Scenario::load(path) {
-            Ok(s) => suite::run_scenario(&s, device, options),
+    for (path, scenario) in &loaded {
+        let result = match scenario {
+            Ok(s) => suite::run_scenario(s, device, options),
             Err(e) => suite::load_failure(path, &e.to_string()),
         };
         print!("{}", terminal::scenario(&result));
@@ -99,10 +109,11 @@ fn run(
     let name = device.to_string();
     if let Some(p) = junit_path {
         std::fs::write(p, junit::render("sotl-hil", &name, &results))
-            .with_context(|| format!("write {}", p.display()))?;
+            .with_context(|| format!("--junit {}", p.display()))?;
     }
     if let Some(p) = verdicts_path {
-        std::fs::write(p, verdicts::render(&results)).with_context(|| format!("write {}", p.display()))?;
+        std::fs::write(p, verdicts::render(&results))
+            .with_context(|| format!("--verdicts {}", p.display()))?;
     }
     print!("{}", terminal::summary(&name, &results));
     Ok(results.iter().all(|r| r.verdict().ok()))
@@ -136,12 +147,19 @@ fn main() -> ExitCode {
             run(&device, &options, junit.as_ref(), verdicts.as_ref(), &scenarios)
         }
         Cmd::Check { scenarios } => {
+            let loaded: Vec<_> = scenarios.iter().map(|path| (path, Scenario::load(path))).collect();
             let mut ok = true;
-            for path in &scenarios {
-                match Scenario::load(path) {
+            if let Err(e) =
+                suite::unique_names(loaded.iter().filter_map(|(p, s)| Some((p.as_path(), s.as_ref().ok()?))))
+            {
+                ok = false;
+                println!("FAIL {e}");
+            }
+            for (path, scenario) in &loaded {
+                match scenario {
                     Ok(s) => println!(
                         "ok   {}: {} ticks, {} expectations, node {}{}",
-                        path.display(),
+                        terminal::printable(&path.display().to_string()),
                         s.run.ticks,
                         s.expectations.len(),
                         s.node.args.join(" "),
@@ -149,7 +167,7 @@ fn main() -> ExitCode {
                     ),
                     Err(e) => {
                         ok = false;
-                        println!("FAIL {}: {e}", path.display());
+                        println!("FAIL {}", terminal::printable(&format!("{}: {e}", path.display())));
                     }
                 }
             }
@@ -168,7 +186,7 @@ fn main() -> ExitCode {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::FAILURE,
         Err(e) => {
-            eprintln!("sotl-hil: {e:#}");
+            eprintln!("sotl-hil: {}", terminal::printable(&format!("{e:#}")));
             ExitCode::from(2)
         }
     }

@@ -29,7 +29,7 @@ pub struct Served {
 /// [`DeviceError`] when the link fails, the node refuses the configuration, or the bus stays
 /// idle for `idle`.
 pub fn serve(link: &mut dyn CanLink, config: &NodeConfig, idle: Duration) -> Result<Served, DeviceError> {
-    let mut node = Node::new(config).map_err(|e| DeviceError::Config(e.to_string()))?;
+    let mut node = Node::new(config)?;
     let mut served = Served { received: 0, sent: 0 };
     let ms = |d: Duration| u32::try_from(d.as_millis()).unwrap_or(u32::MAX);
     let mut last_frame = link.now();

@@ -71,6 +71,91 @@ impl std::fmt::Display for DeviceSpec {
     }
 }
 
+/// Why a set of scenarios cannot be run together.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SuiteError {
+    /// Two scenarios with one name: their verdict lines and JUnit cases could not be told apart.
+    #[error("scenario name {name:?} used by both {} and {}", first.display(), second.display())]
+    DuplicateName {
+        /// The name.
+        name: String,
+        /// The first file.
+        first: PathBuf,
+        /// The second file.
+        second: PathBuf,
+    },
+    /// An SLCAN device path that does not exist, with no boot command to create it.
+    #[error("--device slcan:{}: no such socket or serial device (and no --boot to create it)", path.display())]
+    NoSlcanDevice {
+        /// The path.
+        path: PathBuf,
+    },
+    /// An output path that cannot be written; checked before any scenario runs.
+    #[error("{flag} {}: cannot be written: {source}", path.display())]
+    Unwritable {
+        /// The flag.
+        flag: &'static str,
+        /// The path.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// Checks that no two of `scenarios` (each with its file) share a name.
+///
+/// # Errors
+/// [`SuiteError::DuplicateName`] naming both files.
+pub fn unique_names<'a>(
+    scenarios: impl IntoIterator<Item = (&'a Path, &'a Scenario)>,
+) -> Result<(), SuiteError> {
+    let mut seen: std::collections::HashMap<&str, &Path> = std::collections::HashMap::new();
+    for (path, s) in scenarios {
+        if let Some(first) = seen.insert(&s.name, path) {
+            return Err(SuiteError::DuplicateName {
+                name: s.name.clone(),
+                first: first.to_owned(),
+                second: path.to_owned(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks, before any scenario runs, what would otherwise fail on every one of them: an SLCAN
+/// path that does not exist when no boot command creates it.
+///
+/// # Errors
+/// [`SuiteError::NoSlcanDevice`].
+pub fn check_device(spec: &DeviceSpec, options: &Options) -> Result<(), SuiteError> {
+    match spec {
+        DeviceSpec::Slcan(path) if options.boot.is_none() && std::fs::symlink_metadata(path).is_err() => {
+            Err(SuiteError::NoSlcanDevice { path: path.clone() })
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Checks that the file `path` can be written, without changing it (opened for appending,
+/// removed again when it did not exist).
+///
+/// # Errors
+/// [`SuiteError::Unwritable`] naming `flag` and `path`.
+pub fn check_writable(flag: &'static str, path: &Path) -> Result<(), SuiteError> {
+    let unwritable = |source| SuiteError::Unwritable { flag, path: path.to_owned(), source };
+    if path.is_dir() {
+        return Err(unwritable(std::io::Error::new(std::io::ErrorKind::IsADirectory, "is a directory")));
+    }
+    let existed = path.exists();
+    std::fs::OpenOptions::new().append(true).create(true).open(path).map_err(unwritable)?;
+    if !existed {
+        std::fs::remove_file(path).map_err(unwritable)?;
+    }
+    Ok(())
+}
+
 /// Options of a suite run.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
@@ -83,7 +168,8 @@ pub struct Options {
 fn open(spec: &DeviceSpec, s: &Scenario) -> Result<Box<dyn Device>, DeviceError> {
     Ok(match spec {
         DeviceSpec::InProcess => Box::new(InProcess::new(&s.node.config)?),
-        DeviceSpec::Slcan(path) => Box::new(Slcan::open(path, CONNECT_TIMEOUT)?),
+        // Without a boot command nothing will create the socket: a missing one fails at once.
+        DeviceSpec::Slcan(path) => Box::new(Slcan::open(path, Duration::ZERO)?),
         DeviceSpec::SocketCan(iface) => Box::new(SocketCanDevice::open(iface)?),
     })
 }

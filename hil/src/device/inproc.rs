@@ -24,7 +24,10 @@ pub const LOCAL_TICK_MS: u32 = 100;
 #[derive(Debug)]
 pub struct InProcess {
     node: Box<Node>,
-    now_ms: u32,
+    /// Virtual time since the start, ms: a `u64` that never wraps, so that the harness's
+    /// deadlines always come; the node is handed its low 32 bits, the board's millisecond
+    /// counter, which wraps as on the board.
+    now_ms: u64,
     out: VecDeque<CanFrame>,
 }
 
@@ -34,14 +37,30 @@ impl InProcess {
     /// # Errors
     /// [`DeviceError::Config`] when the node refuses the configuration.
     pub fn new(config: &NodeConfig) -> Result<InProcess, DeviceError> {
-        let node = Node::new(config).map_err(|e| DeviceError::Config(e.to_string()))?;
+        let node = Node::new(config)?;
         Ok(InProcess { node: Box::new(node), now_ms: 0, out: VecDeque::new() })
+    }
+
+    /// The node's clock: the board's `u32` millisecond counter (wrapping at 49.7 days).
+    fn node_ms(&self) -> u32 {
+        self.now_ms as u32
     }
 
     fn drain(&mut self) {
         while let Some(f) = self.node.poll_transmit() {
             self.out.push_back(f);
         }
+    }
+
+    /// A fresh node with `config` whose clock starts at `start_ms` of virtual time (to test
+    /// runs across the `u32` millisecond wrap).
+    ///
+    /// # Errors
+    /// [`DeviceError::Config`] when the node refuses the configuration.
+    pub fn starting_at(config: &NodeConfig, start_ms: u64) -> Result<InProcess, DeviceError> {
+        let mut d = InProcess::new(config)?;
+        d.now_ms = start_ms;
+        Ok(d)
     }
 
     /// The node (for tests).
@@ -57,13 +76,13 @@ impl Device for InProcess {
     }
 
     fn send(&mut self, frame: &CanFrame) -> Result<(), DeviceError> {
-        let _ = self.node.receive(self.now_ms, frame, PerGroup::default);
+        let _ = self.node.receive(self.node_ms(), frame, PerGroup::default);
         self.drain();
         Ok(())
     }
 
     fn recv(&mut self, timeout: Duration) -> Result<Option<CanFrame>, DeviceError> {
-        let budget = u32::try_from(timeout.as_millis()).unwrap_or(u32::MAX);
+        let budget = u64::try_from(timeout.as_millis()).unwrap_or(u64::MAX);
         let mut waited = 0;
         loop {
             if let Some(f) = self.out.pop_front() {
@@ -72,10 +91,10 @@ impl Device for InProcess {
             if waited >= budget {
                 return Ok(None);
             }
-            self.now_ms = self.now_ms.wrapping_add(1);
+            self.now_ms += 1;
             waited += 1;
-            let _ = self.node.poll(self.now_ms);
-            if self.now_ms.is_multiple_of(LOCAL_TICK_MS) {
+            let _ = self.node.poll(self.node_ms());
+            if self.now_ms.is_multiple_of(u64::from(LOCAL_TICK_MS)) {
                 let _ = self.node.local_tick(PerGroup::default);
             }
             self.drain();
@@ -83,6 +102,6 @@ impl Device for InProcess {
     }
 
     fn now(&self) -> Duration {
-        Duration::from_millis(u64::from(self.now_ms))
+        Duration::from_millis(self.now_ms)
     }
 }

@@ -33,14 +33,19 @@ pub enum DeviceError {
     #[error("the device closed the link")]
     Closed,
     /// The adapter did not acknowledge a command.
-    #[error("adapter did not acknowledge {0}")]
-    Handshake(String),
+    #[error("adapter did not acknowledge {command:?} ({})", if *refused { "BEL" } else { "no answer in 5 s" })]
+    Handshake {
+        /// The command.
+        command: sotl_protocol::slcan::Command,
+        /// True when it answered BEL, false when it did not answer.
+        refused: bool,
+    },
     /// A SocketCAN error.
     #[error("SocketCAN: {0}")]
-    SocketCan(String),
+    SocketCan(#[from] sotl_bus::SocketCanError),
     /// The node refused its configuration (in-process).
     #[error("node configuration refused: {0}")]
-    Config(String),
+    Config(#[from] sotl_board_node::control::CoreError),
 }
 
 /// A device under test, seen from the master's side of the bus.

@@ -139,13 +139,13 @@ impl Slcan {
             let left = deadline.saturating_duration_since(Instant::now());
             match self.events.recv_timeout(left) {
                 Ok(Event::Ack) => return Ok(()),
-                Ok(Event::Nack) => return Err(DeviceError::Handshake(format!("{cmd:?} (BEL)"))),
+                Ok(Event::Nack) => return Err(DeviceError::Handshake { command: cmd, refused: true }),
                 Ok(Event::BadLine) => self.bad_lines += 1,
                 Ok(Event::Frame(_)) => {}
                 Ok(Event::Closed) | Err(RecvTimeoutError::Disconnected) => return Err(DeviceError::Closed),
                 Ok(Event::Failed(e)) => return Err(DeviceError::Io(e)),
                 Err(RecvTimeoutError::Timeout) => {
-                    return Err(DeviceError::Handshake(format!("{cmd:?} (no answer in 5 s)")));
+                    return Err(DeviceError::Handshake { command: cmd, refused: false });
                 }
             }
         }

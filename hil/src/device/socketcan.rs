@@ -44,7 +44,7 @@ impl SocketCanLink {
     /// # Errors
     /// [`DeviceError::SocketCan`] when the interface cannot be opened.
     pub fn open(interface: &str) -> Result<SocketCanLink, DeviceError> {
-        let mut socket = SocketCan::open(interface).map_err(|e| DeviceError::SocketCan(e.to_string()))?;
+        let mut socket = SocketCan::open(interface)?;
         socket.set_write_timeout(Duration::from_millis(500));
         Ok(SocketCanLink { socket, epoch: Instant::now() })
     }
@@ -56,12 +56,11 @@ impl CanLink for SocketCanLink {
     }
 
     fn transmit(&mut self, frame: &CanFrame) -> Result<(), DeviceError> {
-        embedded_can::blocking::Can::transmit(&mut self.socket, frame)
-            .map_err(|e| DeviceError::SocketCan(e.to_string()))
+        Ok(embedded_can::blocking::Can::transmit(&mut self.socket, frame)?)
     }
 
     fn receive_timeout(&mut self, timeout: Duration) -> Result<Option<CanFrame>, DeviceError> {
-        self.socket.receive_timeout(timeout).map_err(|e| DeviceError::SocketCan(e.to_string()))
+        Ok(self.socket.receive_timeout(timeout)?)
     }
 
     fn now(&self) -> Duration {
@@ -163,7 +162,9 @@ pub(crate) mod tests {
 
         fn transmit(&mut self, frame: &CanFrame) -> Result<(), DeviceError> {
             use embedded_can::nb::Can;
-            self.harness.transmit(frame).map_err(|e| DeviceError::SocketCan(format!("{e:?}")))?;
+            self.harness
+                .transmit(frame)
+                .map_err(|e| DeviceError::Io(std::io::Error::other(format!("virtual bus: {e:?}"))))?;
             Ok(())
         }
 

@@ -7,7 +7,16 @@ use std::fmt::Write as _;
 
 use super::{ScenarioResult, Verdict};
 
-/// XML text and attribute escaping.
+/// True for a character XML 1.0 allows in a document (`Char`: tab, newline, carriage return,
+/// U+0020..=U+D7FF, U+E000..=U+FFFD, U+10000 and up); U+FFFE, U+FFFF and the other controls are
+/// forbidden, even as character references.
+#[must_use]
+pub const fn xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..)
+}
+
+/// XML text and attribute escaping; a character XML 1.0 forbids is written as the visible text
+/// `\u{XXXX}`, so the document stays well-formed and the report still shows it was there.
 #[must_use]
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
@@ -18,7 +27,9 @@ pub fn escape(s: &str) -> String {
             '>' => out.push_str("&gt;"),
             '"' => out.push_str("&quot;"),
             '\'' => out.push_str("&apos;"),
-            c if (c as u32) < 0x20 && !matches!(c, '\n' | '\t' | '\r') => {}
+            c if !xml_char(c) => {
+                let _ = write!(out, "\\u{{{:04X}}}", u32::from(c));
+            }
             c => out.push(c),
         }
     }

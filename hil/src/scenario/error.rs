@@ -8,7 +8,7 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{path}: cannot read: {source}")]
+    #[error("{}: cannot read: {source}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -86,7 +86,26 @@ pub enum ScenarioError {
         /// What is wrong.
         why: String,
     },
+    /// A node argument the node's own parser refuses (`sotl_board_node::args`).
+    #[error("node configuration refused: {arg}: {source}")]
+    NodeArgument {
+        /// The `key=value` argument.
+        arg: String,
+        /// The parser's reason.
+        #[source]
+        source: sotl_board_node::args::ArgError,
+    },
     /// The node refuses the configuration (the firmware's own validation).
     #[error("node configuration refused: {0}")]
-    Config(String),
+    Config(#[from] sotl_board_node::control::CoreError),
+    /// A scenario or expectation name that reports could not show as written.
+    #[error("{key} {name:?}: {why}")]
+    BadName {
+        /// The key (`name`, `expect.name`).
+        key: &'static str,
+        /// The name written.
+        name: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
 }

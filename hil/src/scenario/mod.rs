@@ -26,6 +26,11 @@ use span::Span;
 /// The longest run a scenario may ask for (the plan holds one entry per tick).
 pub const MAX_TICKS: u32 = 1_000_000;
 
+/// The longest tick (`run.tick_ms`) and reply wait (`run.reply_timeout_ms`) a scenario may ask
+/// for, ms: one minute, so that a run's device time stays far inside a `u64` of milliseconds
+/// and a wall-clock device never waits longer than that for one tick.
+pub const MAX_TICK_MS: u32 = 60_000;
+
 /// Where the node's detector data comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Input {
@@ -171,10 +176,10 @@ fn node_spec(n: &file::NodeTable) -> Result<NodeSpec, ScenarioError> {
         why: format!("id {} is not a node address 1..=127", n.id),
     })?;
     let args = node_args(n, what)?;
-    let config = sotl_board_node::args::parse(args.iter().map(String::as_str)).map_err(|(i, e)| {
-        ScenarioError::Config(format!("{}: {e}", args.get(i).map_or("?", String::as_str)))
+    let config = sotl_board_node::args::parse(args.iter().map(String::as_str)).map_err(|(i, source)| {
+        ScenarioError::NodeArgument { arg: args.get(i).cloned().unwrap_or_default(), source }
     })?;
-    Node::new(&config).map_err(|e| ScenarioError::Config(e.to_string()))?;
+    Node::new(&config)?;
     let input =
         if config.detectors == DetectorSource::DetectorCounts { Input::Counts } else { Input::Presence };
     Ok(NodeSpec { id, method, input, args, config })
@@ -221,263 +226,21 @@ impl Scenario {
     }
 
     fn from_file(f: File, default_name: &str) -> Result<Scenario, ScenarioError> {
-        let must_fail = match f.harness_check.as_deref() {
-            None => false,
-            Some("must-fail") => true,
-            Some(other) => {
-                return Err(ScenarioError::UnknownName {
-                    what: "harness_check".to_owned(),
-                    key: "harness_check",
-                    value: other.to_owned(),
-                    known: "must-fail",
-                });
-            }
+        let must_fail = harness_check(f.harness_check.as_deref())?;
+        let name = match f.name.clone() {
+            Some(n) => checked_name("name", n)?,
+            None => default_name.to_owned(),
         };
         let node = node_spec(&f.node)?;
-        let ticks = f.run.ticks;
-        if !(1..=MAX_TICKS).contains(&ticks) {
-            return Err(ScenarioError::Invalid {
-                what: "[run]".to_owned(),
-                why: format!("ticks must be 1..={MAX_TICKS}, not {ticks}"),
-            });
-        }
-        let detector_timeout = node.config.detector_timeout_ms;
-        let run = RunSpec {
-            ticks,
-            tick_ms: f.run.tick_ms.unwrap_or(100),
-            reply_timeout_ms: f.run.reply_timeout_ms.unwrap_or(detector_timeout.saturating_add(3000)),
-        };
-        if run.reply_timeout_ms <= detector_timeout {
-            return Err(ScenarioError::Invalid {
-                what: "[run]".to_owned(),
-                why: format!(
-                    "reply_timeout_ms {} must exceed the node's detector_timeout_ms {detector_timeout}",
-                    run.reply_timeout_ms
-                ),
-            });
-        }
-        let mut plan = vec![TickPlan::default(); ticks as usize];
-
-        // Detector timeline.
-        match node.input {
-            Input::Presence if !f.counts.is_empty() => {
-                return Err(ScenarioError::Invalid {
-                    what: "[[counts]]".to_owned(),
-                    why: "zone counts need node.input = \"counts\"".to_owned(),
-                });
-            }
-            Input::Counts if !f.presence.is_empty() => {
-                return Err(ScenarioError::Invalid {
-                    what: "[[presence]]".to_owned(),
-                    why: "loop presence needs node.input = \"presence\"".to_owned(),
-                });
-            }
-            _ => {}
-        }
-        let mut spans = Vec::new();
-        for (i, p) in f.presence.iter().enumerate() {
-            let what = format!("presence #{} ({} {})", i + 1, p.approach, p.loop_);
-            let g = names::group(&what, &p.approach)?;
-            let k = names::loop_kind(&what, &p.loop_)?;
-            let span = Span::compile(&p.span(), ticks, &what)?;
-            for (t, tp) in plan.iter_mut().enumerate() {
-                if span.contains(t as u32) {
-                    set_bit(&mut tp.presence, g, k, true);
-                }
-            }
-            spans.push(((g, k), what, span));
-        }
-        no_overlaps_by(&spans)?;
-        let mut spans = Vec::new();
-        for (i, c) in f.counts.iter().enumerate() {
-            let what = format!("counts #{} ({})", i + 1, c.approach);
-            let g = names::group(&what, &c.approach)?;
-            let span = Span::compile(&c.span(), ticks, &what)?;
-            let z = ZoneCounts::saturating(c.approaching, c.near, c.stopped);
-            if (z.approaching(), z.near(), z.stopped()) != (c.approaching, c.near, c.stopped) {
-                return Err(ScenarioError::Invalid {
-                    what,
-                    why: format!(
-                        "counts above the wire's range (approaching and stopped <= {}, near <= {})",
-                        ZoneCounts::MAX_APPROACHING,
-                        ZoneCounts::MAX_NEAR
-                    ),
-                });
-            }
-            for (t, tp) in plan.iter_mut().enumerate() {
-                if span.contains(t as u32)
-                    && let Some(slot) = tp.counts.get_mut(g.index())
-                {
-                    *slot = z;
-                }
-            }
-            spans.push((g, what, span));
-        }
-        no_overlaps_by(&spans)?;
-
-        // Faults.
-        let mut fault_spans: Vec<(String, String, Span)> = Vec::new();
-        for (i, fault) in f.fault.iter().enumerate() {
-            let what = format!("fault #{} ({})", i + 1, fault.kind);
-            let span = Span::compile(&fault.span(), ticks, &what)?;
-            let invalid = |why: &str| ScenarioError::Invalid { what: what.clone(), why: why.to_owned() };
-            let needs_presence = |tp: &str| {
-                if node.input == Input::Presence {
-                    Ok(())
-                } else {
-                    Err(invalid(&format!("{tp} needs node.input = \"presence\" (a loop-detector card)")))
-                }
-            };
-            let target = || -> Result<(Group, LoopKind), ScenarioError> {
-                let a = fault
-                    .approach
-                    .as_deref()
-                    .ok_or(ScenarioError::Missing { what: what.clone(), key: "approach" })?;
-                let l = fault
-                    .loop_
-                    .as_deref()
-                    .ok_or(ScenarioError::Missing { what: what.clone(), key: "loop" })?;
-                Ok((names::group(&what, a)?, names::loop_kind(&what, l)?))
-            };
-            let no_target = || {
-                if fault.approach.is_some() || fault.loop_.is_some() {
-                    Err(invalid("approach/loop do not apply to this kind"))
-                } else {
-                    Ok(())
-                }
-            };
-            let stream = || -> Result<Stream, ScenarioError> {
-                match fault.frame.as_deref() {
-                    Some("sync") => Ok(Stream::Sync),
-                    Some("detector") => Ok(Stream::Detector),
-                    Some(other) => Err(ScenarioError::UnknownName {
-                        what: what.clone(),
-                        key: "frame",
-                        value: other.to_owned(),
-                        known: "sync, detector",
-                    }),
-                    None => Err(ScenarioError::Missing { what: what.clone(), key: "frame" }),
-                }
-            };
-            if fault.frame.is_some() && !matches!(fault.kind.as_str(), "corrupt-crc" | "replay") {
-                return Err(invalid("frame applies to corrupt-crc and replay only"));
-            }
-            if fault.age.is_some() && fault.kind != "replay" {
-                return Err(invalid("age applies to replay only"));
-            }
-            let ticks_of = |span: &Span| (0..ticks).filter(|&t| span.contains(t)).collect::<Vec<_>>();
-            let key = match fault.kind.as_str() {
-                "stuck-on" | "chatter" | "loop-fault" => {
-                    needs_presence(&fault.kind)?;
-                    let (g, k) = target()?;
-                    for t in ticks_of(&span) {
-                        let tp = &mut plan[t as usize];
-                        match fault.kind.as_str() {
-                            "stuck-on" => set_bit(&mut tp.presence, g, k, true),
-                            "chatter" => {
-                                let first =
-                                    span.ranges().iter().find(|r| r.contains(&t)).map_or(t, |r| r.start);
-                                set_bit(&mut tp.presence, g, k, (t - first) % 2 == 0);
-                            }
-                            _ => set_bit(&mut tp.loop_fault, g, k, true),
-                        }
-                    }
-                    format!(
-                        "{} {g:?} {k:?}",
-                        if fault.kind == "loop-fault" { "loop-fault" } else { "presence" }
-                    )
-                }
-                "card-fault" => {
-                    needs_presence("card-fault")?;
-                    no_target()?;
-                    for t in ticks_of(&span) {
-                        plan[t as usize].card_fault = true;
-                    }
-                    "card-fault".to_owned()
-                }
-                "missing-detector" | "bus-silence" | "malformed" => {
-                    no_target()?;
-                    for t in ticks_of(&span) {
-                        let tp = &mut plan[t as usize];
-                        match fault.kind.as_str() {
-                            "missing-detector" => tp.withhold_detector = true,
-                            "bus-silence" => tp.silent = true,
-                            _ => tp.malformed = true,
-                        }
-                    }
-                    if fault.kind == "bus-silence" && span.contains(ticks - 1) {
-                        return Err(invalid(
-                            "a bus silence must end before the last tick (its sync ends the run)",
-                        ));
-                    }
-                    fault.kind.clone()
-                }
-                "corrupt-crc" | "replay" => {
-                    no_target()?;
-                    let s = stream()?;
-                    let age = if fault.kind == "replay" {
-                        let age = fault.age.unwrap_or(1);
-                        if !(1..=15).contains(&age) {
-                            return Err(invalid("age must be 1..=15 frames"));
-                        }
-                        Some(age)
-                    } else {
-                        None
-                    };
-                    for t in ticks_of(&span) {
-                        if age.is_some_and(|a| a > t) {
-                            return Err(invalid(&format!("tick {t}: fewer than age frames sent before it")));
-                        }
-                        let tp = &mut plan[t as usize];
-                        match (s, age) {
-                            (Stream::Sync, None) => tp.corrupt_sync = true,
-                            (Stream::Detector, None) => tp.corrupt_detector = true,
-                            (Stream::Sync, a) => tp.replay_sync = a,
-                            (Stream::Detector, a) => tp.replay_detector = a,
-                        }
-                    }
-                    format!("{} {s:?}", fault.kind)
-                }
-                other => {
-                    return Err(ScenarioError::UnknownName {
-                        what,
-                        key: "kind",
-                        value: other.to_owned(),
-                        known: "stuck-on, chatter, card-fault, loop-fault, missing-detector, bus-silence, \
-                                corrupt-crc, replay, malformed",
-                    });
-                }
-            };
-            fault_spans.push((key, what, span));
-        }
-        no_overlaps_by(&fault_spans)?;
-        // Expectations.
-        let mut expectations = Vec::with_capacity(f.expect.len());
-        let mut per_kind = std::collections::BTreeMap::<String, usize>::new();
-        for (i, e) in f.expect.iter().enumerate() {
-            let check = expect::compile(i, e, ticks, &node.config)?;
-            let n = per_kind.entry(e.kind.clone()).or_default();
-            *n += 1;
-            let name = e.name.clone().unwrap_or_else(|| format!("{} #{n}", e.kind));
-            if expectations.iter().any(|x: &Expectation| x.name == name) {
-                return Err(ScenarioError::Invalid {
-                    what: format!("expect #{} ({})", i + 1, e.kind),
-                    why: format!("name {name:?} used twice"),
-                });
-            }
-            if e.deliberately_wrong && !must_fail {
-                return Err(ScenarioError::Invalid {
-                    what: format!("expect #{} ({})", i + 1, e.kind),
-                    why: "deliberately_wrong needs harness_check = \"must-fail\"".to_owned(),
-                });
-            }
-            expectations.push(Expectation { name, deliberately_wrong: e.deliberately_wrong, check });
-        }
-        if expectations.is_empty() {
-            return Err(ScenarioError::Missing { what: "scenario".to_owned(), key: "expect" });
-        }
+        let run = run_spec(&f.run, &node)?;
+        let mut plan = vec![TickPlan::default(); run.ticks as usize];
+        input_tables_fit(&f, node.input)?;
+        presence_table(&f.presence, &mut plan)?;
+        counts_table(&f.counts, &mut plan)?;
+        fault_table(&f.fault, node.input, &mut plan)?;
+        let expectations = expect_table(&f.expect, run.ticks, &node.config, must_fail)?;
         Ok(Scenario {
-            name: f.name.unwrap_or_else(|| default_name.to_owned()),
+            name,
             description: f.description.unwrap_or_default(),
             must_fail,
             node,
@@ -486,6 +249,347 @@ impl Scenario {
             expectations,
         })
     }
+}
+
+/// `harness_check`: absent, or `must-fail`.
+fn harness_check(value: Option<&str>) -> Result<bool, ScenarioError> {
+    match value {
+        None => Ok(false),
+        Some("must-fail") => Ok(true),
+        Some(other) => Err(ScenarioError::UnknownName {
+            what: "harness_check".to_owned(),
+            key: "harness_check",
+            value: other.to_owned(),
+            known: "must-fail",
+        }),
+    }
+}
+
+/// A name that reports can show: not empty, no control character and none of the characters
+/// XML 1.0 forbids (so verdict lines, the terminal and JUnit show it as written).
+fn checked_name(key: &'static str, name: String) -> Result<String, ScenarioError> {
+    if name.trim().is_empty() {
+        return Err(ScenarioError::BadName { key, name, why: "it is empty" });
+    }
+    if name.chars().any(|c| c.is_control() || !crate::report::junit::xml_char(c)) {
+        return Err(ScenarioError::BadName {
+            key,
+            name,
+            why: "it holds a control character or one XML 1.0 forbids",
+        });
+    }
+    Ok(name)
+}
+
+/// `[run]`: length and timing, each within its bound.
+fn run_spec(r: &file::RunTable, node: &NodeSpec) -> Result<RunSpec, ScenarioError> {
+    let invalid = |why: String| ScenarioError::Invalid { what: "[run]".to_owned(), why };
+    if !(1..=MAX_TICKS).contains(&r.ticks) {
+        return Err(invalid(format!("ticks must be 1..={MAX_TICKS}, not {}", r.ticks)));
+    }
+    let detector_timeout = node.config.detector_timeout_ms;
+    let run = RunSpec {
+        ticks: r.ticks,
+        tick_ms: r.tick_ms.unwrap_or(100),
+        reply_timeout_ms: r.reply_timeout_ms.unwrap_or(detector_timeout.saturating_add(3000)),
+    };
+    if !(1..=MAX_TICK_MS).contains(&run.tick_ms) {
+        return Err(invalid(format!("tick_ms must be 1..={MAX_TICK_MS}, not {}", run.tick_ms)));
+    }
+    if run.reply_timeout_ms > MAX_TICK_MS {
+        return Err(invalid(format!(
+            "reply_timeout_ms must be at most {MAX_TICK_MS}, not {}",
+            run.reply_timeout_ms
+        )));
+    }
+    if run.reply_timeout_ms <= detector_timeout {
+        return Err(invalid(format!(
+            "reply_timeout_ms {} must exceed the node's detector_timeout_ms {detector_timeout}",
+            run.reply_timeout_ms
+        )));
+    }
+    Ok(run)
+}
+
+/// `[[presence]]` needs a loop-detector node, `[[counts]]` a zone-count one.
+fn input_tables_fit(f: &File, input: Input) -> Result<(), ScenarioError> {
+    match input {
+        Input::Presence if !f.counts.is_empty() => Err(ScenarioError::Invalid {
+            what: "[[counts]]".to_owned(),
+            why: "zone counts need node.input = \"counts\"".to_owned(),
+        }),
+        Input::Counts if !f.presence.is_empty() => Err(ScenarioError::Invalid {
+            what: "[[presence]]".to_owned(),
+            why: "loop presence needs node.input = \"presence\"".to_owned(),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// `[[presence]]`: loop occupancy over spans, no two spans of one loop overlapping.
+fn presence_table(tables: &[file::PresenceItem], plan: &mut [TickPlan]) -> Result<(), ScenarioError> {
+    let ticks = plan_ticks(plan);
+    let mut spans = Vec::new();
+    for (i, p) in tables.iter().enumerate() {
+        let what = format!("presence #{} ({} {})", i + 1, p.approach, p.loop_);
+        let g = names::group(&what, &p.approach)?;
+        let k = names::loop_kind(&what, &p.loop_)?;
+        let span = Span::compile(&p.span(), ticks, &what)?;
+        for (t, tp) in plan.iter_mut().enumerate() {
+            if span.contains(t as u32) {
+                set_bit(&mut tp.presence, g, k, true);
+            }
+        }
+        spans.push(((g, k), what, span));
+    }
+    no_overlaps_by(&spans)
+}
+
+/// `[[counts]]`: zone counts over spans, within the wire's range, no two spans of one approach
+/// overlapping.
+fn counts_table(tables: &[file::CountsItem], plan: &mut [TickPlan]) -> Result<(), ScenarioError> {
+    let ticks = plan_ticks(plan);
+    let mut spans = Vec::new();
+    for (i, c) in tables.iter().enumerate() {
+        let what = format!("counts #{} ({})", i + 1, c.approach);
+        let g = names::group(&what, &c.approach)?;
+        let span = Span::compile(&c.span(), ticks, &what)?;
+        let z = ZoneCounts::saturating(c.approaching, c.near, c.stopped);
+        if (z.approaching(), z.near(), z.stopped()) != (c.approaching, c.near, c.stopped) {
+            return Err(ScenarioError::Invalid {
+                what,
+                why: format!(
+                    "counts above the wire's range (approaching and stopped <= {}, near <= {})",
+                    ZoneCounts::MAX_APPROACHING,
+                    ZoneCounts::MAX_NEAR
+                ),
+            });
+        }
+        for (t, tp) in plan.iter_mut().enumerate() {
+            if span.contains(t as u32)
+                && let Some(slot) = tp.counts.get_mut(g.index())
+            {
+                *slot = z;
+            }
+        }
+        spans.push((g, what, span));
+    }
+    no_overlaps_by(&spans)
+}
+
+/// The run's length, from its plan (one entry per tick, at most [`MAX_TICKS`]).
+fn plan_ticks(plan: &[TickPlan]) -> u32 {
+    u32::try_from(plan.len()).unwrap_or(MAX_TICKS)
+}
+
+/// `[[fault]]`: every fault applied to the plan, no two faults of one key overlapping.
+fn fault_table(faults: &[file::FaultItem], input: Input, plan: &mut [TickPlan]) -> Result<(), ScenarioError> {
+    let mut spans: Vec<(String, String, Span)> = Vec::new();
+    for (i, fault) in faults.iter().enumerate() {
+        let what = format!("fault #{} ({})", i + 1, fault.kind);
+        let span = Span::compile(&fault.span(), plan_ticks(plan), &what)?;
+        let f = FaultContext { fault, what: &what, span: &span, input };
+        f.keys_fit_kind()?;
+        let key = match fault.kind.as_str() {
+            "stuck-on" | "chatter" | "loop-fault" => f.loop_signal(plan)?,
+            "card-fault" => f.card_fault(plan)?,
+            "missing-detector" | "bus-silence" | "malformed" => f.frame_withheld_or_malformed(plan)?,
+            "corrupt-crc" | "replay" => f.frame_injected(plan)?,
+            other => {
+                return Err(ScenarioError::UnknownName {
+                    what,
+                    key: "kind",
+                    value: other.to_owned(),
+                    known: "stuck-on, chatter, card-fault, loop-fault, missing-detector, bus-silence, \
+                            corrupt-crc, replay, malformed",
+                });
+            }
+        };
+        spans.push((key, what, span));
+    }
+    no_overlaps_by(&spans)
+}
+
+/// One `[[fault]]` table being compiled: the table, its label, its span, the node's input.
+struct FaultContext<'a> {
+    fault: &'a file::FaultItem,
+    what: &'a str,
+    span: &'a Span,
+    input: Input,
+}
+
+impl FaultContext<'_> {
+    fn invalid(&self, why: &str) -> ScenarioError {
+        ScenarioError::Invalid { what: self.what.to_owned(), why: why.to_owned() }
+    }
+
+    /// The ticks the fault covers.
+    fn ticks(&self, plan: &[TickPlan]) -> Vec<u32> {
+        (0..plan_ticks(plan)).filter(|&t| self.span.contains(t)).collect()
+    }
+
+    /// `frame` and `age` only where the kind takes them.
+    fn keys_fit_kind(&self) -> Result<(), ScenarioError> {
+        let kind = self.fault.kind.as_str();
+        if self.fault.frame.is_some() && !matches!(kind, "corrupt-crc" | "replay") {
+            return Err(self.invalid("frame applies to corrupt-crc and replay only"));
+        }
+        if self.fault.age.is_some() && kind != "replay" {
+            return Err(self.invalid("age applies to replay only"));
+        }
+        Ok(())
+    }
+
+    fn needs_presence(&self, kind: &str) -> Result<(), ScenarioError> {
+        if self.input == Input::Presence {
+            Ok(())
+        } else {
+            Err(self.invalid(&format!("{kind} needs node.input = \"presence\" (a loop-detector card)")))
+        }
+    }
+
+    /// `approach` and `loop`, both required.
+    fn target(&self) -> Result<(Group, LoopKind), ScenarioError> {
+        let missing = |key| ScenarioError::Missing { what: self.what.to_owned(), key };
+        let a = self.fault.approach.as_deref().ok_or_else(|| missing("approach"))?;
+        let l = self.fault.loop_.as_deref().ok_or_else(|| missing("loop"))?;
+        Ok((names::group(self.what, a)?, names::loop_kind(self.what, l)?))
+    }
+
+    fn no_target(&self) -> Result<(), ScenarioError> {
+        if self.fault.approach.is_some() || self.fault.loop_.is_some() {
+            Err(self.invalid("approach/loop do not apply to this kind"))
+        } else {
+            Ok(())
+        }
+    }
+
+    /// `frame`: `sync` or `detector`, required.
+    fn stream(&self) -> Result<Stream, ScenarioError> {
+        match self.fault.frame.as_deref() {
+            Some("sync") => Ok(Stream::Sync),
+            Some("detector") => Ok(Stream::Detector),
+            Some(other) => Err(ScenarioError::UnknownName {
+                what: self.what.to_owned(),
+                key: "frame",
+                value: other.to_owned(),
+                known: "sync, detector",
+            }),
+            None => Err(ScenarioError::Missing { what: self.what.to_owned(), key: "frame" }),
+        }
+    }
+
+    /// `stuck-on`, `chatter`, `loop-fault`: one loop's presence or fault bit.
+    fn loop_signal(&self, plan: &mut [TickPlan]) -> Result<String, ScenarioError> {
+        let kind = self.fault.kind.as_str();
+        self.needs_presence(kind)?;
+        let (g, k) = self.target()?;
+        for t in self.ticks(plan) {
+            let tp = &mut plan[t as usize];
+            match kind {
+                "stuck-on" => set_bit(&mut tp.presence, g, k, true),
+                "chatter" => {
+                    let first = self.span.ranges().iter().find(|r| r.contains(&t)).map_or(t, |r| r.start);
+                    set_bit(&mut tp.presence, g, k, (t - first) % 2 == 0);
+                }
+                _ => set_bit(&mut tp.loop_fault, g, k, true),
+            }
+        }
+        Ok(format!("{} {g:?} {k:?}", if kind == "loop-fault" { "loop-fault" } else { "presence" }))
+    }
+
+    /// `card-fault`: the card's fault bit.
+    fn card_fault(&self, plan: &mut [TickPlan]) -> Result<String, ScenarioError> {
+        self.needs_presence("card-fault")?;
+        self.no_target()?;
+        for t in self.ticks(plan) {
+            plan[t as usize].card_fault = true;
+        }
+        Ok("card-fault".to_owned())
+    }
+
+    /// `missing-detector`, `bus-silence`, `malformed`: frames withheld or a short frame sent.
+    fn frame_withheld_or_malformed(&self, plan: &mut [TickPlan]) -> Result<String, ScenarioError> {
+        let kind = self.fault.kind.as_str();
+        self.no_target()?;
+        for t in self.ticks(plan) {
+            let tp = &mut plan[t as usize];
+            match kind {
+                "missing-detector" => tp.withhold_detector = true,
+                "bus-silence" => tp.silent = true,
+                _ => tp.malformed = true,
+            }
+        }
+        if kind == "bus-silence" && self.span.contains(plan_ticks(plan) - 1) {
+            return Err(self.invalid("a bus silence must end before the last tick (its sync ends the run)"));
+        }
+        Ok(kind.to_owned())
+    }
+
+    /// `corrupt-crc`, `replay`: an extra frame on the sync or detector stream.
+    fn frame_injected(&self, plan: &mut [TickPlan]) -> Result<String, ScenarioError> {
+        let kind = self.fault.kind.as_str();
+        self.no_target()?;
+        let s = self.stream()?;
+        let age = if kind == "replay" {
+            let age = self.fault.age.unwrap_or(1);
+            if !(1..=15).contains(&age) {
+                return Err(self.invalid("age must be 1..=15 frames"));
+            }
+            Some(age)
+        } else {
+            None
+        };
+        for t in self.ticks(plan) {
+            if age.is_some_and(|a| a > t) {
+                return Err(self.invalid(&format!("tick {t}: fewer than age frames sent before it")));
+            }
+            let tp = &mut plan[t as usize];
+            match (s, age) {
+                (Stream::Sync, None) => tp.corrupt_sync = true,
+                (Stream::Detector, None) => tp.corrupt_detector = true,
+                (Stream::Sync, a) => tp.replay_sync = a,
+                (Stream::Detector, a) => tp.replay_detector = a,
+            }
+        }
+        Ok(format!("{kind} {s:?}"))
+    }
+}
+
+/// `[[expect]]`: at least one, names unique and showable, `deliberately_wrong` only in a
+/// must-fail scenario.
+fn expect_table(
+    items: &[file::ExpectItem],
+    ticks: u32,
+    config: &NodeConfig,
+    must_fail: bool,
+) -> Result<Vec<Expectation>, ScenarioError> {
+    let mut expectations = Vec::with_capacity(items.len());
+    let mut per_kind = std::collections::BTreeMap::<String, usize>::new();
+    for (i, e) in items.iter().enumerate() {
+        let what = || format!("expect #{} ({})", i + 1, e.kind);
+        let check = expect::compile(i, e, ticks, config)?;
+        let n = per_kind.entry(e.kind.clone()).or_default();
+        *n += 1;
+        let name = match &e.name {
+            Some(name) => checked_name("expect.name", name.clone())?,
+            None => format!("{} #{n}", e.kind),
+        };
+        if expectations.iter().any(|x: &Expectation| x.name == name) {
+            return Err(ScenarioError::Invalid { what: what(), why: format!("name {name:?} used twice") });
+        }
+        if e.deliberately_wrong && !must_fail {
+            return Err(ScenarioError::Invalid {
+                what: what(),
+                why: "deliberately_wrong needs harness_check = \"must-fail\"".to_owned(),
+            });
+        }
+        expectations.push(Expectation { name, deliberately_wrong: e.deliberately_wrong, check });
+    }
+    if expectations.is_empty() {
+        return Err(ScenarioError::Missing { what: "scenario".to_owned(), key: "expect" });
+    }
+    Ok(expectations)
 }
 
 #[cfg(test)]

@@ -1,0 +1,193 @@
+//! Bad input to the `sotl-sim` binary is refused before any work, with a message naming the
+//! flag, value or row at fault: never zeros in results.csv, a wrapped seed, an allocation abort
+//! or results lost to an unwritable output path.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn sotl_sim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sotl-sim")).args(args).output().unwrap()
+}
+
+/// Runs `args`, requires a failure whose stderr holds every one of `needles`; returns stderr.
+fn refused(args: &[&str], needles: &[&str]) -> String {
+    let out = sotl_sim(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!out.status.success(), "{args:?} was accepted: {}", String::from_utf8_lossy(&out.stdout));
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: stderr lacks {n:?}: {err}");
+    }
+    err
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sotl-sim-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn a_run_of_zero_ticks_is_refused() {
+    refused(&["run", "--bus", "direct", "--ticks", "0", "--cars", "10"], &["--ticks 0"]);
+    let out = scratch("ticks0");
+    refused(
+        &[
+            "sweep",
+            "--ticks",
+            "0",
+            "--cars",
+            "20",
+            "--seeds",
+            "1",
+            "--methods",
+            "marching",
+            "--no-plots",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["--ticks 0"],
+    );
+    assert!(!out.join("results.csv").exists(), "no results.csv of zeros");
+}
+
+#[test]
+fn a_warm_up_that_covers_the_run_is_refused() {
+    refused(
+        &["run", "--bus", "direct", "--ticks", "50", "--warmup", "50", "--cars", "10"],
+        &["--warmup 50", "--ticks 50"],
+    );
+    refused(&["run", "--bus", "direct", "--ticks", "50", "--warmup", "80", "--cars", "10"], &["--warmup 80"]);
+}
+
+#[test]
+fn seeds_past_u64_max_are_refused_not_wrapped() {
+    let max = u64::MAX.to_string();
+    let out = scratch("seeds");
+    refused(
+        &[
+            "sweep",
+            "--seed",
+            &max,
+            "--seeds",
+            "2",
+            "--ticks",
+            "5",
+            "--cars",
+            "20",
+            "--methods",
+            "marching",
+            "--no-plots",
+            "--quiet",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["--seed", "--seeds 2"],
+    );
+}
+
+#[test]
+fn huge_car_ranges_and_faulty_steps_are_refused_with_the_bound() {
+    let out = scratch("huge");
+    let o = out.to_str().unwrap();
+    refused(
+        &["sweep", "--cars", "1:4000000000:1", "--ticks", "5", "--quiet", "--out", o],
+        &["--cars", "at most 10000"],
+    );
+    refused(
+        &[
+            "sweep",
+            "--cars",
+            "20",
+            "--faulty-sweep",
+            "0:1:0.0000000001",
+            "--ticks",
+            "5",
+            "--quiet",
+            "--out",
+            o,
+        ],
+        &["--faulty-sweep", "at most 10000"],
+    );
+    refused(
+        &["sweep", "--cars", "20:2000:2", "--seeds", "2000", "--ticks", "5", "--quiet", "--out", o],
+        &["runs; at most 1000000"],
+    );
+}
+
+#[test]
+fn an_unwritable_output_is_refused_before_the_run() {
+    // A regular file where a directory is needed: the output cannot be created.
+    let dir = scratch("unwritable");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("plain-file");
+    std::fs::write(&file, b"x").unwrap();
+    let under = file.join("out");
+    let u = under.to_str().unwrap();
+    // 10^6 ticks would take minutes: a refusal that comes at once was made before the work.
+    let start = std::time::Instant::now();
+    refused(
+        &[
+            "sweep",
+            "--ticks",
+            "1000000",
+            "--cars",
+            "20",
+            "--seeds",
+            "1",
+            "--methods",
+            "marching",
+            "--quiet",
+            "--out",
+            u,
+        ],
+        &["--out", u],
+    );
+    refused(
+        &["run", "--bus", "direct", "--ticks", "1000000", "--cars", "20", "--series", &format!("{u}/s.csv")],
+        &["--series"],
+    );
+    refused(
+        &["run", "--bus", "direct", "--ticks", "1000000", "--cars", "20", "--series-plot", &format!("{u}/s")],
+        &["--series-plot"],
+    );
+    assert!(start.elapsed().as_secs() < 20, "refused only after the work: {:?}", start.elapsed());
+}
+
+#[test]
+fn a_restart_of_a_node_the_grid_does_not_have_is_refused() {
+    refused(
+        &["run", "--ticks", "20", "--cars", "50", "--node-restart", "101@5:10"],
+        &["node 101", "100 intersections"],
+    );
+}
+
+fn plot_csv(name: &str, row: &str) -> (PathBuf, String) {
+    let dir = scratch(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("results.csv");
+    let header = "experiment,method,cars,seed,avg_speed,stopped_fraction,avg_wait,avg_cars,throughput,avg_delay,trips,ticks,warmup,faulty,detectors,car_steps";
+    let good = "a,marching,20,1,0.5,0.1,1.0,20.0,0.0,0.0,0,100,0,0.0000,ideal,1000";
+    std::fs::write(&csv, format!("{header}\n{good}\n{row}\n")).unwrap();
+    let p = csv.to_str().unwrap().to_owned();
+    (dir, p)
+}
+
+#[test]
+fn plot_refuses_nan_inf_unknown_detectors_and_out_of_range_faulty_naming_the_row() {
+    for (name, row, needle) in [
+        ("nan", "a,marching,40,1,NaN,0.1,1.0,40.0,0.0,0.0,0,100,0,0.0000,ideal,1000", "avg_speed"),
+        ("inf", "a,marching,40,1,0.5,inf,1.0,40.0,0.0,0.0,0,100,0,0.0000,ideal,1000", "stopped_fraction"),
+        ("det", "a,marching,40,1,0.5,0.1,1.0,40.0,0.0,0.0,0,100,0,0.0000,radar,1000", "detectors"),
+        ("faulty", "a,marching,40,1,0.5,0.1,1.0,40.0,0.0,0.0,0,100,0,1.5000,ideal,1000", "faulty"),
+    ] {
+        let (dir, csv) = plot_csv(name, row);
+        refused(&["plot", "--csv", &csv], &["row 3", needle]);
+        assert!(!dir.join("speed.png").exists(), "{name}: drew the bad row");
+    }
+}
+
+#[test]
+fn a_missing_csv_is_named() {
+    refused(&["plot", "--csv", "/nonexistent-sotl/results.csv"], &["/nonexistent-sotl/results.csv"]);
+}
