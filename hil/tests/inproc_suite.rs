@@ -72,6 +72,20 @@ fn two_runs_of_the_suite_give_identical_recordings() {
     }
 }
 
+#[test]
+fn the_in_process_clock_runs_on_across_the_u32_millisecond_wrap() {
+    let s = Scenario::load(&suite_files()[0]).unwrap();
+    let start = u64::from(u32::MAX) - 50;
+    let mut d = InProcess::starting_at(&s.node.config, start).unwrap();
+    let before = d.now();
+    let deadline = before + Duration::from_millis(200);
+    while d.now() < deadline {
+        let _ = d.recv(deadline - d.now()).unwrap();
+    }
+    assert!(d.now() >= deadline && d.now() < deadline + Duration::from_millis(5), "{:?}", d.now());
+    assert!(d.now() > Duration::from_millis(u64::from(u32::MAX)), "the clock wrapped: {:?}", d.now());
+}
+
 /// A device that swallows every frame and never answers.
 struct Mute {
     now: Duration,

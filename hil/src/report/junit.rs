@@ -179,6 +179,23 @@ mod tests {
     }
 
     #[test]
+    fn characters_xml_forbids_are_written_visibly_and_the_document_stays_well_formed() {
+        let e = escape("a\u{FFFE}b\u{FFFF}c\u{1}d\u{1b}e\tf\u{10000}");
+        assert_eq!(e, "a\\u{FFFE}b\\u{FFFF}c\\u{0001}d\\u{001B}e\tf\u{10000}");
+        assert!(e.chars().all(xml_char), "{e:?}");
+        let results = vec![ScenarioResult {
+            name: "n\u{FFFF}".into(),
+            description: String::new(),
+            must_fail: false,
+            outcomes: vec![o("x\u{FFFE}", false, false)],
+            error: Some("err\u{0}".into()),
+            duration: Duration::ZERO,
+        }];
+        let x = render("suite\u{FFFE}", "inproc", &results);
+        assert!(x.chars().all(xml_char), "{x:?}");
+    }
+
+    #[test]
     fn a_passing_must_fail_scenario_is_a_failure() {
         let results = vec![ScenarioResult {
             name: "check".into(),

@@ -353,3 +353,45 @@ proptest::proptest! {
         let _ = Scenario::from_toml(&text, "prop");
     }
 }
+
+/// A file with `top` before the `[node]` table (top-level keys) and `run` keys in `[run]`.
+fn parse_with(top: &str, run: &str) -> Result<Scenario, ScenarioError> {
+    let base = BASE.replace("ticks = 20", &format!("ticks = 20\n{run}"));
+    Scenario::from_toml(&format!("{top}\n{base}{EXPECT}"), "t")
+}
+
+#[test]
+fn a_tick_longer_than_a_minute_is_refused() {
+    for run in ["tick_ms = 4000000000", "tick_ms = 60001", "tick_ms = 0", "reply_timeout_ms = 4000000000"] {
+        match parse_with("", run) {
+            Err(ScenarioError::Invalid { what, why }) => {
+                assert_eq!(what, "[run]");
+                assert!(why.contains("60000") || why.contains("1..="), "{run}: {why}");
+            }
+            other => panic!("{run}: {other:?}"),
+        }
+    }
+    assert_eq!(parse_with("", "tick_ms = 60000").unwrap().run.tick_ms, MAX_TICK_MS);
+}
+
+#[test]
+fn an_empty_name_is_refused() {
+    for name in [r#"name = """#, r#"name = "   ""#] {
+        assert!(matches!(parse_with(name, ""), Err(ScenarioError::BadName { key: "name", .. })), "{name}");
+    }
+}
+
+#[test]
+fn names_with_characters_xml_forbids_or_control_characters_are_refused() {
+    for name in
+        [r#"name = "a\uFFFEb""#, r#"name = "a\uFFFF""#, r#"name = "esc\u001B[31m""#, r#"name = "bell\u0007""#]
+    {
+        assert!(matches!(parse_with(name, ""), Err(ScenarioError::BadName { key: "name", .. })), "{name}");
+    }
+    let bad_expect = format!("{BASE}[[expect]]\nkind = \"no-conflict\"\nname = \"x\\u0008\"\n");
+    assert!(matches!(
+        Scenario::from_toml(&bad_expect, "t"),
+        Err(ScenarioError::BadName { key: "expect.name", .. })
+    ));
+    assert_eq!(parse_with(r#"name = "fine name — é""#, "").unwrap().name, "fine name — é");
+}
