@@ -189,156 +189,210 @@ fn present(e: &ExpectItem) -> Vec<&'static str> {
 /// A [`ScenarioError`] naming the table for an unknown kind, a key the kind does not take, a
 /// missing key, an unknown name or a tick outside the run.
 pub fn compile(index: usize, e: &ExpectItem, ticks: u32, node: &NodeConfig) -> Result<Check, ScenarioError> {
-    let what = format!("expect #{} ({})", index + 1, e.kind);
-    const KINDS: &str = "no-conflict, yellow, min-green, switch, changes, heartbeat, served, \
-                         fault-report, status, counters, local-lamps";
+    let c = Item { e, ticks, what: format!("expect #{} ({})", index + 1, e.kind) };
     if !KINDS.split(", ").any(|k| k == e.kind) {
-        return Err(ScenarioError::UnknownName { what, key: "kind", value: e.kind.clone(), known: KINDS });
+        return Err(c.unknown_kind());
     }
     if let Some(key) = present(e).into_iter().find(|k| !allowed(&e.kind).contains(k)) {
-        return Err(ScenarioError::Invalid { what, why: format!("key {key:?} does not apply to this kind") });
+        return Err(c.invalid(format!("key {key:?} does not apply to this kind")));
     }
-    let missing = |key: &'static str| ScenarioError::Missing { what: what.clone(), key };
-    let in_run = |tick: u32| {
-        if tick < ticks {
+    match e.kind.as_str() {
+        "no-conflict" => Ok(Check::NoConflict),
+        "yellow" => Ok(Check::Yellow { ticks: e.ticks.unwrap_or(node.core.params.yellow.get()) }),
+        "min-green" => c.min_green(node),
+        "switch" => c.switch(),
+        "changes" => c.changes(),
+        "heartbeat" => Ok(Check::Heartbeat {
+            every: e.every.filter(|&n| n > 0).ok_or_else(|| c.missing("every"))?,
+            window: c.window()?,
+        }),
+        "served" => c.served(),
+        "fault-report" => c.fault_report(),
+        "status" => c.status(),
+        "counters" => c.counters(),
+        "local-lamps" => Ok(Check::LocalLamps { window: c.window()? }),
+        _ => Err(c.unknown_kind()),
+    }
+}
+
+/// The kinds of `[[expect]]` table.
+const KINDS: &str = "no-conflict, yellow, min-green, switch, changes, heartbeat, served, \
+                     fault-report, status, counters, local-lamps";
+
+/// One `[[expect]]` table being compiled: the table, the run's length, its label in errors.
+struct Item<'a> {
+    e: &'a ExpectItem,
+    ticks: u32,
+    what: String,
+}
+
+impl Item<'_> {
+    fn unknown_kind(&self) -> ScenarioError {
+        ScenarioError::UnknownName {
+            what: self.what.clone(),
+            key: "kind",
+            value: self.e.kind.clone(),
+            known: KINDS,
+        }
+    }
+
+    fn invalid(&self, why: String) -> ScenarioError {
+        ScenarioError::Invalid { what: self.what.clone(), why }
+    }
+
+    fn missing(&self, key: &'static str) -> ScenarioError {
+        ScenarioError::Missing { what: self.what.clone(), key }
+    }
+
+    fn in_run(&self, tick: u32) -> Result<u32, ScenarioError> {
+        if tick < self.ticks {
             Ok(tick)
         } else {
-            Err(ScenarioError::TickOutOfRange { what: what.clone(), tick, ticks })
+            Err(ScenarioError::TickOutOfRange { what: self.what.clone(), tick, ticks: self.ticks })
         }
-    };
-    let window = || -> Result<Range<u32>, ScenarioError> {
-        let from = in_run(e.from.unwrap_or(0))?;
-        let until = e.until.unwrap_or(ticks);
-        if until > ticks {
-            return Err(ScenarioError::TickOutOfRange { what: what.clone(), tick: until - 1, ticks });
+    }
+
+    /// `from`..`until`, the whole run by default; not empty.
+    fn window(&self) -> Result<Range<u32>, ScenarioError> {
+        let from = self.in_run(self.e.from.unwrap_or(0))?;
+        let until = self.e.until.unwrap_or(self.ticks);
+        if until > self.ticks {
+            return Err(ScenarioError::TickOutOfRange {
+                what: self.what.clone(),
+                tick: until - 1,
+                ticks: self.ticks,
+            });
         }
         if until <= from {
             return Err(ScenarioError::BadSpan {
-                what: what.clone(),
+                what: self.what.clone(),
                 why: format!("empty window: from {from} until {until} (until is exclusive)"),
             });
         }
         Ok(from..until)
-    };
-    let group = || names::group(&what, e.group.as_deref().ok_or_else(|| missing("group"))?);
-    let flags = |list: &Option<Vec<String>>| -> Result<FaultFlags, ScenarioError> {
+    }
+
+    fn group(&self) -> Result<Group, ScenarioError> {
+        names::group(&self.what, self.e.group.as_deref().ok_or_else(|| self.missing("group"))?)
+    }
+
+    fn flags(&self, list: Option<&Vec<String>>) -> Result<FaultFlags, ScenarioError> {
         let mut f = FaultFlags::NONE;
-        for name in list.iter().flatten() {
-            f.insert(names::fault_flag(&what, name)?);
+        for name in list.into_iter().flatten() {
+            f.insert(names::fault_flag(&self.what, name)?);
         }
         Ok(f)
-    };
-    Ok(match e.kind.as_str() {
-        "no-conflict" => Check::NoConflict,
-        "yellow" => Check::Yellow { ticks: e.ticks.unwrap_or(node.core.params.yellow.get()) },
-        "min-green" => {
-            let p = &node.core.params;
-            let configured = match node.core.method {
-                Method::SotlPhase | Method::SotlPlatoon => Some(p.phi_min.get()),
-                Method::CutOff => Some(p.cutoff_min_green.get()),
-                _ => None,
-            };
-            Check::MinGreen {
-                ticks: e.ticks.or(configured).ok_or_else(|| ScenarioError::Invalid {
-                    what: what.clone(),
-                    why: format!("{} has no minimum green of its own: give ticks", node.core.method.name()),
-                })?,
+    }
+
+    /// `min-green`: `ticks`, or the method's own minimum green.
+    fn min_green(&self, node: &NodeConfig) -> Result<Check, ScenarioError> {
+        let p = &node.core.params;
+        let configured = match node.core.method {
+            Method::SotlPhase | Method::SotlPlatoon => Some(p.phi_min.get()),
+            Method::CutOff => Some(p.cutoff_min_green.get()),
+            _ => None,
+        };
+        let ticks = self.e.ticks.or(configured).ok_or_else(|| {
+            self.invalid(format!("{} has no minimum green of its own: give ticks", node.core.method.name()))
+        })?;
+        Ok(Check::MinGreen { ticks })
+    }
+
+    /// `switch`: one group's aspect at one tick.
+    fn switch(&self) -> Result<Check, ScenarioError> {
+        Ok(Check::Switch {
+            at: self.in_run(self.e.at.ok_or_else(|| self.missing("at"))?)?,
+            group: self.group()?,
+            to: names::aspect(&self.what, self.e.to.as_deref().ok_or_else(|| self.missing("to"))?)?,
+        })
+    }
+
+    /// `changes`: the lamps at the window's start and every change after it, in tick order.
+    fn changes(&self) -> Result<Check, ScenarioError> {
+        let window = self.window()?;
+        let list = self.e.changes.as_ref().ok_or_else(|| self.missing("changes"))?;
+        let mut changes = Vec::with_capacity(list.len());
+        for c in list {
+            if !window.contains(&c.at) {
+                return Err(ScenarioError::TickOutOfRange {
+                    what: self.what.clone(),
+                    tick: c.at,
+                    ticks: window.end,
+                });
             }
+            if changes.last().is_some_and(|&(t, _, _)| t >= c.at) {
+                return Err(self.invalid(format!("changes must be in increasing tick order (tick {})", c.at)));
+            }
+            changes.push((c.at, names::aspect(&self.what, &c.a)?, names::aspect(&self.what, &c.b)?));
         }
-        "switch" => Check::Switch {
-            at: in_run(e.at.ok_or_else(|| missing("at"))?)?,
-            group: group()?,
-            to: names::aspect(&what, e.to.as_deref().ok_or_else(|| missing("to"))?)?,
-        },
-        "changes" => {
-            let window = window()?;
-            let list = e.changes.as_ref().ok_or_else(|| missing("changes"))?;
-            let mut changes = Vec::with_capacity(list.len());
-            for c in list {
-                if !window.contains(&c.at) {
-                    return Err(ScenarioError::TickOutOfRange { what, tick: c.at, ticks: window.end });
-                }
-                if changes.last().is_some_and(|&(t, _, _)| t >= c.at) {
-                    return Err(ScenarioError::Invalid {
-                        what,
-                        why: format!("changes must be in increasing tick order (tick {})", c.at),
-                    });
-                }
-                changes.push((c.at, names::aspect(&what, &c.a)?, names::aspect(&what, &c.b)?));
-            }
-            match changes.first() {
-                Some(&(t, _, _)) if t == window.start => {}
-                _ => {
-                    return Err(ScenarioError::Invalid {
-                        what,
-                        why: format!(
-                            "the first change must give the lamps at the window's start, tick {}",
-                            window.start
-                        ),
-                    });
-                }
-            }
-            Check::Changes { window, changes }
+        match changes.first() {
+            Some(&(t, _, _)) if t == window.start => Ok(Check::Changes { window, changes }),
+            _ => Err(self.invalid(format!(
+                "the first change must give the lamps at the window's start, tick {}",
+                window.start
+            ))),
         }
-        "heartbeat" => Check::Heartbeat {
-            every: e.every.filter(|&n| n > 0).ok_or_else(|| missing("every"))?,
-            window: window()?,
-        },
-        "served" => {
-            let from = in_run(e.from.unwrap_or(0))?;
-            let within = e.within.ok_or_else(|| missing("within"))?;
-            in_run(from.saturating_add(within))?;
-            Check::Served { group: group()?, from, within }
+    }
+
+    /// `served`: a group green within `within` ticks of `from`.
+    fn served(&self) -> Result<Check, ScenarioError> {
+        let from = self.in_run(self.e.from.unwrap_or(0))?;
+        let within = self.e.within.ok_or_else(|| self.missing("within"))?;
+        self.in_run(from.saturating_add(within))?;
+        Ok(Check::Served { group: self.group()?, from, within })
+    }
+
+    /// `fault-report`: a fault code (and detail) reported, active or cleared, in the window.
+    fn fault_report(&self) -> Result<Check, ScenarioError> {
+        Ok(Check::FaultReport {
+            code: names::fault_code(&self.what, self.e.code.as_deref().ok_or_else(|| self.missing("code"))?)?,
+            detail: self.e.detail,
+            active: self.e.active.unwrap_or(true),
+            window: self.window()?,
+        })
+    }
+
+    /// `status`: a mode and fault flags set or clear, in any or all status frames of the window.
+    fn status(&self) -> Result<Check, ScenarioError> {
+        let all = match self.e.match_.as_deref() {
+            None | Some("any") => false,
+            Some("all") => true,
+            Some(other) => {
+                return Err(ScenarioError::UnknownName {
+                    what: self.what.clone(),
+                    key: "match",
+                    value: other.to_owned(),
+                    known: "any, all",
+                });
+            }
+        };
+        let mode = self.e.mode.as_deref().map(|m| names::mode(&self.what, m)).transpose()?;
+        let (set, clear) = (self.flags(self.e.faults.as_ref())?, self.flags(self.e.clear.as_ref())?);
+        if mode.is_none() && set.is_empty() && clear.is_empty() {
+            return Err(self.missing("mode"));
         }
-        "fault-report" => Check::FaultReport {
-            code: names::fault_code(&what, e.code.as_deref().ok_or_else(|| missing("code"))?)?,
-            detail: e.detail,
-            active: e.active.unwrap_or(true),
-            window: window()?,
-        },
-        "status" => {
-            let all = match e.match_.as_deref() {
-                None | Some("any") => false,
-                Some("all") => true,
-                Some(other) => {
-                    return Err(ScenarioError::UnknownName {
-                        what,
-                        key: "match",
-                        value: other.to_owned(),
-                        known: "any, all",
-                    });
-                }
-            };
-            let mode = e.mode.as_deref().map(|m| names::mode(&what, m)).transpose()?;
-            let (set, clear) = (flags(&e.faults)?, flags(&e.clear)?);
-            if mode.is_none() && set.is_empty() && clear.is_empty() {
-                return Err(missing("mode"));
-            }
-            Check::Status { window: window()?, mode, set, clear, all }
-        }
-        "counters" => {
-            let until = e.until.unwrap_or(ticks);
-            if until == 0 || until > ticks {
-                return Err(ScenarioError::TickOutOfRange { what, tick: until, ticks });
-            }
-            if e.crc_errors.is_none() && e.sequence_errors.is_none() && e.malformed.is_none() {
-                return Err(missing("crc_errors"));
-            }
-            Check::Counters {
-                until,
-                crc_errors: e.crc_errors,
-                sequence_errors: e.sequence_errors,
-                malformed: e.malformed,
-            }
-        }
-        "local-lamps" => Check::LocalLamps { window: window()? },
-        other => {
-            return Err(ScenarioError::UnknownName {
-                what,
-                key: "kind",
-                value: other.to_owned(),
-                known: KINDS,
+        Ok(Check::Status { window: self.window()?, mode, set, clear, all })
+    }
+
+    /// `counters`: the node's receive-error counters by tick `until`.
+    fn counters(&self) -> Result<Check, ScenarioError> {
+        let e = self.e;
+        let until = e.until.unwrap_or(self.ticks);
+        if until == 0 || until > self.ticks {
+            return Err(ScenarioError::TickOutOfRange {
+                what: self.what.clone(),
+                tick: until,
+                ticks: self.ticks,
             });
         }
-    })
+        if e.crc_errors.is_none() && e.sequence_errors.is_none() && e.malformed.is_none() {
+            return Err(self.missing("crc_errors"));
+        }
+        Ok(Check::Counters {
+            until,
+            crc_errors: e.crc_errors,
+            sequence_errors: e.sequence_errors,
+            malformed: e.malformed,
+        })
+    }
 }

@@ -38,7 +38,7 @@ pub enum SocketCanError {
     Io(#[from] io::Error),
     /// An error frame arrived (only when error frames were enabled on the socket).
     #[error("CAN error frame: {0}")]
-    ErrorFrame(String),
+    ErrorFrame(#[source] socketcan::CanError),
     /// The received frame could not be represented in the caller's frame type.
     #[error("received frame not representable in the frame type")]
     Unrepresentable,
@@ -150,7 +150,7 @@ fn to_kernel<F: Frame>(frame: &F) -> Option<KernelFrame> {
 /// A frame from the kernel's type to the caller's.
 fn from_kernel<F: Frame>(frame: KernelFrame) -> Result<F, SocketCanError> {
     match frame {
-        KernelFrame::Error(e) => Err(SocketCanError::ErrorFrame(e.into_error().to_string())),
+        KernelFrame::Error(e) => Err(SocketCanError::ErrorFrame(e.into_error())),
         KernelFrame::Remote(r) => F::new_remote(r.id(), r.dlc()).ok_or(SocketCanError::Unrepresentable),
         KernelFrame::Data(d) => F::new(d.id(), d.data()).ok_or(SocketCanError::Unrepresentable),
     }
