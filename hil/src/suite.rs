@@ -174,7 +174,7 @@ fn open(spec: &DeviceSpec, s: &Scenario) -> Result<Box<dyn Device>, DeviceError>
     })
 }
 
-fn boot(cmd: &str, spec: &DeviceSpec, s: &Scenario, log: Option<&Path>) -> std::io::Result<Child> {
+fn boot(cmd: &str, spec: &DeviceSpec, s: &Scenario, log: Option<&Path>) -> Result<Child, BootError> {
     use std::os::unix::process::CommandExt;
     let mut c = Command::new("sh");
     c.arg("-c").arg(cmd).env("SOTL_HIL_NODE_ARGS", s.node.args.join(" ")).env("SOTL_HIL_SCENARIO", &s.name);
@@ -189,20 +189,21 @@ fn boot(cmd: &str, spec: &DeviceSpec, s: &Scenario, log: Option<&Path>) -> std::
         if std::fs::symlink_metadata(path)
             .is_ok_and(|m| std::os::unix::fs::FileTypeExt::is_socket(&m.file_type()))
         {
-            std::fs::remove_file(path)?;
+            std::fs::remove_file(path).map_err(|source| BootError::File { path: path.clone(), source })?;
         }
         c.env("SOTL_SLCAN_SOCK", path);
     }
     match log {
         Some(p) => {
-            let f = File::create(p)?;
-            c.stdout(f.try_clone()?).stderr(f);
+            let file_error = |source| BootError::File { path: p.to_owned(), source };
+            let f = File::create(p).map_err(file_error)?;
+            c.stdout(f.try_clone().map_err(file_error)?).stderr(f);
         }
         None => {
             c.stdout(Stdio::null()).stderr(Stdio::null());
         }
     }
-    c.stdin(Stdio::null()).process_group(0).spawn()
+    c.stdin(Stdio::null()).process_group(0).spawn().map_err(BootError::Spawn)
 }
 
 /// Connects to a booting device's SLCAN socket: retried until it accepts, the boot command
@@ -232,16 +233,49 @@ fn ready_file(s: &Scenario) -> PathBuf {
     std::env::temp_dir().join(format!("sotl-hil-ready-{}-{}", std::process::id(), file_name(&s.name)))
 }
 
+/// What went wrong with a boot command.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BootError {
+    /// It ended before its node said it was ready.
+    #[error("boot command exited with {0} before the node was ready")]
+    ExitedEarly(std::process::ExitStatus),
+    /// Its node was not ready within [`CONNECT_TIMEOUT`].
+    #[error("the booted node was not ready within {} s", CONNECT_TIMEOUT.as_secs())]
+    NotReady,
+    /// It exited with a failure after the run.
+    #[error("boot command exited with {0}")]
+    Failed(std::process::ExitStatus),
+    /// It was still running [`BOOT_EXIT_WAIT`] after the run's end, and was stopped.
+    #[error("boot command still running {} s after the run's end: stopped", BOOT_EXIT_WAIT.as_secs())]
+    Stopped,
+    /// Waiting for it failed.
+    #[error("waiting for the boot command: {0}")]
+    Wait(#[source] std::io::Error),
+    /// `sh` could not be started.
+    #[error("cannot run the boot command: {0}")]
+    Spawn(#[source] std::io::Error),
+    /// Its log file (`--log`), or a stale SLCAN socket to remove, failed.
+    #[error("{}: {source}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
 /// Waits until a booted bus node is ready, or the boot command ended, or [`CONNECT_TIMEOUT`].
-fn await_ready(s: &Scenario, child: &mut Child) -> Result<(), String> {
+fn await_ready(s: &Scenario, child: &mut Child) -> Result<(), BootError> {
     let ready = ready_file(s);
     let deadline = Instant::now() + CONNECT_TIMEOUT;
     while !ready.exists() {
         if let Ok(Some(status)) = child.try_wait() {
-            return Err(format!("boot command exited with {status} before the node was ready"));
+            return Err(BootError::ExitedEarly(status));
         }
         if Instant::now() >= deadline {
-            return Err(format!("the booted node was not ready within {} s", CONNECT_TIMEOUT.as_secs()));
+            return Err(BootError::NotReady);
         }
         std::thread::sleep(Duration::from_millis(10));
     }
@@ -250,23 +284,20 @@ fn await_ready(s: &Scenario, child: &mut Child) -> Result<(), String> {
 }
 
 /// Waits for a booted device to exit; stops its process group when it does not in time.
-fn reap(mut child: Child) -> Result<(), String> {
+fn reap(mut child: Child) -> Result<(), BootError> {
     let deadline = Instant::now() + BOOT_EXIT_WAIT;
     loop {
         match child.try_wait() {
             Ok(Some(status)) if status.success() => return Ok(()),
-            Ok(Some(status)) => return Err(format!("boot command exited with {status}")),
+            Ok(Some(status)) => return Err(BootError::Failed(status)),
             Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
             Ok(None) => {
                 let pid = rustix::process::Pid::from_child(&child);
                 let _ = rustix::process::kill_process_group(pid, rustix::process::Signal::KILL);
                 let _ = child.wait();
-                return Err(format!(
-                    "boot command still running {} s after the run's end: stopped",
-                    BOOT_EXIT_WAIT.as_secs()
-                ));
+                return Err(BootError::Stopped);
             }
-            Err(e) => return Err(format!("waiting for the boot command: {e}")),
+            Err(e) => return Err(BootError::Wait(e)),
         }
     }
 }
@@ -294,7 +325,7 @@ pub fn run_scenario(s: &Scenario, spec: &DeviceSpec, options: &Options) -> Scena
         Some(cmd) => match boot(cmd, spec, s, log_path("boot.log").as_deref()) {
             Ok(c) => Some(c),
             Err(e) => {
-                result.error = Some(format!("cannot run the boot command: {e}"));
+                result.error = Some(e.to_string());
                 return result;
             }
         },
@@ -303,7 +334,7 @@ pub fn run_scenario(s: &Scenario, spec: &DeviceSpec, options: &Options) -> Scena
     if let (DeviceSpec::SocketCan(_), Some(c)) = (spec, child.as_mut())
         && let Err(e) = await_ready(s, c)
     {
-        result.error = Some(e);
+        result.error = Some(e.to_string());
         if let Some(c) = child
             && let Err(e) = reap(c)
         {
@@ -329,8 +360,10 @@ pub fn run_scenario(s: &Scenario, spec: &DeviceSpec, options: &Options) -> Scena
     match recording {
         Ok(rec) => {
             result.outcomes = evaluate(s, &rec);
-            if let Some(p) = log_path("log") {
-                let _ = std::fs::write(p, rec.log());
+            if let Some(p) = log_path("log")
+                && let Err(e) = std::fs::write(&p, rec.log())
+            {
+                result.error = Some(format!("--log {}: {e}", p.display()));
             }
         }
         Err(e) => result.error = Some(e),
@@ -339,7 +372,7 @@ pub fn run_scenario(s: &Scenario, spec: &DeviceSpec, options: &Options) -> Scena
         && let Err(e) = reap(child)
         && result.error.is_none()
     {
-        result.error = Some(e);
+        result.error = Some(e.to_string());
     }
     result.duration = start.elapsed();
     result
