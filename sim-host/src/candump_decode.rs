@@ -406,7 +406,7 @@ pub fn decode_log(
         if line.trim().is_empty() {
             continue;
         }
-        let record = match sotl_bus::candump::parse_line::<CanFrame>(&line) {
+        let record = match sotl_bus::candump::parse_line::<CanFrame>(line) {
             Ok(r) => r,
             Err(e) => {
                 sum.bad_lines += 1;

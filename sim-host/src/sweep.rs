@@ -113,7 +113,7 @@ pub fn fraction_range(s: &str) -> Result<Vec<f64>, ConfigError> {
     let parts: Vec<f64> =
         s.split(':').map(|p| p.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad())?;
     let [from, to, step] = parts[..] else { return Err(bad()) };
-    if !(0.0..=1.0).contains(&from) || !(from..=1.0).contains(&to) || !(step > 0.0) || !step.is_finite() {
+    if !(0.0..=1.0).contains(&from) || !(from..=1.0).contains(&to) || !step.is_finite() || step <= 0.0 {
         return Err(bad());
     }
     let n = ((to - from) / step + 1e-9).floor();
