@@ -17,10 +17,11 @@ pub enum ScenarioError {
     },
     /// Not TOML, or a key or value the format does not have (the TOML parser's message, with
     /// line and column).
-    #[error("not a valid scenario file: {message}")]
+    #[error("not a valid scenario file: {source}")]
     Syntax {
-        /// The parser's message.
-        message: String,
+        /// The parser's error.
+        #[from]
+        source: toml::de::Error,
     },
     /// `node.method` is no method of `sotl_firmware::Method`.
     #[error("unknown method {name:?} (one of: {known})")]

@@ -221,7 +221,7 @@ impl Scenario {
     /// # Errors
     /// The first [`ScenarioError`] found.
     pub fn from_toml(text: &str, default_name: &str) -> Result<Scenario, ScenarioError> {
-        let f: File = toml::from_str(text).map_err(|e| ScenarioError::Syntax { message: e.to_string() })?;
+        let f: File = toml::from_str(text)?;
         Scenario::from_file(f, default_name)
     }
 
