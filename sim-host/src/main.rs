@@ -446,7 +446,7 @@ fn cmd_plot(a: &PlotArgs) -> Result<()> {
         sotl_sim::sweep::read_csv(std::io::BufReader::new(f)).with_context(|| a.csv.display().to_string())?;
     let experiment = sotl_sim::sweep::experiment_of(&rows).with_context(|| a.csv.display().to_string())?;
     let out = a.out.clone().unwrap_or_else(|| a.csv.parent().map(PathBuf::from).unwrap_or_default());
-    check_dir("--out", &out, "avg_speed.png")?;
+    check_dir("--out", &out, "speed.png")?;
     let methods = sotl_sim::sweep::methods_of(&rows);
     for f in plot::plot_sweep(&out, experiment, &methods, &rows)? {
         println!("wrote {}", f.display());
