@@ -398,7 +398,7 @@ pub fn decode_log(
             writeln!(
                 err,
                 "line {lineno}: not UTF-8: {}",
-                String::from_utf8_lossy(&bytes).trim_end().escape_debug()
+                printable(String::from_utf8_lossy(&bytes).trim_end())
             )?;
             continue;
         };
@@ -410,7 +410,7 @@ pub fn decode_log(
             Ok(r) => r,
             Err(e) => {
                 sum.bad_lines += 1;
-                writeln!(err, "line {lineno}: not a candump -L frame ({e}): {line}")?;
+                writeln!(err, "line {lineno}: not a candump -L frame ({e}): {}", printable(line))?;
                 continue;
             }
         };
@@ -462,6 +462,12 @@ pub fn decode_log(
         }
     }
     Ok(sum)
+}
+
+/// `s` with every control character (an escape sequence, a carriage return) written as its Rust
+/// escape, so a hostile log line cannot drive the terminal.
+fn printable(s: &str) -> String {
+    s.chars().map(|c| if c.is_control() { c.escape_debug().to_string() } else { c.to_string() }).collect()
 }
 
 /// `sotl-sim candump-decode`: returns the summary (the caller decides the exit status).

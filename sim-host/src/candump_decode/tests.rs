@@ -127,3 +127,11 @@ fn a_line_that_is_not_utf8_is_counted_and_the_rest_of_the_log_is_decoded() {
     assert!(err.contains("line 2: not UTF-8"), "{err}");
     assert!(!err.contains('\u{1b}'), "a control character printed raw: {err}");
 }
+
+#[test]
+fn a_bad_line_with_control_characters_is_shown_escaped() {
+    let (sum, _, err, _) = decode("(1.0) vcan0 \u{1b}[2J\r#00\n");
+    assert_eq!(sum.bad_lines, 1);
+    assert!(!err.contains('\u{1b}') && !err.contains('\r'), "{err:?}");
+    assert!(err.contains("\\u{1b}[2J\\r"), "{err}");
+}
