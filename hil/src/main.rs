@@ -153,7 +153,7 @@ fn main() -> ExitCode {
                 suite::unique_names(loaded.iter().filter_map(|(p, s)| Some((p.as_path(), s.as_ref().ok()?))))
             {
                 ok = false;
-                println!("FAIL {e}");
+                println!("FAIL {}", terminal::printable(&e.to_string()));
             }
             for (path, scenario) in &loaded {
                 match scenario {
