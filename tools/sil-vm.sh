@@ -80,6 +80,8 @@ while read -r name args; do
     "$PY" protocol/tools/check_dbc.py --quiet "$f" --expect "$W/$name.$log.expect" \
       || fail "$name: cantools disagrees with the project's decoder on the $log log"
   done
+  # 6. stock tools alone: `python -m cantools decode` with the shipped DBC decodes every frame
+  bash protocol/tools/cantools_decode_all.sh "$R/$name.candump.log" || fail "$name: cantools decode left frames unknown"
   echo "sil-vm: $name: host, VM direct and VM over vcan0 byte-identical; $(wc -l <"$R/$name.candump.log") captured frames decoded alike by cantools and the project"
 done <"$W/sil.conf"
 "$SIM" candump-decode --strict --quiet "$R/interop.log" --expect-out "$W/interop.expect" || fail "interop log"

@@ -141,8 +141,9 @@ impl Message {
     }
 }
 
-/// `sotl.dbc` against the encoder: the DBC is parsed with `can-dbc`, emitted frames are decoded
-/// by the DBC's bit positions, factors, offsets and signedness, and must give the `Repr` values.
+/// `sotl.dbc` against the encoder: the DBC is parsed with `can-dbc`, emitted frames (of any node)
+/// are looked up by their exact id, as a stock tool does, decoded by the DBC's bit positions,
+/// factors, offsets and signedness, and must give the `Repr` values.
 #[cfg(test)]
 mod dbc_tests {
     use can_dbc::{ByteOrder, Dbc, MessageId, MultiplexIndicator, Signal, ValueType};
@@ -150,7 +151,7 @@ mod dbc_tests {
     use proptest::prelude::*;
 
     use crate::frames::strategies;
-    use crate::id::{FUNCTION_MASK, Function, Node};
+    use crate::id::{Function, Node};
     use crate::message::Message;
 
     const DBC: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/sotl.dbc"));
@@ -184,7 +185,7 @@ mod dbc_tests {
         let msg = dbc
             .messages
             .iter()
-            .find(|m| m.id == MessageId::Standard(id & FUNCTION_MASK))
+            .find(|m| m.id == MessageId::Standard(id))
             .unwrap_or_else(|| panic!("no DBC message for id {id:#x}"));
         assert_eq!(msg.size, frame.dlc() as u64);
         let data: [u8; 8] = frame.data().try_into().unwrap();
@@ -222,23 +223,46 @@ mod dbc_tests {
     }
 
     #[test]
-    fn test_messages_match_catalogue() {
-        let dbc = dbc();
-        assert_eq!(dbc.messages.len(), Function::ALL.len());
+    fn every_message_is_listed_at_every_node_it_can_come_from() {
+        let dbc = dbc_cached();
+        let at = |f: Function, node: u8| {
+            let id = f.id(Node::new(node).unwrap()).as_raw();
+            let found: std::vec::Vec<_> =
+                dbc.messages.iter().filter(|m| m.id == MessageId::Standard(id)).collect();
+            assert!(found.len() <= 1, "{id:#x} listed twice");
+            found.first().copied()
+        };
+        let mut listed = 0;
         for f in Function::ALL {
-            let msg = dbc
-                .messages
-                .iter()
-                .find(|m| m.id == MessageId::Standard(f.id(Node::MASTER).as_raw()))
-                .unwrap();
-            assert_eq!(msg.name, f.name());
-            assert_eq!(msg.size, u64::from(f.dlc()));
+            let base = at(f, 0).unwrap_or_else(|| panic!("{} at node 0", f.name()));
+            assert_eq!((base.name.as_str(), base.size), (f.name(), u64::from(f.dlc())));
+            listed += 1;
+            // The master's sync is node 0 only; every other function is node-addressed.
+            let copies = if f == Function::Sync { 0..=0 } else { 1..=Node::MAX.get() };
+            for node in copies.filter(|&n| n > 0) {
+                let m = at(f, node).unwrap_or_else(|| panic!("{} at node {node}", f.name()));
+                assert_eq!(m.name, format!("{}_{node}", f.name()));
+                assert_eq!(m.signals, base.signals, "{}: the same signals as node 0", m.name);
+                listed += 1;
+            }
         }
+        assert_eq!(dbc.messages.len(), listed, "no message outside the catalogue");
+    }
+
+    #[test]
+    fn the_shipped_dbc_is_the_catalogue_rendered_for_every_node() {
+        const CATALOGUE: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/catalogue.dbc"));
+        let mut rendered = String::new();
+        crate::dbc_every_node::write_every_node(CATALOGUE, &mut rendered).unwrap();
+        assert!(
+            rendered == DBC,
+            "protocol/sotl.dbc is stale: regenerate it with `cargo run -p sotl-protocol --example write_dbc`"
+        );
     }
 
     #[test]
     fn test_value_tables() {
-        let dbc = dbc();
+        let dbc = dbc_cached();
         let names = |id: u16, sig: &str| -> std::vec::Vec<(i64, String)> {
             let mut v: std::vec::Vec<_> = dbc
                 .value_descriptions_for_signal(MessageId::Standard(id), sig)
@@ -271,7 +295,7 @@ mod dbc_tests {
     fn test_static_vector() {
         // The lamp-state vector of frames::lamp_state's tests, decoded by the DBC alone.
         let f = crate::frames::test_util::raw(0x105, &[0x2e, 0x20, 0x02, 0x34, 0x12, 0x29, 0x40, 0x01]);
-        let (sigs, _) = decode_by_dbc(&dbc(), &f);
+        let (sigs, _) = decode_by_dbc(dbc_cached(), &f);
         let get = |n: &str| sigs.iter().find(|(s, _)| s == n).unwrap().1;
         assert_eq!((get("AspectA"), get("Kappa"), get("Phase"), get("TickEcho")), (2.0, 41.0, 20.0, 4660.0));
         assert_eq!(get("Local"), 1.0);

@@ -4,8 +4,9 @@
     python3 protocol/tools/check_dbc.py LOG [--dbc sotl.dbc] [--expect FILE] [--quiet] [--allow-bad]
 
 Every line of LOG ("(ts) iface ID#DATA", as `candump -L` and the simulator's --candump write)
-is looked up in the DBC by id & 0x780 (each message is listed once, at node 0; the node is
-id & 0x7F), decoded by cantools and printed as one readable line. E2E-protected frames (those
+is looked up in the DBC by its exact id, as any stock tool does (sotl.dbc lists every
+node-addressed message at every node, as Name_N; the node is id & 0x7F and must match the
+name's suffix), decoded by cantools and printed as one readable line. E2E-protected frames (those
 with a CRC signal) are checked with an independent CRC-8/AUTOSAR over data id 0x1000|id
 (little-endian) and bytes 1..7. With --expect (written by
 `cargo run -p sotl-protocol --example candump_log -- --expect FILE`, or by any tool printing
@@ -20,7 +21,7 @@ import sys
 
 import cantools
 
-FUNCTION_MASK = 0x780
+NODE_SUFFIX = re.compile(r"_(\d+)$")
 LINE = re.compile(r"^\((?P<ts>[0-9.]+)\)\s+(?P<iface>\S+)\s+(?P<id>[0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#(?P<data>R[0-9]?|[0-9A-Fa-f]*)\s*$")
 
 
@@ -62,7 +63,7 @@ def main():
     ap.add_argument("--allow-bad", action="store_true", help="report CRC mismatches without failing")
     args = ap.parse_args()
 
-    db = cantools.database.load_file(args.dbc, frame_id_mask=FUNCTION_MASK, strict=True)
+    db = cantools.database.load_file(args.dbc, strict=True)
     expect = load_expect(args.expect) if args.expect else None
     src = sys.stdin if args.log == "-" else open(args.log)
     frames = unknown = undecodable = bad_crc = mismatches = 0
@@ -97,6 +98,12 @@ def main():
             undecodable += 1
             continue
         node = can_id & 0x7F
+        suffix = NODE_SUFFIX.search(msg.name)
+        name = msg.name[: suffix.start()] if suffix else msg.name
+        if (int(suffix.group(1)) if suffix else 0) != node:
+            print(f"line {lineno}: {msg.name} at id {can_id:03X}: the name's node is not the id's", file=sys.stderr)
+            undecodable += 1
+            continue
         crc_note = ""
         if "CRC" in raw:
             if not e2e_ok(can_id, data):
@@ -105,19 +112,19 @@ def main():
                 print(f"line {lineno}: {msg.name} node {node}: E2E CRC mismatch", file=sys.stderr)
         if not args.quiet:
             sigs = " ".join(f"{k}={v}" for k, v in shown.items())
-            print(f"({m['ts']}) {m['iface']} {can_id:03X} {msg.name} node={node} {sigs}{crc_note}")
+            print(f"({m['ts']}) {m['iface']} {can_id:03X} {name} node={node} {sigs}{crc_note}")
         if expect is not None:
             i = frames - 1
             if i >= len(expect):
                 print(f"line {lineno}: more frames than expected lines", file=sys.stderr)
                 mismatches += 1
                 continue
-            key, name, want = expect[i]
+            key, want_name, want = expect[i]
             got = {k: int(v) for k, v in raw.items()}
             here_key = f"{can_id:03X}#{text.upper()}"
-            if key != here_key or name != msg.name or got != want:
+            if key != here_key or want_name != name or got != want:
                 mismatches += 1
-                print(f"line {lineno}: {msg.name}: cantools {got} != expected {name} {want} ({key})", file=sys.stderr)
+                print(f"line {lineno}: {msg.name}: cantools {got} != expected {want_name} {want} ({key})", file=sys.stderr)
     if expect is not None and frames != len(expect):
         print(f"{frames} frames in the log, {len(expect)} expected", file=sys.stderr)
         mismatches += 1

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The encoder and python cantools (with sotl.dbc) must agree on every frame of a generated log:
 # 100 ticks x 100 intersections, about 34 000 frames; every E2E CRC is also checked in Python.
+# Then `python -m cantools decode` alone must decode every frame of that log and of two real runs.
 #
 #   protocol/tools/dbc_roundtrip.sh
 #
@@ -27,4 +28,12 @@ if "$PY" "$here/check_dbc.py" "$tmp/bad.log" --quiet 2>/dev/null; then
     echo "dbc_roundtrip: FAIL: a corrupted frame was not detected" >&2
     exit 1
 fi
+# Stock tools, no project code: `python -m cantools decode` with the shipped DBC decodes every
+# frame of the generated log and of two full 100-intersection runs over the virtual bus (zone
+# counts in experiment A, loop presence in experiment B).
+cargo run -q -p sotl-sim -- run --experiment a --method sotl-platoon --cars 400 --ticks 100 \
+    --candump "$tmp/run-a.log" >/dev/null
+cargo run -q -p sotl-sim -- run --experiment b --method sotl-platoon --cars 500 --ticks 100 \
+    --detectors loop --candump "$tmp/run-b.log" >/dev/null
+bash "$here/cantools_decode_all.sh" "$tmp/sotl.log" "$tmp/run-a.log" "$tmp/run-b.log"
 echo "dbc_roundtrip: ok" >&2

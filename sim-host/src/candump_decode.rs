@@ -1,8 +1,9 @@
 //! `sotl-sim candump-decode`: a candump `-L` log decoded with the DBC into readable lines.
 //!
 //! The DBC (`protocol/sotl.dbc`, built in; another with `--dbc`) is parsed with `can-dbc`, and
-//! every frame is decoded by the DBC alone: the message is looked up by `id & 0x780` (each
-//! message is listed once, at node 0; the node is `id & 0x7F`), each signal is read at its bit
+//! every frame is decoded by the DBC alone: the message is looked up by `id & 0x780` (its node-0
+//! entry, under the plain name; `sotl.dbc` also lists it at every node as `Name_N` for stock
+//! tools; the node is `id & 0x7F`), each signal is read at its bit
 //! position and width (Intel order, the only one the catalogue uses), scaled by its factor and
 //! offset, and named by its `VAL_` table; a multiplexed message shows the signals of its
 //! multiplexor's value. Lines that are no candump `-L` frame, unknown ids, remote and extended
