@@ -19,7 +19,15 @@ fi
 if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ]; then
   echo "python-env: installing tools/requirements.txt into .venv" >&2
   "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps -r "$req" >&2
-  "$venv/bin/python" -m pip check >&2
+  # sumo-rl is installed for its data files only (tools/requirements.txt): its own missing
+  # dependencies are expected, any other broken requirement fails the set-up.
+  if ! problems="$("$venv/bin/python" -m pip check 2>&1)"; then
+    others="$(printf '%s\n' "$problems" | grep -v '^sumo-rl 1\.4\.5 requires ' || true)"
+    if [ -n "$others" ]; then
+      printf '%s\n' "$others" >&2
+      exit 1
+    fi
+  fi
   echo "$want" >"$stamp"
 fi
 echo "$venv/bin/python"

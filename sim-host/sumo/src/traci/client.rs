@@ -1,0 +1,173 @@
+//! [`Client`]: the commands `sotl-sumo` needs, each one message and one reply over a
+//! [`Transport`].
+
+use std::net::SocketAddr;
+use std::time::Duration;
+
+use crate::traci::control;
+use crate::traci::error::TraciError;
+use crate::traci::framing::Request;
+use crate::traci::induction_loop::{self, LoopReading};
+use crate::traci::reader::Reader;
+use crate::traci::subscription::{self, SubscriptionResult};
+use crate::traci::traffic_light::{self, Link, Program};
+use crate::traci::transport::Transport;
+use crate::traci::value::Value;
+use crate::traci::variable;
+
+/// A TraCI client.
+#[derive(Debug)]
+pub struct Client {
+    transport: Transport,
+}
+
+impl Client {
+    /// Connects to SUMO at `addr`, waiting up to `wait` for it to listen.
+    ///
+    /// # Errors
+    /// [`TraciError::Io`].
+    pub fn connect(addr: SocketAddr, wait: Duration) -> Result<Client, TraciError> {
+        Ok(Client { transport: Transport::connect(addr, wait)? })
+    }
+
+    fn exchange<T>(
+        &mut self,
+        req: &Request,
+        read: impl FnOnce(&mut Reader<'_>) -> Result<T, TraciError>,
+    ) -> Result<T, TraciError> {
+        let body = self.transport.exchange(req)?;
+        let mut r = Reader::new(body);
+        let out = read(&mut r)?;
+        if r.remaining() != 0 {
+            return Err(TraciError::LengthMismatch { what: "reply", declared: body.len(), actual: r.position() });
+        }
+        Ok(out)
+    }
+
+    /// SUMO's API level and version.
+    ///
+    /// # Errors
+    /// A refusal or a malformed reply.
+    pub fn version(&mut self) -> Result<control::Version, TraciError> {
+        let mut req = Request::new();
+        control::push_get_version(&mut req)?;
+        self.exchange(&req, control::read_version)
+    }
+
+    fn get_tls(&mut self, var: u8, id: &str) -> Result<Value, TraciError> {
+        let mut req = Request::new();
+        variable::push_get(&mut req, traffic_light::CMD_GET, var, id)?;
+        self.exchange(&req, |r| variable::read_get(r, traffic_light::CMD_GET, var, id))
+    }
+
+    /// The ids of every traffic light.
+    ///
+    /// # Errors
+    /// A refusal or a malformed reply.
+    pub fn traffic_light_ids(&mut self) -> Result<Vec<String>, TraciError> {
+        Ok(self.get_tls(traffic_light::VAR_ID_LIST, "")?.as_string_list("traffic light ids")?.to_vec())
+    }
+
+    /// The links of light `id`, per signal index.
+    ///
+    /// # Errors
+    /// A refusal (unknown light) or a malformed reply.
+    pub fn controlled_links(&mut self, id: &str) -> Result<Vec<Vec<Link>>, TraciError> {
+        traffic_light::controlled_links(&self.get_tls(traffic_light::VAR_CONTROLLED_LINKS, id)?)
+    }
+
+    /// Every program of light `id`.
+    ///
+    /// # Errors
+    /// A refusal or a malformed reply.
+    pub fn programs(&mut self, id: &str) -> Result<Vec<Program>, TraciError> {
+        traffic_light::programs(&self.get_tls(traffic_light::VAR_COMPLETE_DEFINITION, id)?)
+    }
+
+    /// The red-yellow-green state light `id` shows.
+    ///
+    /// # Errors
+    /// A refusal or a malformed reply.
+    pub fn state(&mut self, id: &str) -> Result<String, TraciError> {
+        Ok(self.get_tls(traffic_light::VAR_STATE, id)?.as_str("traffic light state")?.to_owned())
+    }
+
+    /// One loop's reading of the last step, polled (tests and diagnostics; runs subscribe).
+    ///
+    /// # Errors
+    /// A refusal or a malformed reply.
+    pub fn loop_reading(&mut self, id: &str) -> Result<LoopReading, TraciError> {
+        let mut req = Request::new();
+        let (n, occ) = (induction_loop::VAR_LAST_STEP_VEHICLE_NUMBER, induction_loop::VAR_LAST_STEP_OCCUPANCY);
+        variable::push_get(&mut req, induction_loop::CMD_GET, n, id)?;
+        variable::push_get(&mut req, induction_loop::CMD_GET, occ, id)?;
+        let (vehicles, occupancy) = self.exchange(&req, |r| {
+            let v = variable::read_get(r, induction_loop::CMD_GET, n, id)?;
+            let o = variable::read_get(r, induction_loop::CMD_GET, occ, id)?;
+            Ok((v, o))
+        })?;
+        let vehicles = vehicles.as_int("loop vehicle number")?;
+        Ok(LoopReading {
+            vehicles: u32::try_from(vehicles)
+                .map_err(|_| TraciError::NegativeLength { what: "loop vehicle number", value: vehicles })?,
+            occupancy: occupancy.as_double("loop occupancy")?,
+        })
+    }
+
+    /// Subscribes to the vehicle number and occupancy of every loop in `ids`, in one message;
+    /// from then on every [`step`](Self::step) returns their readings.
+    ///
+    /// # Errors
+    /// A refusal (an unknown loop) or a malformed reply.
+    pub fn subscribe_loops(&mut self, ids: &[String]) -> Result<(), TraciError> {
+        let vars = [induction_loop::VAR_LAST_STEP_VEHICLE_NUMBER, induction_loop::VAR_LAST_STEP_OCCUPANCY];
+        for chunk in ids.chunks(256) {
+            let mut req = Request::new();
+            for id in chunk {
+                subscription::push_subscribe(&mut req, subscription::CMD_SUBSCRIBE_INDUCTION_LOOP, id, &vars)?;
+            }
+            self.exchange(&req, |r| {
+                for id in chunk {
+                    subscription::read_subscribe(r, subscription::CMD_SUBSCRIBE_INDUCTION_LOOP, id)?;
+                }
+                Ok(())
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Sets each `(light, state)` of `states`, then runs one simulation step, in one message;
+    /// returns the step's subscription results.
+    ///
+    /// # Errors
+    /// A refused state (wrong length, unknown light) or a malformed reply.
+    pub fn set_states_and_step(&mut self, states: &[(&str, &str)]) -> Result<Vec<SubscriptionResult>, TraciError> {
+        let mut req = Request::new();
+        for (id, state) in states {
+            variable::push_set(
+                &mut req,
+                traffic_light::CMD_SET,
+                traffic_light::VAR_STATE,
+                id,
+                &Value::String((*state).to_owned()),
+            )?;
+        }
+        control::push_simulation_step(&mut req, 0.0)?;
+        self.exchange(&req, |r| {
+            for _ in states {
+                crate::traci::framing::read_status(r, traffic_light::CMD_SET)?;
+            }
+            control::read_simulation_step(r)
+        })
+    }
+
+    /// Ends the simulation: SUMO writes its outputs and exits.
+    ///
+    /// # Errors
+    /// A refusal or a broken connection.
+    pub fn close(mut self) -> Result<(), TraciError> {
+        let mut req = Request::new();
+        control::push_close(&mut req)?;
+        self.exchange(&req, |r| crate::traci::framing::read_status(r, control::CMD_CLOSE))
+    }
+}
