@@ -161,6 +161,17 @@ impl Client {
         })
     }
 
+    /// Runs the simulation up to `target` seconds (several steps in one exchange), discarding
+    /// subscription results.
+    ///
+    /// # Errors
+    /// A refusal or a malformed reply.
+    pub fn step_to(&mut self, target: f64) -> Result<(), TraciError> {
+        let mut req = Request::new();
+        control::push_simulation_step(&mut req, target)?;
+        self.exchange(&req, control::read_simulation_step).map(|_| ())
+    }
+
     /// Ends the simulation: SUMO writes its outputs and exits.
     ///
     /// # Errors

@@ -87,7 +87,7 @@ pub fn controlled_links(value: &Value) -> Result<Vec<Vec<Link>>, TraciError> {
     Ok(signals)
 }
 
-/// Parses the complete definition: a compound of the program count, then per program a compound
+/// Parses the complete definition: a compound holding per program a compound
 /// `(id, type, current phase, phases, parameters)`, each phase
 /// `(duration, state, minDur, maxDur, next, name)`.
 ///
@@ -95,11 +95,9 @@ pub fn controlled_links(value: &Value) -> Result<Vec<Vec<Link>>, TraciError> {
 /// [`TraciError::WrongType`] or [`TraciError::Shape`] for another structure.
 pub fn programs(value: &Value) -> Result<Vec<Program>, TraciError> {
     let items = value.as_compound("program definition")?;
-    let mut it = items.iter();
-    let n = count(it.next(), "program count")?;
-    let mut out = Vec::with_capacity(n.min(items.len()));
-    for _ in 0..n {
-        let logic = next(it.next(), "program")?.as_compound("program")?;
+    let mut out = Vec::with_capacity(items.len());
+    for item in items {
+        let logic = item.as_compound("program")?;
         let [id, _kind, _current, phases, _params] = logic else {
             return Err(TraciError::Shape { what: "program", detail: format!("{} fields, expected 5", logic.len()) });
         };
@@ -118,7 +116,6 @@ pub fn programs(value: &Value) -> Result<Vec<Program>, TraciError> {
         }
         out.push(program);
     }
-    extra(it.next(), "program definition")?;
     Ok(out)
 }
 
@@ -192,8 +189,8 @@ mod tests {
                 Value::String(String::new()),
             ])
         };
+        // As SUMO 1.28 sends it: the outer compound's count is the number of programs.
         let v = Value::Compound(vec![
-            Value::Int(1),
             Value::Compound(vec![
                 Value::String("0".into()),
                 Value::Int(0),
@@ -210,7 +207,6 @@ mod tests {
     #[test]
     fn a_phase_with_missing_fields_is_refused() {
         let v = Value::Compound(vec![
-            Value::Int(1),
             Value::Compound(vec![
                 Value::String("0".into()),
                 Value::Int(0),

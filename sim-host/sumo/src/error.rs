@@ -1,0 +1,102 @@
+//! [`SumoError`]: what can go wrong around a co-simulation, each variant naming the file, light
+//! or command at fault and keeping its cause.
+
+use std::path::PathBuf;
+
+use crate::traci::TraciError;
+
+/// An error of `sotl-sumo`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SumoError {
+    /// The project's virtual environment has no SUMO.
+    #[error("no SUMO in the project's virtual environment ({python}): run tools/python-env.sh ({detail})")]
+    NoSumo {
+        /// The interpreter asked.
+        python: PathBuf,
+        /// What failed.
+        detail: String,
+    },
+    /// A SUMO tool could not be started or failed.
+    #[error("`{command}` failed: {detail}")]
+    Tool {
+        /// The command line.
+        command: String,
+        /// Its exit status and the end of its error output.
+        detail: String,
+    },
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A SUMO XML file (network or output) is not what SUMO writes.
+    #[error("{path}: {detail}")]
+    Xml {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        detail: String,
+    },
+    /// A TraCI exchange failed.
+    #[error("TraCI: {0}")]
+    Traci(#[from] TraciError),
+    /// A light's program cannot be turned into a site.
+    #[error("light `{light}`: {detail}")]
+    Program {
+        /// The light.
+        light: String,
+        /// What is wrong.
+        detail: String,
+    },
+    /// The site built from a light's program failed validation.
+    #[error("light `{light}`: the site built from its program is invalid: {source}")]
+    Site {
+        /// The light.
+        light: String,
+        /// The validation error, naming the line of the written site file.
+        #[source]
+        source: sotl_site_file::SiteFileError,
+    },
+    /// A light that the two-group controller cannot run.
+    #[error("light `{light}` does not fit the two-group controller: {detail}")]
+    NotTwoGroup {
+        /// The light.
+        light: String,
+        /// Why.
+        detail: String,
+    },
+    /// Controller parameters refused by the firmware.
+    #[error("controller parameters: {0}")]
+    Params(#[from] sotl_firmware::ParamsError),
+    /// Field timing refused by the firmware.
+    #[error("field timing: {0}")]
+    FieldTiming(#[from] sotl_firmware::FieldTimingError),
+    /// The conflict monitor tripped on a state this project pushed: a hard error.
+    #[error("conflict monitor tripped at light `{light}`, t = {time} s, pushed state `{state}`: {fault}")]
+    Conflict {
+        /// The light.
+        light: String,
+        /// Simulated time.
+        time: f64,
+        /// The state string pushed.
+        state: String,
+        /// The monitor's fault.
+        fault: sotl_firmware::safety::MonitorFault,
+    },
+    /// A bad argument.
+    #[error("{0}")]
+    Usage(String),
+}
+
+impl SumoError {
+    /// An [`SumoError::Io`] for `path`.
+    pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> SumoError {
+        let path = path.into();
+        move |source| SumoError::Io { path, source }
+    }
+}

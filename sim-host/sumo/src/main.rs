@@ -1,0 +1,217 @@
+//! `sotl-sumo`: SUMO co-simulation of the project's controllers (`sim-host/sumo/README.md`).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::{Parser, Subcommand};
+use sotl_sumo::cosim::{self, ControllerChoice, RunConfig};
+use sotl_sumo::network::Network;
+use sotl_sumo::one_way_grid::OneWayGrid;
+use sotl_sumo::results::{self, Row};
+use sotl_sumo::sumo_home::SumoHome;
+
+#[derive(Parser)]
+#[command(name = "sotl-sumo", about = "Drive every signal of a SUMO network with sotl's controllers, and compare with SUMO's own")]
+struct Cli {
+    /// Python of the virtual environment holding SUMO (default: the repository's .venv).
+    #[arg(long, global = true)]
+    python: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(clap::Args, Clone)]
+struct Window {
+    /// SUMO network (.net.xml).
+    #[arg(long)]
+    net: PathBuf,
+    /// SUMO demand (.rou.xml).
+    #[arg(long)]
+    routes: PathBuf,
+    /// Simulated start, s.
+    #[arg(long, default_value_t = 0)]
+    begin: u32,
+    /// Simulated end, s.
+    #[arg(long, default_value_t = 3600)]
+    end: u32,
+    /// Step length in seconds: 1 or 0.1 (the controllers' tick).
+    #[arg(long, default_value = "1")]
+    step: String,
+    /// Output folder.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Generate the paper's one-way grid and its demand.
+    Grid {
+        /// Streets each way.
+        #[arg(long, default_value_t = 10)]
+        size: u8,
+        /// Block length, m.
+        #[arg(long, default_value_t = 127.5)]
+        block: f64,
+        /// Vehicles per hour entering each street.
+        #[arg(long, default_value_t = 300.0)]
+        veh_per_hour: f64,
+        /// Demand start, s.
+        #[arg(long, default_value_t = 0)]
+        begin: u32,
+        /// Demand end, s.
+        #[arg(long, default_value_t = 3600)]
+        end: u32,
+        /// Output folder: writes grid<size>.net.xml and grid<size>.rou.xml.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Build, validate and write the site file of every light of a network.
+    Sites {
+        /// SUMO network.
+        #[arg(long)]
+        net: PathBuf,
+        /// Step length in seconds (the sites' tick).
+        #[arg(long, default_value = "1")]
+        step: String,
+        /// Output folder for <light>.toml.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// One run.
+    Run {
+        #[command(flatten)]
+        window: Window,
+        /// A project method (marching, optim, no-corr, sotl-request, sotl-phase, sotl-platoon,
+        /// cut-off) or sumo:static, sumo:actuated.
+        #[arg(long)]
+        method: String,
+        /// SUMO's seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// Every controller on the same seeds; writes results.csv.
+    Compare {
+        #[command(flatten)]
+        window: Window,
+        /// Project methods, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "sotl-platoon,sotl-request,cut-off,marching")]
+        methods: Vec<String>,
+        /// SUMO's own controllers, comma-separated: static, actuated.
+        #[arg(long, value_delimiter = ',', default_value = "static,actuated")]
+        sumo_types: Vec<String>,
+        /// Seeds 1..=N.
+        #[arg(long, default_value_t = 3)]
+        seeds: u64,
+    },
+}
+
+fn step_ms(step: &str) -> anyhow::Result<u32> {
+    match step {
+        "1" | "1.0" => Ok(1000),
+        "0.1" => Ok(100),
+        other => bail!("--step {other}: 1 or 0.1"),
+    }
+}
+
+fn network_name(net: &Path) -> String {
+    let name = net.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    name.strip_suffix(".net.xml").unwrap_or(&name).to_owned()
+}
+
+fn config(w: &Window, controller: ControllerChoice, seed: u64, out: PathBuf) -> anyhow::Result<RunConfig> {
+    Ok(RunConfig {
+        net: w.net.clone(),
+        routes: w.routes.clone(),
+        controller,
+        seed,
+        begin: w.begin,
+        end: w.end,
+        step_ms: step_ms(&w.step)?,
+        out,
+        progress: true,
+    })
+}
+
+fn main() -> anyhow::Result<()> {
+    let cli = Cli::parse();
+    let python = cli.python.unwrap_or_else(SumoHome::default_python);
+    let sumo = SumoHome::locate(&python)?;
+    match cli.command {
+        Command::Grid { size, block, veh_per_hour, begin, end, out } => {
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            let grid = OneWayGrid { size, block, ..OneWayGrid::PAPER };
+            let net = out.join(format!("grid{size}.net.xml"));
+            grid.generate(&sumo, &net)?;
+            let routes = out.join(format!("grid{size}.rou.xml"));
+            std::fs::write(&routes, grid.demand(veh_per_hour, begin, end)).with_context(|| format!("writing {}", routes.display()))?;
+            println!("{}\n{}", net.display(), routes.display());
+        }
+        Command::Sites { net, step, out } => {
+            std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+            let network = Network::read(&net)?;
+            let lights = cosim::inspect(&sumo, &net, &out.join("inspect.log"))?;
+            let ms = step_ms(&step)?;
+            let (params, _) = cosim::field_params(ms)?;
+            let sites = cosim::build_sites(&lights, &network, ms, &params, &out)?;
+            for (site, loops) in &sites {
+                let links: usize = site.groups.iter().map(|g| g.signals.len()).sum();
+                println!(
+                    "{}: valid: {} groups over {links} links, {} phases, {} loops, {} forbidden pairs, {} unserved links",
+                    site.light,
+                    site.groups.len(),
+                    site.phases.len(),
+                    loops.len(),
+                    site.forbidden_pairs().count(),
+                    site.unserved.len()
+                );
+            }
+        }
+        Command::Run { window, method, seed } => {
+            let controller = ControllerChoice::parse(&method)?;
+            let cfg = config(&window, controller, seed, window.out.clone())?;
+            let report = cosim::run(&sumo, &cfg)?;
+            let row = Row { network: network_name(&window.net), controller: controller.name(), seed, metrics: report.metrics };
+            let csv = results::to_csv(&[row]);
+            let path = window.out.join("results.csv");
+            std::fs::write(&path, &csv).with_context(|| format!("writing {}", path.display()))?;
+            print!("{csv}");
+            eprintln!(
+                "{} steps in {:.1} s: {:.0} steps/s; {} lights, {} states pushed, {} checked by the conflict monitor, no conflict",
+                report.steps,
+                report.wall.as_secs_f64(),
+                report.steps_per_second(),
+                report.lights,
+                report.pushed,
+                report.checked
+            );
+        }
+        Command::Compare { window, methods, sumo_types, seeds } => {
+            let mut controllers = Vec::new();
+            for m in &methods {
+                controllers.push(ControllerChoice::parse(m)?);
+            }
+            for t in &sumo_types {
+                controllers.push(ControllerChoice::parse(&format!("sumo:{t}"))?);
+            }
+            let mut rows = Vec::new();
+            for seed in 1..=seeds {
+                for &c in &controllers {
+                    let out = window.out.join(format!("{}-seed{seed}", cosim::file_safe(&c.name())));
+                    let report = cosim::run(&sumo, &config(&window, c, seed, out)?)?;
+                    eprintln!(
+                        "{} seed {seed}: {} trips, mean time loss {:.1} s, {:.0} steps/s",
+                        c.name(),
+                        report.metrics.trips,
+                        report.metrics.mean_time_loss,
+                        report.steps_per_second()
+                    );
+                    rows.push(Row { network: network_name(&window.net), controller: c.name(), seed, metrics: report.metrics });
+                }
+            }
+            let path = window.out.join("results.csv");
+            std::fs::write(&path, results::to_csv(&rows)).with_context(|| format!("writing {}", path.display()))?;
+            print!("{}", results::to_csv(&rows));
+        }
+    }
+    Ok(())
+}
