@@ -351,8 +351,25 @@ fn run_project(
     let mut driven = drive(&sites, &lights, &net, method, cfg, &loop_index)?;
 
     let mut process = SumoProcess::start(sumo, &sumo_args(cfg, Some(&loops_path)), &cfg.out.join("sumo.log"))?;
+    let stepped = step_project(&mut process, cfg, &mut driven, &loop_ids, &loop_index, steps, bar);
+    let (wall, pushed, checked) = stepped.map_err(|e| process.explain(e))?;
+    process.wait()?;
+    let metrics = read_outputs(cfg)?;
+    Ok(RunReport { metrics, steps, wall, lights: driven.len(), pushed, checked })
+}
+
+/// Steps a project run to its end and closes TraCI: wall time, states pushed, states checked.
+fn step_project(
+    process: &mut SumoProcess,
+    cfg: &RunConfig,
+    driven: &mut [DrivenLight],
+    loop_ids: &[String],
+    loop_index: &HashMap<String, usize>,
+    steps: u64,
+    bar: &indicatif::ProgressBar,
+) -> Result<(Duration, u64, u64), SumoError> {
     let mut client = process.connect()?;
-    client.subscribe_loops(&loop_ids)?;
+    client.subscribe_loops(loop_ids)?;
     let mut presence = vec![false; loop_ids.len()];
     let (mut pushed, mut checked) = (0u64, 0u64);
     let started = WallClock::now();
@@ -398,9 +415,7 @@ fn run_project(
     }
     let wall = started.elapsed();
     client.close()?;
-    process.wait()?;
-    let metrics = read_outputs(cfg)?;
-    Ok(RunReport { metrics, steps, wall, lights: driven.len(), pushed, checked })
+    Ok((wall, pushed, checked))
 }
 
 fn run_sumo_own(
@@ -411,6 +426,19 @@ fn run_sumo_own(
     bar: &indicatif::ProgressBar,
 ) -> Result<RunReport, SumoError> {
     let mut process = SumoProcess::start(sumo, &sumo_args(cfg, additional), &cfg.out.join("sumo.log"))?;
+    let wall = step_sumo_own(&mut process, cfg, steps, bar).map_err(|e| process.explain(e))?;
+    process.wait()?;
+    let metrics = read_outputs(cfg)?;
+    Ok(RunReport { metrics, steps, wall, lights: 0, pushed: 0, checked: 0 })
+}
+
+/// Steps a run of SUMO's own controllers a simulated minute per exchange, and closes TraCI.
+fn step_sumo_own(
+    process: &mut SumoProcess,
+    cfg: &RunConfig,
+    steps: u64,
+    bar: &indicatif::ProgressBar,
+) -> Result<Duration, SumoError> {
     let mut client = process.connect()?;
     let started = WallClock::now();
     let chunk = (60_000 / u64::from(cfg.step_ms)).max(1);
@@ -424,9 +452,7 @@ fn run_sumo_own(
     }
     let wall = started.elapsed();
     client.close()?;
-    process.wait()?;
-    let metrics = read_outputs(cfg)?;
-    Ok(RunReport { metrics, steps, wall, lights: 0, pushed: 0, checked: 0 })
+    Ok(wall)
 }
 
 fn read_outputs(cfg: &RunConfig) -> Result<Metrics, SumoError> {

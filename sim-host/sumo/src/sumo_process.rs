@@ -3,7 +3,7 @@
 
 use std::fs::File;
 use std::net::{Ipv4Addr, SocketAddr, TcpListener};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Stdio};
 use std::time::{Duration, Instant};
 
@@ -21,6 +21,7 @@ const EXIT_WAIT: Duration = Duration::from_secs(60);
 pub struct SumoProcess {
     child: Option<Child>,
     port: u16,
+    log: PathBuf,
 }
 
 impl SumoProcess {
@@ -37,7 +38,7 @@ impl SumoProcess {
         cmd.args(args).arg("--remote-port").arg(port.to_string()).stdin(Stdio::null()).stdout(out).stderr(err);
         let command = format!("{cmd:?}");
         let child = cmd.spawn().map_err(|e| SumoError::Tool { command, detail: e.to_string() })?;
-        Ok(SumoProcess { child: Some(child), port })
+        Ok(SumoProcess { child: Some(child), port, log: log.to_owned() })
     }
 
     /// Connects a TraCI client, waiting for SUMO to open its port.
@@ -58,6 +59,20 @@ impl SumoProcess {
                 Err(e) if Instant::now() >= deadline => return Err(e.into()),
                 Err(_) => {}
             }
+        }
+    }
+
+    /// `err` as SUMO's own failure when SUMO has exited (a refused option, a broken network),
+    /// with the end of its log; `err` unchanged while SUMO runs.
+    pub fn explain(&mut self, err: SumoError) -> SumoError {
+        std::thread::sleep(Duration::from_millis(100));
+        let Some(Ok(Some(status))) = self.child.as_mut().map(Child::try_wait) else { return err };
+        let log = std::fs::read_to_string(&self.log).unwrap_or_default();
+        let tail: Vec<&str> = log.lines().rev().take(4).collect();
+        let tail: Vec<&str> = tail.into_iter().rev().collect();
+        SumoError::Tool {
+            command: "sumo".into(),
+            detail: format!("exited ({status}) while {err}; {}: {}", self.log.display(), tail.join(" | ")),
         }
     }
 
