@@ -19,10 +19,15 @@ pub const PROGRAM_ID: &str = "sotl-sumo-actuated";
 pub fn additional_file(lights: &[(String, Program)], min_green: f64, max_green: f64) -> String {
     let mut s = String::from("<additional>\n");
     for (light, program) in lights {
-        let _ = writeln!(s, "    <tlLogic id=\"{}\" type=\"actuated\" programID=\"{PROGRAM_ID}\" offset=\"0\">", xml_escape(light));
+        let _ = writeln!(
+            s,
+            "    <tlLogic id=\"{}\" type=\"actuated\" programID=\"{PROGRAM_ID}\" offset=\"0\">",
+            xml_escape(light)
+        );
         for phase in &program.phases {
             let bytes = phase.state.as_bytes();
-            let green = bytes.iter().any(|c| matches!(c, b'G' | b'g')) && !bytes.iter().any(|c| matches!(c, b'y' | b'Y' | b'u'));
+            let green = bytes.iter().any(|c| matches!(c, b'G' | b'g'))
+                && !bytes.iter().any(|c| matches!(c, b'y' | b'Y' | b'u'));
             if green {
                 let _ = writeln!(
                     s,
@@ -31,7 +36,12 @@ pub fn additional_file(lights: &[(String, Program)], min_green: f64, max_green: 
                     xml_escape(&phase.state)
                 );
             } else {
-                let _ = writeln!(s, "        <phase duration=\"{:?}\" state=\"{}\"/>", phase.duration, xml_escape(&phase.state));
+                let _ = writeln!(
+                    s,
+                    "        <phase duration=\"{:?}\" state=\"{}\"/>",
+                    phase.duration,
+                    xml_escape(&phase.state)
+                );
             }
         }
         s.push_str("    </tlLogic>\n");
@@ -48,7 +58,10 @@ mod tests {
     #[test]
     fn green_phases_get_min_and_max_and_clearances_stay_fixed() {
         let phase = |d: f64, s: &str| ProgramPhase { duration: d, state: s.into(), min_dur: d, max_dur: d };
-        let program = Program { id: "0".into(), phases: vec![phase(39.0, "GGrr"), phase(4.0, "yyrr"), phase(2.0, "rrrr")] };
+        let program = Program {
+            id: "0".into(),
+            phases: vec![phase(39.0, "GGrr"), phase(4.0, "yyrr"), phase(2.0, "rrrr")],
+        };
         let xml = additional_file(&[("B1".into(), program)], 7.0, 60.0);
         assert!(xml.contains(r#"<tlLogic id="B1" type="actuated" programID="sotl-sumo-actuated""#));
         assert!(xml.contains(r#"<phase duration="39.0" minDur="7.0" maxDur="60.0" state="GGrr"/>"#));

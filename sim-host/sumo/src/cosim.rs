@@ -207,7 +207,12 @@ struct DrivenLight {
 impl DrivenLight {
     fn sample(&self, presence: &[bool]) -> PerGroup<LoopSample> {
         let any = |idx: &Vec<usize>| idx.iter().any(|&i| presence.get(i).copied().unwrap_or(false));
-        let of = |s: &[Vec<usize>; 4]| LoopSample { entry: any(&s[0]), near: any(&s[1]), queue: any(&s[2]), stop: any(&s[3]) };
+        let of = |s: &[Vec<usize>; 4]| LoopSample {
+            entry: any(&s[0]),
+            near: any(&s[1]),
+            queue: any(&s[2]),
+            stop: any(&s[3]),
+        };
         PerGroup::new(of(&self.slots.a), of(&self.slots.b))
     }
 }
@@ -244,13 +249,19 @@ fn drive(
         let (a, b) = (fit.groups.a.group, fit.groups.b.group);
         let tick = cfg.step_ms.max(1);
         let yellow = site.groups[a].yellow_ms.max(site.groups[b].yellow_ms).div_ceil(tick);
-        let intergreen = site.intergreens.get(&(a, b)).max(site.intergreens.get(&(b, a))).copied().unwrap_or(0);
+        let intergreen =
+            site.intergreens.get(&(a, b)).max(site.intergreens.get(&(b, a))).copied().unwrap_or(0);
         let all_red = intergreen.div_ceil(tick).saturating_sub(yellow);
         let params = Params { yellow: Ticks(yellow), all_red: Ticks(all_red), ..base };
-        let position = net.junctions.get(&info.id).map_or_else(Default::default, |&(x, y)| optim_site(x, y, bounds));
+        let position =
+            net.junctions.get(&info.id).map_or_else(Default::default, |&(x, y)| optim_site(x, y, bounds));
         let controller = Controller::new(method, params, position, Instant::ZERO, &mut rng)?;
         // Any pushed conflict is a hard error: trip on its first tick.
-        let monitor = ConflictMonitor::new(MonitorConfig { conflict_trip: Ticks(1), dark_trip: Ticks(1), ..monitor_base });
+        let monitor = ConflictMonitor::new(MonitorConfig {
+            conflict_trip: Ticks(1),
+            dark_trip: Ticks(1),
+            ..monitor_base
+        });
         let mut slots: PerGroup<[Vec<usize>; 4]> = PerGroup::default();
         for l in loops {
             let Some(&i) = loop_index.get(&l.id) else { continue };
@@ -262,7 +273,14 @@ fn drive(
             }
         }
         let approach = LoopApproach::new(loop_config(cfg.step_ms, controller.params()));
-        out.push(DrivenLight { fit, controller, monitor, approaches: PerGroup::splat(approach), slots, shown: String::new() });
+        out.push(DrivenLight {
+            fit,
+            controller,
+            monitor,
+            approaches: PerGroup::splat(approach),
+            slots,
+            shown: String::new(),
+        });
     }
     Ok(out)
 }
@@ -324,7 +342,8 @@ pub fn run(sumo: &SumoHome, cfg: &RunConfig) -> Result<RunReport, SumoError> {
             let min = f64::from(params.phi_min.get());
             let max = params.max_green.map_or(60.0, |m| f64::from(m.get()));
             let path = cfg.out.join("actuated.add.xml");
-            std::fs::write(&path, actuated_program::additional_file(&programs, min, max)).map_err(SumoError::io(&path))?;
+            std::fs::write(&path, actuated_program::additional_file(&programs, min, max))
+                .map_err(SumoError::io(&path))?;
             run_sumo_own(sumo, cfg, Some(&path), steps, &bar)?
         }
     };
@@ -345,12 +364,15 @@ fn run_project(
     let sites = build_sites(&lights, &net, cfg.step_ms, &params, &cfg.out.join("sites"))?;
     let all_loops: Vec<LoopSpec> = sites.iter().flat_map(|(_, l)| l.iter().cloned()).collect();
     let loops_path = cfg.out.join("loops.add.xml");
-    std::fs::write(&loops_path, loop_layout::additional_file(&all_loops)).map_err(SumoError::io(&loops_path))?;
+    std::fs::write(&loops_path, loop_layout::additional_file(&all_loops))
+        .map_err(SumoError::io(&loops_path))?;
     let loop_ids: Vec<String> = all_loops.iter().map(|l| l.id.clone()).collect();
-    let loop_index: HashMap<String, usize> = loop_ids.iter().enumerate().map(|(i, id)| (id.clone(), i)).collect();
+    let loop_index: HashMap<String, usize> =
+        loop_ids.iter().enumerate().map(|(i, id)| (id.clone(), i)).collect();
     let mut driven = drive(&sites, &lights, &net, method, cfg, &loop_index)?;
 
-    let mut process = SumoProcess::start(sumo, &sumo_args(cfg, Some(&loops_path)), &cfg.out.join("sumo.log"))?;
+    let mut process =
+        SumoProcess::start(sumo, &sumo_args(cfg, Some(&loops_path)), &cfg.out.join("sumo.log"))?;
     let stepped = step_project(&mut process, cfg, &mut driven, &loop_ids, &loop_index, steps, bar);
     let (wall, pushed, checked) = stepped.map_err(|e| process.explain(e))?;
     process.wait()?;
@@ -469,7 +491,9 @@ fn progress_bar(cfg: &RunConfig, steps: u64) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(steps);
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} steps of simulated time ({per_sec}, eta {eta})") {
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{msg} [{bar:30}] {pos}/{len} steps of simulated time ({per_sec}, eta {eta})",
+    ) {
         bar.set_style(style.progress_chars("=> "));
     }
     bar.set_message(cfg.controller.name());
@@ -484,5 +508,7 @@ fn path_arg(p: &Path) -> String {
 /// A light id as a file name (`/` and other separators replaced).
 #[must_use]
 pub fn file_safe(id: &str) -> String {
-    id.chars().map(|c| if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') { c } else { '_' }).collect()
+    id.chars()
+        .map(|c| if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') { c } else { '_' })
+        .collect()
 }

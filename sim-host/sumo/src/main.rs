@@ -11,7 +11,10 @@ use sotl_sumo::results::{self, Row};
 use sotl_sumo::sumo_home::SumoHome;
 
 #[derive(Parser)]
-#[command(name = "sotl-sumo", about = "Drive every signal of a SUMO network with sotl's controllers, and compare with SUMO's own")]
+#[command(
+    name = "sotl-sumo",
+    about = "Drive every signal of a SUMO network with sotl's controllers, and compare with SUMO's own"
+)]
 struct Cli {
     /// Python of the virtual environment holding SUMO (default: the repository's .venv).
     #[arg(long, global = true)]
@@ -143,7 +146,8 @@ fn main() -> anyhow::Result<()> {
             let net = out.join(format!("grid{size}.net.xml"));
             grid.generate(&sumo, &net)?;
             let routes = out.join(format!("grid{size}.rou.xml"));
-            std::fs::write(&routes, grid.demand(veh_per_hour, begin, end)).with_context(|| format!("writing {}", routes.display()))?;
+            std::fs::write(&routes, grid.demand(veh_per_hour, begin, end))
+                .with_context(|| format!("writing {}", routes.display()))?;
             println!("{}\n{}", net.display(), routes.display());
         }
         Command::Sites { net, step, out } => {
@@ -170,7 +174,12 @@ fn main() -> anyhow::Result<()> {
             let controller = ControllerChoice::parse(&method)?;
             let cfg = config(&window, controller, seed, window.out.clone())?;
             let report = cosim::run(&sumo, &cfg)?;
-            let row = Row { network: network_name(&window.net), controller: controller.name(), seed, metrics: report.metrics };
+            let row = Row {
+                network: network_name(&window.net),
+                controller: controller.name(),
+                seed,
+                metrics: report.metrics,
+            };
             let csv = results::to_csv(&[row]);
             let path = window.out.join("results.csv");
             std::fs::write(&path, &csv).with_context(|| format!("writing {}", path.display()))?;
@@ -205,11 +214,17 @@ fn main() -> anyhow::Result<()> {
                         report.metrics.mean_time_loss,
                         report.steps_per_second()
                     );
-                    rows.push(Row { network: network_name(&window.net), controller: c.name(), seed, metrics: report.metrics });
+                    rows.push(Row {
+                        network: network_name(&window.net),
+                        controller: c.name(),
+                        seed,
+                        metrics: report.metrics,
+                    });
                 }
             }
             let path = window.out.join("results.csv");
-            std::fs::write(&path, results::to_csv(&rows)).with_context(|| format!("writing {}", path.display()))?;
+            std::fs::write(&path, results::to_csv(&rows))
+                .with_context(|| format!("writing {}", path.display()))?;
             print!("{}", results::to_csv(&rows));
         }
     }

@@ -87,7 +87,12 @@ impl OneWayGrid {
         cmd.args(["--grid", "--grid.number", &self.size.to_string()])
             .args(["--grid.length", &self.block.to_string(), "--grid.attach-length", &self.block.to_string()])
             .args(["--default-junction-type", "traffic_light", "--no-turnarounds", "true"])
-            .args(["--tls.yellow.time", &self.yellow.to_string(), "--tls.allred.time", &self.all_red.to_string()])
+            .args([
+                "--tls.yellow.time",
+                &self.yellow.to_string(),
+                "--tls.allred.time",
+                &self.all_red.to_string(),
+            ])
             .args(["--remove-edges.explicit", &self.removed_edges().join(",")])
             .args(["--no-warnings", "true", "--seed", "0"])
             .arg("-o")

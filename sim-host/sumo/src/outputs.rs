@@ -32,7 +32,8 @@ pub struct Metrics {
 }
 
 fn parse_doc<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>, SumoError> {
-    roxmltree::Document::parse(text).map_err(|e| SumoError::Xml { path: path.to_owned(), detail: e.to_string() })
+    roxmltree::Document::parse(text)
+        .map_err(|e| SumoError::Xml { path: path.to_owned(), detail: e.to_string() })
 }
 
 fn read(path: &Path) -> Result<String, SumoError> {
@@ -41,17 +42,26 @@ fn read(path: &Path) -> Result<String, SumoError> {
 
 fn number(path: &Path, node: &roxmltree::Node<'_, '_>, name: &str) -> Result<f64, SumoError> {
     let tag = node.tag_name().name();
-    let v = node
-        .attribute(name)
-        .ok_or_else(|| SumoError::Xml { path: path.to_owned(), detail: format!("<{tag}> without `{name}`") })?;
-    v.parse().map_err(|_| SumoError::Xml { path: path.to_owned(), detail: format!("<{tag}> `{name}` = `{v}` is not a number") })
+    let v = node.attribute(name).ok_or_else(|| SumoError::Xml {
+        path: path.to_owned(),
+        detail: format!("<{tag}> without `{name}`"),
+    })?;
+    v.parse().map_err(|_| SumoError::Xml {
+        path: path.to_owned(),
+        detail: format!("<{tag}> `{name}` = `{v}` is not a number"),
+    })
 }
 
 /// Reads the three outputs of a run that simulated `seconds`.
 ///
 /// # Errors
 /// [`SumoError::Io`] or [`SumoError::Xml`] naming the file.
-pub fn read_metrics(tripinfo: &Path, statistic: &Path, summary: &Path, seconds: f64) -> Result<Metrics, SumoError> {
+pub fn read_metrics(
+    tripinfo: &Path,
+    statistic: &Path,
+    summary: &Path,
+    seconds: f64,
+) -> Result<Metrics, SumoError> {
     let text = read(tripinfo)?;
     let doc = parse_doc(tripinfo, &text)?;
     let mut sums = [0.0f64; 5];
@@ -126,19 +136,30 @@ mod tests {
     fn metrics_come_from_tripinfo_statistic_and_summary() {
         let dir = std::env::temp_dir().join(format!("sotl-sumo-outputs-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
-        let t = write(&dir, "t.xml", r#"<tripinfos>
+        let t = write(
+            &dir,
+            "t.xml",
+            r#"<tripinfos>
             <tripinfo id="a" duration="60" timeLoss="10" waitingTime="5" waitingCount="1" departDelay="0.5"/>
             <tripinfo id="b" duration="80" timeLoss="30" waitingTime="15" waitingCount="3" departDelay="1.5"/>
-        </tripinfos>"#);
+        </tripinfos>"#,
+        );
         let s = write(&dir, "s.xml", r#"<statistics><teleports total="2" jam="2"/></statistics>"#);
-        let m = write(&dir, "m.xml", r#"<summary><step time="0" running="0" waiting="0"/><step time="1" running="4" waiting="3"/></summary>"#);
+        let m = write(
+            &dir,
+            "m.xml",
+            r#"<summary><step time="0" running="0" waiting="0"/><step time="1" running="4" waiting="3"/></summary>"#,
+        );
         let got = read_metrics(&t, &s, &m, 1800.0).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!((got.trips, got.teleports, got.unfinished), (2, 2, 7));
         assert_eq!((got.mean_travel_time, got.mean_time_loss, got.mean_stops), (70.0, 20.0, 2.0));
         assert_eq!((got.throughput, got.mean_depart_delay, got.p95_time_loss), (4.0, 1.0, 30.0));
         let bad = write(&dir, "bad.xml", r#"<tripinfos><tripinfo id="a" duration="x"/></tripinfos>"#);
         let err = read_metrics(&bad, &s, &m, 1.0);
-        assert!(matches!(err, Err(SumoError::Xml { ref detail, .. }) if detail.contains("timeLoss")), "{err:?}");
+        assert!(
+            matches!(err, Err(SumoError::Xml { ref detail, .. }) if detail.contains("timeLoss")),
+            "{err:?}"
+        );
         let _ = std::fs::remove_dir_all(&dir);
     }
 

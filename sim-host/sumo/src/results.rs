@@ -70,7 +70,12 @@ mod tests {
 
     #[test]
     fn a_row_has_a_field_per_header_column() {
-        let row = Row { network: "grid,3".into(), controller: "sumo:static".into(), seed: 1, metrics: Metrics::default() };
+        let row = Row {
+            network: "grid,3".into(),
+            controller: "sumo:static".into(),
+            seed: 1,
+            metrics: Metrics::default(),
+        };
         let csv = to_csv(&[row]);
         let line = csv.lines().nth(1).unwrap_or_default();
         assert!(line.starts_with("\"grid,3\",sumo:static,1,0,"));

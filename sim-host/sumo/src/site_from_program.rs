@@ -108,7 +108,12 @@ impl LightSite {
     /// [`SumoError::Program`] for a program this cannot read: no phase, states of another
     /// length than the links, an unknown state character, a green that turns red without yellow,
     /// a conflicting green started during a yellow, or a group green only in transitions.
-    pub fn from_program(light: &str, links: &[Vec<Link>], program: &Program, tick_ms: u32) -> Result<LightSite, SumoError> {
+    pub fn from_program(
+        light: &str,
+        links: &[Vec<Link>],
+        program: &Program,
+        tick_ms: u32,
+    ) -> Result<LightSite, SumoError> {
         let fail = |detail: String| SumoError::Program { light: light.to_owned(), detail };
         let n = links.len();
         if program.phases.is_empty() {
@@ -117,12 +122,19 @@ impl LightSite {
         let mut table: Vec<Vec<Shows>> = Vec::with_capacity(program.phases.len());
         for (k, phase) in program.phases.iter().enumerate() {
             if phase.state.len() != n {
-                return Err(fail(format!("phase {k} state `{}` has {} signals, the light {n}", phase.state, phase.state.len())));
+                return Err(fail(format!(
+                    "phase {k} state `{}` has {} signals, the light {n}",
+                    phase.state,
+                    phase.state.len()
+                )));
             }
             let row = phase
                 .state
                 .bytes()
-                .map(|c| Shows::of(c).ok_or_else(|| fail(format!("phase {k}: unknown state character `{}`", c as char))))
+                .map(|c| {
+                    Shows::of(c)
+                        .ok_or_else(|| fail(format!("phase {k}: unknown state character `{}`", c as char)))
+                })
                 .collect::<Result<Vec<_>, _>>()?;
             table.push(row);
         }
@@ -232,7 +244,12 @@ impl LightSite {
         }
         let red_clearance: Vec<u32> = (0..groups_n)
             .map(|i| {
-                observed.iter().filter(|((from, _), _)| *from == i).map(|(_, ig)| ig - yellow_of(i)).min().unwrap_or(0)
+                observed
+                    .iter()
+                    .filter(|((from, _), _)| *from == i)
+                    .map(|(_, ig)| ig - yellow_of(i))
+                    .min()
+                    .unwrap_or(0)
             })
             .collect();
         let mut intergreens = BTreeMap::new();
@@ -255,17 +272,27 @@ impl LightSite {
             }
             let p = &program.phases[k];
             let min = round_up_ms(if p.min_dur > 0.0 { p.min_dur } else { p.duration }, tick_ms).max(tick_ms);
-            let max = (p.max_dur > 0.0 && p.max_dur < 1.0e6).then(|| round_up_ms(p.max_dur, tick_ms).max(min));
+            let max =
+                (p.max_dur > 0.0 && p.max_dur < 1.0e6).then(|| round_up_ms(p.max_dur, tick_ms).max(min));
             if let Some(same) = phases.iter_mut().find(|q| q.groups == groups) {
                 same.min_green_ms = same.min_green_ms.min(min);
                 same.max_green_ms = same.max_green_ms.zip(max).map(|(a, b)| a.max(b));
                 continue;
             }
-            phases.push(PhaseSpec { name: format!("p{k}"), groups, min_green_ms: min, max_green_ms: max, program_index: k });
+            phases.push(PhaseSpec {
+                name: format!("p{k}"),
+                groups,
+                min_green_ms: min,
+                max_green_ms: max,
+                program_index: k,
+            });
         }
         for g in 0..groups_n {
             if !phases.iter().any(|p| p.groups.contains(&g)) {
-                return Err(fail(format!("group {} is green only in transition phases", group_name(&members[g]))));
+                return Err(fail(format!(
+                    "group {} is green only in transition phases",
+                    group_name(&members[g])
+                )));
             }
         }
 
@@ -286,13 +313,24 @@ impl LightSite {
                 }
             })
             .collect();
-        Ok(LightSite { light: light.to_owned(), tick_ms, groups, phases, conflicts, intergreens, unserved, signals: n })
+        Ok(LightSite {
+            light: light.to_owned(),
+            tick_ms,
+            groups,
+            phases,
+            conflicts,
+            intergreens,
+            unserved,
+            signals: n,
+        })
     }
 
     /// The forbidden pairs, `a < b`.
     pub fn forbidden_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         let n = self.groups.len();
-        (0..n).flat_map(move |a| ((a + 1)..n).map(move |b| (a, b))).filter(|&(a, b)| self.conflicts[a][b] == Conflict::Forbidden)
+        (0..n)
+            .flat_map(move |a| ((a + 1)..n).map(move |b| (a, b)))
+            .filter(|&(a, b)| self.conflicts[a][b] == Conflict::Forbidden)
     }
 }
 
@@ -332,7 +370,14 @@ mod tests {
     /// The one-way grid's light: two links from the south-bound lane, two from the east-bound.
     fn grid_light() -> LightSite {
         let links = [link("B2B1_0"), link("B2B1_0"), link("A1B1_0"), link("A1B1_0")];
-        let p = program(&[(39.0, "GGrr"), (4.0, "yyrr"), (2.0, "rrrr"), (39.0, "rrGG"), (4.0, "rryy"), (2.0, "rrrr")]);
+        let p = program(&[
+            (39.0, "GGrr"),
+            (4.0, "yyrr"),
+            (2.0, "rrrr"),
+            (39.0, "rrGG"),
+            (4.0, "rryy"),
+            (2.0, "rrrr"),
+        ]);
         LightSite::from_program("B1", &links, &p, 1000).unwrap_or_else(|e| panic!("{e}"))
     }
 
@@ -370,13 +415,18 @@ mod tests {
         let links = [link("a_0"), link("b_0")];
         let p = program(&[(30.0, "Gr"), (30.0, "rG"), (3.0, "ry")]);
         let err = LightSite::from_program("J", &links, &p, 1000);
-        assert!(matches!(err, Err(SumoError::Program { ref detail, .. }) if detail.contains("without yellow")), "{err:?}");
+        assert!(
+            matches!(err, Err(SumoError::Program { ref detail, .. }) if detail.contains("without yellow")),
+            "{err:?}"
+        );
     }
 
     #[test]
     fn a_state_of_the_wrong_length_is_refused() {
         let err = LightSite::from_program("J", &[link("a_0")], &program(&[(30.0, "Gr")]), 1000);
-        assert!(matches!(err, Err(SumoError::Program { ref detail, .. }) if detail.contains("2 signals, the light 1")));
+        assert!(
+            matches!(err, Err(SumoError::Program { ref detail, .. }) if detail.contains("2 signals, the light 1"))
+        );
     }
 
     #[test]

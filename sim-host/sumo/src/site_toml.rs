@@ -19,14 +19,17 @@ pub type SumoSite = SiteFile<32, 16, 255>;
 #[must_use]
 pub fn write(site: &LightSite, program_id: &str, loops: &[LoopSpec]) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# Built by sotl-sumo from SUMO light `{}`, static program `{program_id}`:", site.light);
+    let _ =
+        writeln!(s, "# Built by sotl-sumo from SUMO light `{}`, static program `{program_id}`:", site.light);
     s.push_str("# signal groups are its signal indices with identical state columns, phases its green\n");
     s.push_str("# phases, intergreens as its yellow and red phases time them.\n");
     if !site.unserved.is_empty() {
         let unserved: Vec<String> = site.unserved.iter().map(usize::to_string).collect();
-        let _ = writeln!(s, "# Never green in the program (left out): signal indices {}.", unserved.join(", "));
+        let _ =
+            writeln!(s, "# Never green in the program (left out): signal indices {}.", unserved.join(", "));
     }
-    let _ = writeln!(s, "\n[site]\nname = {}\ntick = {:?}", quote(&site.light), f64::from(site.tick_ms) / 1000.0);
+    let _ =
+        writeln!(s, "\n[site]\nname = {}\ntick = {:?}", quote(&site.light), f64::from(site.tick_ms) / 1000.0);
     s.push_str("intergreen = \"matrix\"\norder = \"cyclic\"\n");
     for (g, group) in site.groups.iter().enumerate() {
         let names = |c: Conflict| -> String {
@@ -42,8 +45,18 @@ pub fn write(site: &LightSite, program_id: &str, loops: &[LoopSpec]) -> String {
         let signals: Vec<String> = group.signals.iter().map(usize::to_string).collect();
         let _ = writeln!(s, "\n# signal indices {}; lanes {}", signals.join(", "), group.lanes.join(", "));
         let _ = writeln!(s, "[[group]]\nname = {}\nkind = \"vehicle\"", quote(&group.name));
-        let _ = writeln!(s, "yellow = {}\nred_clearance = {}", secs(group.yellow_ms), secs(group.red_clearance_ms));
-        let _ = writeln!(s, "forbidden = [{}]\npermissive = [{}]", names(Conflict::Forbidden), names(Conflict::Permissive));
+        let _ = writeln!(
+            s,
+            "yellow = {}\nred_clearance = {}",
+            secs(group.yellow_ms),
+            secs(group.red_clearance_ms)
+        );
+        let _ = writeln!(
+            s,
+            "forbidden = [{}]\npermissive = [{}]",
+            names(Conflict::Forbidden),
+            names(Conflict::Permissive)
+        );
     }
     for phase in &site.phases {
         let groups: Vec<String> = phase.groups.iter().map(|&g| quote(&site.groups[g].name)).collect();
@@ -58,13 +71,20 @@ pub fn write(site: &LightSite, program_id: &str, loops: &[LoopSpec]) -> String {
         let name = format!("{}-{}-{}", site.groups[l.group].name, l.lane, l.kind.name());
         let _ = writeln!(s, "\n[[loop]]\nname = {}", quote(&name));
         let kind = if l.kind == LoopKind::Stop { "stop-line" } else { "advance" };
-        let _ = writeln!(s, "kind = \"{kind}\"\ngroup = {}\nlane = {}", quote(&site.groups[l.group].name), l.lane_number);
+        let _ = writeln!(
+            s,
+            "kind = \"{kind}\"\ngroup = {}\nlane = {}",
+            quote(&site.groups[l.group].name),
+            l.lane_number
+        );
         if l.kind != LoopKind::Stop {
             let _ = writeln!(s, "distance = {:?}", (l.distance * 100.0).round() / 100.0);
         }
     }
     if !site.intergreens.is_empty() {
-        s.push_str("\n# seconds from the end of a group's green to the start of a conflicting one\n[intergreen]\n");
+        s.push_str(
+            "\n# seconds from the end of a group's green to the start of a conflicting one\n[intergreen]\n",
+        );
         for (from, group) in site.groups.iter().enumerate() {
             let row: Vec<String> = site
                 .intergreens
@@ -117,13 +137,16 @@ mod tests {
     use crate::traci::traffic_light::{Link, Program, ProgramPhase};
 
     fn grid_light() -> LightSite {
-        let link = |lane: &str| vec![Link { incoming: lane.into(), outgoing: "o_0".into(), via: String::new() }];
+        let link =
+            |lane: &str| vec![Link { incoming: lane.into(), outgoing: "o_0".into(), via: String::new() }];
         let links = [link("B2B1_0"), link("B2B1_0"), link("A1B1_0"), link("A1B1_0")];
-        let phases = [(39.0, "GGrr"), (4.0, "yyrr"), (2.0, "rrrr"), (39.0, "rrGG"), (4.0, "rryy"), (2.0, "rrrr")]
-            .iter()
-            .map(|&(d, st)| ProgramPhase { duration: d, state: st.into(), min_dur: d, max_dur: d })
-            .collect();
-        LightSite::from_program("B1", &links, &Program { id: "0".into(), phases }, 1000).unwrap_or_else(|e| panic!("{e}"))
+        let phases =
+            [(39.0, "GGrr"), (4.0, "yyrr"), (2.0, "rrrr"), (39.0, "rrGG"), (4.0, "rryy"), (2.0, "rrrr")]
+                .iter()
+                .map(|&(d, st)| ProgramPhase { duration: d, state: st.into(), min_dur: d, max_dur: d })
+                .collect();
+        LightSite::from_program("B1", &links, &Program { id: "0".into(), phases }, 1000)
+            .unwrap_or_else(|e| panic!("{e}"))
     }
 
     #[test]

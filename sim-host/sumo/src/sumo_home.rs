@@ -98,7 +98,8 @@ fn python_print(python: &Path, code: &str) -> Result<String, SumoError> {
 /// [`SumoError::Tool`].
 pub fn run_tool(cmd: &mut Command) -> Result<(), SumoError> {
     let command = format!("{cmd:?}");
-    let out = cmd.output().map_err(|e| SumoError::Tool { command: command.clone(), detail: e.to_string() })?;
+    let out =
+        cmd.output().map_err(|e| SumoError::Tool { command: command.clone(), detail: e.to_string() })?;
     if out.status.success() {
         return Ok(());
     }

@@ -31,11 +31,19 @@ impl SumoProcess {
     /// # Errors
     /// [`SumoError::Io`] for the log, [`SumoError::Tool`] when `sumo` cannot start.
     pub fn start(sumo: &SumoHome, args: &[String], log: &Path) -> Result<SumoProcess, SumoError> {
+        if let Some(dir) = log.parent() {
+            std::fs::create_dir_all(dir).map_err(SumoError::io(dir))?;
+        }
         let port = free_port().map_err(SumoError::io("127.0.0.1:0"))?;
         let out = File::create(log).map_err(SumoError::io(log))?;
         let err = out.try_clone().map_err(SumoError::io(log))?;
         let mut cmd = sumo.command("sumo");
-        cmd.args(args).arg("--remote-port").arg(port.to_string()).stdin(Stdio::null()).stdout(out).stderr(err);
+        cmd.args(args)
+            .arg("--remote-port")
+            .arg(port.to_string())
+            .stdin(Stdio::null())
+            .stdout(out)
+            .stderr(err);
         let command = format!("{cmd:?}");
         let child = cmd.spawn().map_err(|e| SumoError::Tool { command, detail: e.to_string() })?;
         Ok(SumoProcess { child: Some(child), port, log: log.to_owned() })
@@ -52,7 +60,10 @@ impl SumoProcess {
             if let Some(child) = self.child.as_mut()
                 && let Ok(Some(status)) = child.try_wait()
             {
-                return Err(SumoError::Tool { command: "sumo".into(), detail: format!("exited before TraCI connected: {status}") });
+                return Err(SumoError::Tool {
+                    command: "sumo".into(),
+                    detail: format!("exited before TraCI connected: {status}"),
+                });
             }
             match Client::connect(addr, Duration::from_millis(200)) {
                 Ok(c) => return Ok(c),
@@ -87,13 +98,19 @@ impl SumoProcess {
             match child.try_wait() {
                 Ok(Some(status)) if status.success() => return Ok(()),
                 Ok(Some(status)) => {
-                    return Err(SumoError::Tool { command: "sumo".into(), detail: format!("exited with {status}") });
+                    return Err(SumoError::Tool {
+                        command: "sumo".into(),
+                        detail: format!("exited with {status}"),
+                    });
                 }
                 Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
                 Ok(None) | Err(_) => {
                     let _ = child.kill();
                     let _ = child.wait();
-                    return Err(SumoError::Tool { command: "sumo".into(), detail: "did not exit after close".into() });
+                    return Err(SumoError::Tool {
+                        command: "sumo".into(),
+                        detail: "did not exit after close".into(),
+                    });
                 }
             }
         }

@@ -77,7 +77,11 @@ impl TwoGroupLight {
                 .collect();
             GroupSignals { group: g, signals }
         };
-        Ok(TwoGroupLight { light: site.light.clone(), signals: site.signals, groups: PerGroup::new(signals_of(a), signals_of(b)) })
+        Ok(TwoGroupLight {
+            light: site.light.clone(),
+            signals: site.signals,
+            groups: PerGroup::new(signals_of(a), signals_of(b)),
+        })
     }
 
     /// The red-yellow-green state showing `lamps`.
@@ -131,7 +135,11 @@ pub fn optim_site(x: f64, y: f64, bounds: (f64, f64, f64, f64)) -> Site {
     let (cx, cy) = ((bounds.0 + bounds.2) / 2.0, (bounds.1 + bounds.3) / 2.0);
     let r = ((bounds.2 - bounds.0).max(bounds.3 - bounds.1) / 2.0 / patch).ceil();
     let clamp = |v: f64| v.round().clamp(-f64::from(i16::MAX), f64::from(i16::MAX)) as i16;
-    Site { x: clamp((x - cx) / patch), y: clamp((y - cy) / patch), r: r.clamp(0.0, f64::from(u16::MAX)) as u16 }
+    Site {
+        x: clamp((x - cx) / patch),
+        y: clamp((y - cy) / patch),
+        r: r.clamp(0.0, f64::from(u16::MAX)) as u16,
+    }
 }
 
 #[cfg(test)]
@@ -141,17 +149,21 @@ mod tests {
     use crate::traci::traffic_light::{Link, ProgramPhase};
 
     fn grid() -> (LightSite, Program, Network) {
-        let link = |lane: &str| vec![Link { incoming: lane.into(), outgoing: "o_0".into(), via: String::new() }];
+        let link =
+            |lane: &str| vec![Link { incoming: lane.into(), outgoing: "o_0".into(), via: String::new() }];
         let links = [link("B2B1_0"), link("B2B1_0"), link("A1B1_0"), link("A1B1_0")];
-        let phases = [(39.0, "GGrr"), (4.0, "yyrr"), (2.0, "rrrr"), (39.0, "rrGg"), (4.0, "rryy"), (2.0, "rrrr")]
-            .iter()
-            .map(|&(d, st)| ProgramPhase { duration: d, state: st.into(), min_dur: d, max_dur: d })
-            .collect();
+        let phases =
+            [(39.0, "GGrr"), (4.0, "yyrr"), (2.0, "rrrr"), (39.0, "rrgg"), (4.0, "rryy"), (2.0, "rrrr")]
+                .iter()
+                .map(|&(d, st)| ProgramPhase { duration: d, state: st.into(), min_dur: d, max_dur: d })
+                .collect();
         let program = Program { id: "0".into(), phases };
         let site = LightSite::from_program("B1", &links, &program, 1000).unwrap_or_else(|e| panic!("{e}"));
         let mut net = Network::default();
-        net.lanes.insert("B2B1_0".into(), Lane { length: 100.0, speed: 13.89, index: 0, heading: (0.0, -1.0) });
-        net.lanes.insert("A1B1_0".into(), Lane { length: 100.0, speed: 13.89, index: 0, heading: (1.0, 0.0) });
+        net.lanes
+            .insert("B2B1_0".into(), Lane { length: 100.0, speed: 13.89, index: 0, heading: (0.0, -1.0) });
+        net.lanes
+            .insert("A1B1_0".into(), Lane { length: 100.0, speed: 13.89, index: 0, heading: (1.0, 0.0) });
         (site, program, net)
     }
 
@@ -159,8 +171,8 @@ mod tests {
     fn the_east_west_group_is_a_even_when_the_program_serves_it_second() {
         let (site, program, net) = grid();
         let light = TwoGroupLight::fit(&site, &program, &net).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(light.groups.a.signals, [(2, b'G'), (3, b'g')]);
-        assert_eq!(light.state(Lamps::new(Aspect::Green, Aspect::Red)), "rrGg");
+        assert_eq!(light.groups.a.signals, [(2, b'g'), (3, b'g')], "green as the program shows it");
+        assert_eq!(light.state(Lamps::new(Aspect::Green, Aspect::Red)), "rrgg");
         assert_eq!(light.state(Lamps::new(Aspect::Red, Aspect::Yellow)), "yyrr");
     }
 
@@ -172,6 +184,19 @@ mod tests {
         assert!(r.a.green && r.b.green, "both groups green is what the monitor must see");
         let mixed = light.readings("Gyrr");
         assert!(mixed.b.green && mixed.b.yellow);
+    }
+
+    #[test]
+    fn the_conflict_monitor_trips_on_a_pushed_state_with_both_groups_green() {
+        use sotl_firmware::safety::{ConflictMonitor, MonitorConfig, MonitorFault};
+        let (site, program, net) = grid();
+        let light = TwoGroupLight::fit(&site, &program, &net).unwrap_or_else(|e| panic!("{e}"));
+        let mut monitor = ConflictMonitor::new(MonitorConfig::PAPER);
+        assert_eq!(
+            monitor.observe(light.readings(&light.state(Lamps::new(Aspect::Green, Aspect::Red)))),
+            None
+        );
+        assert_eq!(monitor.observe(light.readings("GGGg")), Some(MonitorFault::Conflict));
     }
 
     #[test]

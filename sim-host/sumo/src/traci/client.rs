@@ -39,7 +39,11 @@ impl Client {
         let mut r = Reader::new(body);
         let out = read(&mut r)?;
         if r.remaining() != 0 {
-            return Err(TraciError::LengthMismatch { what: "reply", declared: body.len(), actual: r.position() });
+            return Err(TraciError::LengthMismatch {
+                what: "reply",
+                declared: body.len(),
+                actual: r.position(),
+            });
         }
         Ok(out)
     }
@@ -98,7 +102,8 @@ impl Client {
     /// A refusal or a malformed reply.
     pub fn loop_reading(&mut self, id: &str) -> Result<LoopReading, TraciError> {
         let mut req = Request::new();
-        let (n, occ) = (induction_loop::VAR_LAST_STEP_VEHICLE_NUMBER, induction_loop::VAR_LAST_STEP_OCCUPANCY);
+        let (n, occ) =
+            (induction_loop::VAR_LAST_STEP_VEHICLE_NUMBER, induction_loop::VAR_LAST_STEP_OCCUPANCY);
         variable::push_get(&mut req, induction_loop::CMD_GET, n, id)?;
         variable::push_get(&mut req, induction_loop::CMD_GET, occ, id)?;
         let (vehicles, occupancy) = self.exchange(&req, |r| {
@@ -124,7 +129,12 @@ impl Client {
         for chunk in ids.chunks(256) {
             let mut req = Request::new();
             for id in chunk {
-                subscription::push_subscribe(&mut req, subscription::CMD_SUBSCRIBE_INDUCTION_LOOP, id, &vars)?;
+                subscription::push_subscribe(
+                    &mut req,
+                    subscription::CMD_SUBSCRIBE_INDUCTION_LOOP,
+                    id,
+                    &vars,
+                )?;
             }
             self.exchange(&req, |r| {
                 for id in chunk {
@@ -141,7 +151,10 @@ impl Client {
     ///
     /// # Errors
     /// A refused state (wrong length, unknown light) or a malformed reply.
-    pub fn set_states_and_step(&mut self, states: &[(&str, &str)]) -> Result<Vec<SubscriptionResult>, TraciError> {
+    pub fn set_states_and_step(
+        &mut self,
+        states: &[(&str, &str)],
+    ) -> Result<Vec<SubscriptionResult>, TraciError> {
         let mut req = Request::new();
         for (id, state) in states {
             variable::push_set(

@@ -83,8 +83,8 @@ mod tests {
     fn the_version_reply_of_sumo_1_28_reads_as_api_22() {
         // Bytes SUMO 1.28.0 sent, with the message length in front.
         let msg: &[u8] = &[
-            0, 0, 0, 0x20, 7, 0, 0, 0, 0, 0, 0, 0x15, 0, 0, 0, 0, 0x16, 0, 0, 0, 0x0b, b'S', b'U', b'M', b'O', b' ',
-            b'1', b'.', b'2', b'8', b'.', b'0',
+            0, 0, 0, 0x20, 7, 0, 0, 0, 0, 0, 0, 0x15, 0, 0, 0, 0, 0x16, 0, 0, 0, 0x0b, b'S', b'U', b'M',
+            b'O', b' ', b'1', b'.', b'2', b'8', b'.', b'0',
         ];
         let body = message_body(msg).unwrap_or_default();
         let v = read_version(&mut Reader::new(body));

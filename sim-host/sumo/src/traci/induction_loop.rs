@@ -34,8 +34,8 @@ impl LoopReading {
     /// A missing or mistyped variable.
     pub fn from_subscription(result: &SubscriptionResult) -> Result<LoopReading, TraciError> {
         let n = result.value(VAR_LAST_STEP_VEHICLE_NUMBER)?.as_int("loop vehicle number")?;
-        let vehicles =
-            u32::try_from(n).map_err(|_| TraciError::NegativeLength { what: "loop vehicle number", value: n })?;
+        let vehicles = u32::try_from(n)
+            .map_err(|_| TraciError::NegativeLength { what: "loop vehicle number", value: n })?;
         let occupancy = result.value(VAR_LAST_STEP_OCCUPANCY)?.as_double("loop occupancy")?;
         Ok(LoopReading { vehicles, occupancy })
     }
@@ -53,7 +53,10 @@ mod tests {
     #[test]
     fn a_vehicle_or_an_occupancy_is_presence() {
         let r = result(vec![(0x10, Ok(Value::Int(1))), (0x13, Ok(Value::Double(0.0)))]);
-        assert_eq!(LoopReading::from_subscription(&r).ok(), Some(LoopReading { vehicles: 1, occupancy: 0.0 }));
+        assert_eq!(
+            LoopReading::from_subscription(&r).ok(),
+            Some(LoopReading { vehicles: 1, occupancy: 0.0 })
+        );
         assert!(LoopReading { vehicles: 0, occupancy: 12.0 }.presence());
         assert!(!LoopReading::default().presence());
     }

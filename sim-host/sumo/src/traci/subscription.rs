@@ -70,7 +70,11 @@ pub fn push_subscribe(req: &mut Request, domain: u8, object: &str, vars: &[u8]) 
 ///
 /// # Errors
 /// A refusal, a result for another domain or object, or a malformed reply.
-pub fn read_subscribe(r: &mut Reader<'_>, domain: u8, object: &str) -> Result<SubscriptionResult, TraciError> {
+pub fn read_subscribe(
+    r: &mut Reader<'_>,
+    domain: u8,
+    object: &str,
+) -> Result<SubscriptionResult, TraciError> {
     read_status(r, domain)?;
     let result = read_subscription_result(r)?;
     let expected = domain.wrapping_add(0x10);
@@ -106,7 +110,10 @@ pub fn read_subscription_result(r: &mut Reader<'_>) -> Result<SubscriptionResult
         let entry = if status == 0 {
             Ok(value)
         } else {
-            Err(value.as_str("subscription error").map(str::to_owned).unwrap_or_else(|_| format!("{value:?}")))
+            Err(value
+                .as_str("subscription error")
+                .map(str::to_owned)
+                .unwrap_or_else(|_| format!("{value:?}")))
         };
         values.push((var, entry));
     }
@@ -163,7 +170,9 @@ mod tests {
     fn a_variable_sumo_could_not_read_keeps_its_message() {
         let bytes = result_bytes("d1", &[(0x10, 0xFF, Value::String("no such variable".into()))]);
         let result = read_subscription_result(&mut Reader::new(&bytes)).unwrap_or_else(|e| panic!("{e}"));
-        assert!(matches!(result.value(0x10), Err(TraciError::Refused { ref message, .. }) if message == "no such variable"));
+        assert!(
+            matches!(result.value(0x10), Err(TraciError::Refused { ref message, .. }) if message == "no such variable")
+        );
     }
 
     #[test]

@@ -71,7 +71,11 @@ pub fn controlled_links(value: &Value) -> Result<Vec<Vec<Link>>, TraciError> {
             let lanes = next(it.next(), "controlled link")?.as_string_list("controlled link")?;
             match lanes {
                 [incoming, outgoing, via] => {
-                    links.push(Link { incoming: incoming.clone(), outgoing: outgoing.clone(), via: via.clone() });
+                    links.push(Link {
+                        incoming: incoming.clone(),
+                        outgoing: outgoing.clone(),
+                        via: via.clone(),
+                    });
                 }
                 other => {
                     return Err(TraciError::Shape {
@@ -99,13 +103,19 @@ pub fn programs(value: &Value) -> Result<Vec<Program>, TraciError> {
     for item in items {
         let logic = item.as_compound("program")?;
         let [id, _kind, _current, phases, _params] = logic else {
-            return Err(TraciError::Shape { what: "program", detail: format!("{} fields, expected 5", logic.len()) });
+            return Err(TraciError::Shape {
+                what: "program",
+                detail: format!("{} fields, expected 5", logic.len()),
+            });
         };
         let mut program = Program { id: id.as_str("program id")?.to_owned(), phases: Vec::new() };
         for phase in phases.as_compound("phases")? {
             let fields = phase.as_compound("phase")?;
             let [duration, state, min_dur, max_dur, _next, _name] = fields else {
-                return Err(TraciError::Shape { what: "phase", detail: format!("{} fields, expected 6", fields.len()) });
+                return Err(TraciError::Shape {
+                    what: "phase",
+                    detail: format!("{} fields, expected 6", fields.len()),
+                });
             };
             program.phases.push(ProgramPhase {
                 duration: duration.as_double("phase duration")?,
@@ -167,7 +177,11 @@ mod tests {
 
     #[test]
     fn a_link_with_two_lanes_is_refused() {
-        let v = Value::Compound(vec![Value::Int(1), Value::Int(1), Value::StringList(vec!["a".into(), "b".into()])]);
+        let v = Value::Compound(vec![
+            Value::Int(1),
+            Value::Int(1),
+            Value::StringList(vec!["a".into(), "b".into()]),
+        ]);
         assert!(matches!(controlled_links(&v), Err(TraciError::Shape { what: "controlled link", .. })));
     }
 
@@ -190,31 +204,30 @@ mod tests {
             ])
         };
         // As SUMO 1.28 sends it: the outer compound's count is the number of programs.
-        let v = Value::Compound(vec![
-            Value::Compound(vec![
-                Value::String("0".into()),
-                Value::Int(0),
-                Value::Int(0),
-                Value::Compound(vec![phase(42.0, "GGrr"), phase(3.0, "yyrr")]),
-                Value::Compound(vec![]),
-            ]),
-        ]);
+        let v = Value::Compound(vec![Value::Compound(vec![
+            Value::String("0".into()),
+            Value::Int(0),
+            Value::Int(0),
+            Value::Compound(vec![phase(42.0, "GGrr"), phase(3.0, "yyrr")]),
+            Value::Compound(vec![]),
+        ])]);
         let p = programs(&v).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(p[0].id, "0");
-        assert_eq!(p[0].phases[1], ProgramPhase { duration: 3.0, state: "yyrr".into(), min_dur: 3.0, max_dur: 3.0 });
+        assert_eq!(
+            p[0].phases[1],
+            ProgramPhase { duration: 3.0, state: "yyrr".into(), min_dur: 3.0, max_dur: 3.0 }
+        );
     }
 
     #[test]
     fn a_phase_with_missing_fields_is_refused() {
-        let v = Value::Compound(vec![
-            Value::Compound(vec![
-                Value::String("0".into()),
-                Value::Int(0),
-                Value::Int(0),
-                Value::Compound(vec![Value::Compound(vec![Value::Double(1.0)])]),
-                Value::Compound(vec![]),
-            ]),
-        ]);
+        let v = Value::Compound(vec![Value::Compound(vec![
+            Value::String("0".into()),
+            Value::Int(0),
+            Value::Int(0),
+            Value::Compound(vec![Value::Compound(vec![Value::Double(1.0)])]),
+            Value::Compound(vec![]),
+        ])]);
         assert!(matches!(programs(&v), Err(TraciError::Shape { what: "phase", .. })));
     }
 }

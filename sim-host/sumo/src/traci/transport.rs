@@ -48,10 +48,13 @@ impl Transport {
         let mut len = [0u8; 4];
         self.stream.read_exact(&mut len)?;
         let declared = i32::from_be_bytes(len);
-        let total = usize::try_from(declared)
-            .ok()
-            .filter(|n| (4..=MAX_REPLY).contains(n))
-            .ok_or(TraciError::LengthMismatch { what: "reply message", declared: declared.max(0) as usize, actual: 4 })?;
+        let total = usize::try_from(declared).ok().filter(|n| (4..=MAX_REPLY).contains(n)).ok_or(
+            TraciError::LengthMismatch {
+                what: "reply message",
+                declared: declared.max(0) as usize,
+                actual: 4,
+            },
+        )?;
         self.reply.clear();
         self.reply.extend_from_slice(&len);
         self.reply.resize(total, 0);

@@ -83,7 +83,10 @@ impl Value {
             }
             type_byte::COMPOUND => {
                 if depth >= MAX_DEPTH {
-                    return Err(TraciError::Shape { what, detail: format!("compounds nested deeper than {MAX_DEPTH}") });
+                    return Err(TraciError::Shape {
+                        what,
+                        detail: format!("compounds nested deeper than {MAX_DEPTH}"),
+                    });
                 }
                 let n = r.count(what)?;
                 let mut items = Vec::with_capacity(n.min(r.remaining()));

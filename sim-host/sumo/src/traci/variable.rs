@@ -55,7 +55,13 @@ pub fn read_get(r: &mut Reader<'_>, domain: u8, var: u8, object: &str) -> Result
 ///
 /// # Errors
 /// [`TraciError::TooLarge`].
-pub fn push_set(req: &mut Request, domain: u8, var: u8, object: &str, value: &Value) -> Result<(), TraciError> {
+pub fn push_set(
+    req: &mut Request,
+    domain: u8,
+    var: u8,
+    object: &str,
+    value: &Value,
+) -> Result<(), TraciError> {
     let mut content = vec![var];
     emit_string(object, &mut content)?;
     value.emit(&mut content)?;
@@ -106,7 +112,9 @@ mod tests {
         assert!(push_set(&mut req, 0xC2, 0x20, "B1", &Value::String("rrrr".into())).is_ok());
         assert_eq!(
             req.to_bytes().ok(),
-            Some(vec![0, 0, 0, 22, 18, 0xC2, 0x20, 0, 0, 0, 2, b'B', b'1', 0x0C, 0, 0, 0, 4, b'r', b'r', b'r', b'r'])
+            Some(vec![
+                0, 0, 0, 22, 18, 0xC2, 0x20, 0, 0, 0, 2, b'B', b'1', 0x0C, 0, 0, 0, 4, b'r', b'r', b'r', b'r'
+            ])
         );
     }
 }

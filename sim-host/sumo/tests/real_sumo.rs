@@ -1,0 +1,222 @@
+//! Against a real `sumo` from the project's virtual environment (`tools/python-env.sh`): the
+//! TraCI client, the sites built from real networks, and a short co-simulation. Each test says
+//! loudly that it was skipped when `.venv` has no SUMO.
+
+use std::path::{Path, PathBuf};
+
+use sotl_firmware::Method;
+use sotl_sumo::cosim::{self, ControllerChoice, RunConfig};
+use sotl_sumo::error::SumoError;
+use sotl_sumo::loop_layout;
+use sotl_sumo::network::Network;
+use sotl_sumo::one_way_grid::OneWayGrid;
+use sotl_sumo::site_from_program::LightSite;
+use sotl_sumo::sumo_home::SumoHome;
+use sotl_sumo::sumo_process::SumoProcess;
+use sotl_sumo::traci::TraciError;
+
+fn sumo(test: &str) -> Option<SumoHome> {
+    match SumoHome::from_venv() {
+        Ok(s) => Some(s),
+        Err(e) => {
+            eprintln!("\n*** SKIPPED {test}: {e} ***\n");
+            None
+        }
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sotl-sumo-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    dir
+}
+
+fn small_grid(sumo: &SumoHome, dir: &Path) -> (PathBuf, PathBuf) {
+    let grid = OneWayGrid { size: 3, ..OneWayGrid::PAPER };
+    let net = dir.join("grid3.net.xml");
+    grid.generate(sumo, &net).unwrap_or_else(|e| panic!("{e}"));
+    let routes = dir.join("grid3.rou.xml");
+    std::fs::write(&routes, grid.demand(600.0, 0, 300)).unwrap_or_else(|e| panic!("{e}"));
+    (net, routes)
+}
+
+#[test]
+fn the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops() {
+    let Some(sumo) = sumo("the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops") else { return };
+    let dir = scratch("traci");
+    let (net, routes) = small_grid(&sumo, &dir);
+    let network = Network::read(&net).unwrap_or_else(|e| panic!("{e}"));
+    let loops = [loop_layout::LoopSpec {
+        id: "probe".into(),
+        group: 0,
+        lane: "A1B1_0".into(),
+        lane_number: 1,
+        kind: loop_layout::LoopKind::Stop,
+        distance: 2.5,
+        pos: network.lanes["A1B1_0"].length - 2.5,
+    }];
+    let add = dir.join("probe.add.xml");
+    std::fs::write(&add, loop_layout::additional_file(&loops)).unwrap_or_else(|e| panic!("{e}"));
+    let args: Vec<String> = [
+        "-n",
+        &net.to_string_lossy(),
+        "-r",
+        &routes.to_string_lossy(),
+        "-a",
+        &add.to_string_lossy(),
+        "--no-step-log",
+        "true",
+    ]
+    .iter()
+    .map(|s| (*s).to_owned())
+    .collect();
+    let mut process =
+        SumoProcess::start(&sumo, &args, &dir.join("sumo.log")).unwrap_or_else(|e| panic!("{e}"));
+    let mut client = process.connect().unwrap_or_else(|e| panic!("{e}"));
+
+    let version = client.version().unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((version.api, version.text.as_str()), (22, "SUMO 1.28.0"));
+    let ids = client.traffic_light_ids().unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(ids.len(), 9, "{ids:?}");
+    let links = client.controlled_links("B1").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(links.len(), 4);
+    assert_eq!(links[2][0].incoming, "A1B1_0");
+    let programs = client.programs("B1").unwrap_or_else(|e| panic!("{e}"));
+    let states: Vec<&str> = programs[0].phases.iter().map(|p| p.state.as_str()).collect();
+    assert_eq!(states, ["GGrr", "yyrr", "rrrr", "rrGG", "rryy", "rrrr"]);
+
+    client.subscribe_loops(&["probe".to_owned()]).unwrap_or_else(|e| panic!("{e}"));
+    let results = client.set_states_and_step(&[("B1", "rrGG")]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(results.len(), 1, "one subscribed loop, one result per step");
+    assert_eq!(client.state("B1").unwrap_or_default(), "rrGG");
+    let mut seen = 0;
+    for _ in 0..120 {
+        let results = client.set_states_and_step(&[]).unwrap_or_else(|e| panic!("{e}"));
+        let reading = sotl_sumo::traci::induction_loop::LoopReading::from_subscription(&results[0])
+            .unwrap_or_else(|e| panic!("{e}"));
+        seen += reading.vehicles;
+    }
+    assert!(seen > 0, "cars pass the east-bound stop line while it is green");
+    let polled = client.loop_reading("probe");
+    assert!(polled.is_ok(), "{polled:?}");
+
+    // Refusals carry SUMO's message.
+    let wrong = client.set_states_and_step(&[("no-such-light", "rrrr")]);
+    assert!(
+        matches!(wrong, Err(TraciError::Refused { command: 0xC2, ref message, .. }) if !message.is_empty()),
+        "{wrong:?}"
+    );
+    let unknown = client.controlled_links("no-such-light");
+    // The connection stays usable after a refusal (the whole reply was read).
+    assert!(client.version().is_ok());
+    assert!(
+        matches!(unknown, Err(TraciError::Refused { command: 0xA2, ref message, .. }) if message.contains("no-such-light")),
+        "{unknown:?}"
+    );
+    client.close().unwrap_or_else(|e| panic!("{e}"));
+    process.wait().unwrap_or_else(|e| panic!("{e}"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn sites_of(sumo: &SumoHome, net: &Path, dir: &Path) -> Vec<(LightSite, Vec<loop_layout::LoopSpec>)> {
+    let network = Network::read(net).unwrap_or_else(|e| panic!("{e}"));
+    let lights = cosim::inspect(sumo, net, &dir.join("inspect.log"))
+        .unwrap_or_else(|e| panic!("{}: {e}", net.display()));
+    let (params, _) = cosim::field_params(1000).unwrap_or_else(|e| panic!("{e}"));
+    cosim::build_sites(&lights, &network, 1000, &params, dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", net.display()))
+}
+
+#[test]
+fn every_light_of_the_generated_grids_is_a_valid_two_group_site() {
+    let Some(sumo) = sumo("every_light_of_the_generated_grids_is_a_valid_two_group_site") else { return };
+    let dir = scratch("grids");
+    for size in [3u8, 10] {
+        let net = dir.join(format!("grid{size}.net.xml"));
+        OneWayGrid { size, ..OneWayGrid::PAPER }.generate(&sumo, &net).unwrap_or_else(|e| panic!("{e}"));
+        let sites = sites_of(&sumo, &net, &dir.join(format!("sites{size}")));
+        let interior = usize::from(size) * usize::from(size);
+        assert_eq!(sites.len(), interior);
+        for (site, loops) in &sites {
+            assert_eq!((site.groups.len(), site.phases.len(), loops.len()), (2, 2, 8), "{}", site.light);
+            assert_eq!(
+                site.intergreens.get(&(0, 1)),
+                Some(&6000),
+                "4 s yellow + 2 s all-red at {}",
+                site.light
+            );
+            let text = std::fs::read_to_string(dir.join(format!("sites{size}/{}.toml", site.light)))
+                .unwrap_or_default();
+            assert!(sotl_sumo::site_toml::validate(&site.light, &text).is_ok(), "the written file validates");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn every_light_of_the_resco_networks_is_a_valid_site() {
+    let Some(sumo) = sumo("every_light_of_the_resco_networks_is_a_valid_site") else { return };
+    let nets = match sumo.sumo_rl_nets() {
+        Ok(n) => n.join("RESCO"),
+        Err(e) => {
+            eprintln!("\n*** SKIPPED every_light_of_the_resco_networks_is_a_valid_site: {e} ***\n");
+            return;
+        }
+    };
+    let dir = scratch("resco");
+    let mut most_groups = 0;
+    let mut lights = 0;
+    for name in [
+        "grid4x4",
+        "arterial4x4",
+        "cologne1",
+        "cologne3",
+        "cologne8",
+        "ingolstadt1",
+        "ingolstadt7",
+        "ingolstadt21",
+    ] {
+        let net = nets.join(name).join(format!("{name}.net.xml"));
+        let sites = sites_of(&sumo, &net, &dir.join(name));
+        assert!(!sites.is_empty(), "{name} has lights");
+        lights += sites.len();
+        most_groups = most_groups.max(sites.iter().map(|(s, _)| s.groups.len()).max().unwrap_or(0));
+    }
+    assert_eq!(lights, 16 + 16 + 1 + 3 + 8 + 1 + 7 + 21);
+    assert_eq!(most_groups, 12, "grid4x4's lights: 12 groups over 36 links");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_short_co_simulation_pushes_only_states_the_monitor_accepts() {
+    let Some(sumo) = sumo("a_short_co_simulation_pushes_only_states_the_monitor_accepts") else { return };
+    let dir = scratch("cosim");
+    let (net, routes) = small_grid(&sumo, &dir);
+    let cfg = |controller, out: &str| RunConfig {
+        net: net.clone(),
+        routes: routes.clone(),
+        controller,
+        seed: 7,
+        begin: 0,
+        end: 300,
+        step_ms: 1000,
+        out: dir.join(out),
+        progress: false,
+    };
+    let ours = cosim::run(&sumo, &cfg(ControllerChoice::Project(Method::SotlPlatoon), "platoon"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((ours.lights, ours.steps, ours.checked), (9, 300, 9 * 300));
+    assert!(ours.pushed > 9, "lights changed: {} pushes", ours.pushed);
+    assert!(ours.metrics.trips > 0 && ours.metrics.mean_travel_time > 0.0, "{:?}", ours.metrics);
+    let again = cosim::run(&sumo, &cfg(ControllerChoice::Project(Method::SotlPlatoon), "platoon-again"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(again.metrics, ours.metrics, "same seed, same run");
+    let fixed =
+        cosim::run(&sumo, &cfg(ControllerChoice::SumoStatic, "static")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(fixed.pushed, 0);
+    assert!(fixed.metrics.trips > 0);
+    let bad = cosim::run(&sumo, &RunConfig { step_ms: 500, ..cfg(ControllerChoice::SumoStatic, "bad") });
+    assert!(matches!(bad, Err(SumoError::Usage(_))));
+    let _ = std::fs::remove_dir_all(&dir);
+}
