@@ -242,7 +242,7 @@ fn drive(
         (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
         |(a, b, c, d), &(x, y)| (a.min(x), b.min(y), c.max(x), d.max(y)),
     );
-    let mut rng = Pcg32::new(cfg.seed, 0x5eed_5u64);
+    let mut rng = Pcg32::new(cfg.seed, 0x5eed_u64);
     let mut out = Vec::with_capacity(sites.len());
     for ((site, loops), info) in sites.iter().zip(lights) {
         let fit = TwoGroupLight::fit(site, &info.program, net)?;

@@ -93,8 +93,7 @@ pub fn read_metrics(
     let last = doc
         .root_element()
         .children()
-        .filter(|n| n.has_tag_name("step"))
-        .last()
+        .rfind(|n| n.has_tag_name("step"))
         .ok_or_else(|| SumoError::Xml { path: summary.to_owned(), detail: "no <step>".into() })?;
     let unfinished = (number(summary, &last, "running")? + number(summary, &last, "waiting")?) as u64;
 

@@ -100,6 +100,159 @@ impl Shows {
     }
 }
 
+/// A program read as a table: what each signal shows in each phase, the phase durations, and
+/// the groups (signal indices with identical columns).
+struct ProgramTable {
+    shows: Vec<Vec<Shows>>,
+    durations: Vec<u32>,
+    members: Vec<Vec<usize>>,
+    unserved: Vec<usize>,
+}
+
+impl ProgramTable {
+    fn read(program: &Program, signals: usize, tick_ms: u32) -> Result<ProgramTable, String> {
+        if program.phases.is_empty() {
+            return Err(format!("program `{}` has no phase", program.id));
+        }
+        let mut shows = Vec::with_capacity(program.phases.len());
+        for (k, phase) in program.phases.iter().enumerate() {
+            if phase.state.len() != signals {
+                return Err(format!(
+                    "phase {k} state `{}` has {} signals, the light {signals}",
+                    phase.state,
+                    phase.state.len()
+                ));
+            }
+            let row = phase
+                .state
+                .bytes()
+                .map(|c| {
+                    Shows::of(c)
+                        .ok_or_else(|| format!("phase {k}: unknown state character `{}`", char::from(c)))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            shows.push(row);
+        }
+        let durations = program.phases.iter().map(|p| round_up_ms(p.duration, tick_ms)).collect();
+        let mut table = ProgramTable { shows, durations, members: Vec::new(), unserved: Vec::new() };
+        table.group_identical_columns(program, signals);
+        Ok(table)
+    }
+
+    /// Signal indices with identical columns (character for character: `s` and `r` differ)
+    /// form a group; never-green ones are unserved.
+    fn group_identical_columns(&mut self, program: &Program, signals: usize) {
+        let mut by_column: BTreeMap<Vec<u8>, usize> = BTreeMap::new();
+        for i in 0..signals {
+            if !self.shows.iter().any(|row| row[i].is_green()) {
+                self.unserved.push(i);
+                continue;
+            }
+            let key: Vec<u8> = program.phases.iter().map(|p| p.state.as_bytes()[i]).collect();
+            let next = self.members.len();
+            let g = *by_column.entry(key).or_insert(next);
+            if g == next {
+                self.members.push(Vec::new());
+            }
+            self.members[g].push(i);
+        }
+    }
+
+    fn phases(&self) -> usize {
+        self.shows.len()
+    }
+
+    fn groups(&self) -> usize {
+        self.members.len()
+    }
+
+    fn shows(&self, g: usize, k: usize) -> Shows {
+        self.shows[k][self.members[g][0]]
+    }
+
+    fn green(&self, g: usize, k: usize) -> bool {
+        self.shows(g, k).is_green()
+    }
+
+    fn name(&self, g: usize) -> String {
+        group_name(&self.members[g])
+    }
+
+    /// Forbidden when never green together; permissive when green together with one yielding;
+    /// none when green together both with priority.
+    fn conflict(&self, a: usize, b: usize) -> Conflict {
+        let together: Vec<usize> =
+            (0..self.phases()).filter(|&k| self.green(a, k) && self.green(b, k)).collect();
+        if together.is_empty() {
+            Conflict::Forbidden
+        } else if together
+            .iter()
+            .any(|&k| self.shows(a, k) == Shows::Green && self.shows(b, k) == Shows::Green)
+        {
+            Conflict::None
+        } else {
+            Conflict::Permissive
+        }
+    }
+
+    /// The phases at whose end group `g`'s green ends.
+    fn green_ends(&self, g: usize) -> impl Iterator<Item = usize> + '_ {
+        let n = self.phases();
+        (0..n).filter(move |&k| self.green(g, k) && !self.green(g, (k + 1) % n))
+    }
+
+    /// The shortest yellow after group `g`'s greens (`None` for a group always green).
+    fn yellow(&self, g: usize) -> Result<Option<u32>, String> {
+        let n = self.phases();
+        let mut yellow: Option<u32> = None;
+        for k in self.green_ends(g) {
+            let mut run = 0;
+            let mut m = (k + 1) % n;
+            while self.shows(g, m) == Shows::Yellow && m != k {
+                run += self.durations[m];
+                m = (m + 1) % n;
+            }
+            if run == 0 {
+                let next = self.shows(g, (k + 1) % n);
+                return Err(format!(
+                    "group {} turns from green (phase {k}) to {next:?} without yellow",
+                    self.name(g)
+                ));
+            }
+            yellow = Some(yellow.map_or(run, |y| y.min(run)));
+        }
+        Ok(yellow)
+    }
+
+    /// The shortest time the program leaves from the end of `i`'s green to the start of `j`'s,
+    /// over the ends after which `j` turns green before `i` does again.
+    fn timed_intergreen(&self, i: usize, j: usize) -> Option<u32> {
+        let n = self.phases();
+        let mut best: Option<u32> = None;
+        for k in self.green_ends(i) {
+            let mut acc = 0u32;
+            for step in 1..=n {
+                let m = (k + step) % n;
+                if self.green(j, m) {
+                    best = Some(best.map_or(acc, |b| b.min(acc)));
+                    break;
+                }
+                if self.green(i, m) {
+                    break;
+                }
+                acc += self.durations[m];
+            }
+        }
+        best
+    }
+
+    /// True for a green phase: some signal green, none yellow or red-yellow.
+    fn is_green_phase(&self, k: usize) -> bool {
+        let row = &self.shows[k];
+        row.iter().any(|s| s.is_green()) && !row.iter().any(|s| matches!(s, Shows::Yellow | Shows::RedYellow))
+    }
+}
+
 impl LightSite {
     /// Builds the site of light `light` from its `links` (per signal index) and `program`, at a
     /// control tick of `tick_ms` (every time is rounded up to whole ticks).
@@ -115,136 +268,38 @@ impl LightSite {
         tick_ms: u32,
     ) -> Result<LightSite, SumoError> {
         let fail = |detail: String| SumoError::Program { light: light.to_owned(), detail };
-        let n = links.len();
-        if program.phases.is_empty() {
-            return Err(fail(format!("program `{}` has no phase", program.id)));
-        }
-        let mut table: Vec<Vec<Shows>> = Vec::with_capacity(program.phases.len());
-        for (k, phase) in program.phases.iter().enumerate() {
-            if phase.state.len() != n {
-                return Err(fail(format!(
-                    "phase {k} state `{}` has {} signals, the light {n}",
-                    phase.state,
-                    phase.state.len()
-                )));
-            }
-            let row = phase
-                .state
-                .bytes()
-                .map(|c| {
-                    Shows::of(c)
-                        .ok_or_else(|| fail(format!("phase {k}: unknown state character `{}`", c as char)))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            table.push(row);
-        }
-        let durations: Vec<u32> = program.phases.iter().map(|p| round_up_ms(p.duration, tick_ms)).collect();
-
-        // Groups: identical columns.
-        let mut columns: BTreeMap<String, usize> = BTreeMap::new();
-        let mut members: Vec<Vec<usize>> = Vec::new();
-        let mut unserved = Vec::new();
-        for i in 0..n {
-            if !table.iter().any(|row| row[i].is_green()) {
-                unserved.push(i);
-                continue;
-            }
-            let column: String = program.phases.iter().map(|p| char::from(p.state.as_bytes()[i])).collect();
-            let next = members.len();
-            let g = *columns.entry(column).or_insert(next);
-            if g == next {
-                members.push(Vec::new());
-            }
-            members[g].push(i);
-        }
-        let shows = |g: usize, k: usize| table[k][members[g][0]];
-        let green = |g: usize, k: usize| shows(g, k).is_green();
-        let groups_n = members.len();
-        let phases_n = table.len();
-
-        // Conflicts.
-        let mut conflicts = vec![vec![Conflict::None; groups_n]; groups_n];
-        for a in 0..groups_n {
-            for b in (a + 1)..groups_n {
-                let mut together = false;
-                let mut both_priority = false;
-                for k in 0..phases_n {
-                    if green(a, k) && green(b, k) {
-                        together = true;
-                        both_priority |= shows(a, k) == Shows::Green && shows(b, k) == Shows::Green;
-                    }
-                }
-                let c = match (together, both_priority) {
-                    (false, _) => Conflict::Forbidden,
-                    (true, false) => Conflict::Permissive,
-                    (true, true) => Conflict::None,
-                };
-                conflicts[a][b] = c;
-                conflicts[b][a] = c;
-            }
-        }
-
-        // Ends of green, yellows and the intergreens the program times.
-        let ends = |g: usize| (0..phases_n).filter(move |&k| green(g, k) && !green(g, (k + 1) % phases_n));
-        let mut yellows = Vec::with_capacity(groups_n);
-        for g in 0..groups_n {
-            let mut yellow: Option<u32> = None;
-            for k in ends(g) {
-                let mut run = 0;
-                let mut m = (k + 1) % phases_n;
-                while shows(g, m) == Shows::Yellow && m != k {
-                    run += durations[m];
-                    m = (m + 1) % phases_n;
-                }
-                if run == 0 {
-                    return Err(fail(format!(
-                        "group {} turns from green (phase {k}) to {:?} without yellow",
-                        group_name(&members[g]),
-                        shows(g, (k + 1) % phases_n)
-                    )));
-                }
-                yellow = Some(yellow.map_or(run, |y: u32| y.min(run)));
-            }
-            yellows.push(yellow);
-        }
-        let mut observed: BTreeMap<(usize, usize), u32> = BTreeMap::new();
-        for i in 0..groups_n {
-            for j in 0..groups_n {
-                if conflicts[i][j] != Conflict::Forbidden {
-                    continue;
-                }
-                for k in ends(i) {
-                    let mut acc = 0u32;
-                    for step in 1..=phases_n {
-                        let m = (k + step) % phases_n;
-                        if green(j, m) {
-                            let e = observed.entry((i, j)).or_insert(acc);
-                            *e = (*e).min(acc);
-                            break;
-                        }
-                        if green(i, m) {
-                            break;
-                        }
-                        acc += durations[m];
-                    }
+        let table = ProgramTable::read(program, links.len(), tick_ms).map_err(fail)?;
+        let n = table.groups();
+        let mut conflicts = vec![vec![Conflict::None; n]; n];
+        for (a, row) in conflicts.iter_mut().enumerate() {
+            for (b, c) in row.iter_mut().enumerate() {
+                if a != b {
+                    *c = table.conflict(a.min(b), a.max(b));
                 }
             }
         }
+        let yellows = (0..n).map(|g| table.yellow(g)).collect::<Result<Vec<_>, _>>().map_err(fail)?;
         let default_yellow = yellows.iter().flatten().copied().min().unwrap_or(round_up_ms(3.0, tick_ms));
         let yellow_of = |g: usize| yellows[g].unwrap_or(default_yellow);
-        for (&(i, j), &ig) in &observed {
-            if ig < yellow_of(i) {
-                return Err(fail(format!(
-                    "group {} turns green {ig} ms after {}'s green ends, inside its {} ms yellow",
-                    group_name(&members[j]),
-                    group_name(&members[i]),
-                    yellow_of(i)
-                )));
+        let forbidden = |i: usize, j: usize| conflicts[i][j] == Conflict::Forbidden;
+        let pairs = || (0..n).flat_map(|i| (0..n).map(move |j| (i, j)));
+        let mut timed = BTreeMap::new();
+        for (i, j) in pairs().filter(|&(i, j)| forbidden(i, j)) {
+            if let Some(ig) = table.timed_intergreen(i, j) {
+                if ig < yellow_of(i) {
+                    return Err(fail(format!(
+                        "group {} turns green {ig} ms after {}'s green ends, inside its {} ms yellow",
+                        table.name(j),
+                        table.name(i),
+                        yellow_of(i)
+                    )));
+                }
+                timed.insert((i, j), ig);
             }
         }
-        let red_clearance: Vec<u32> = (0..groups_n)
+        let red_clearance: Vec<u32> = (0..n)
             .map(|i| {
-                observed
+                timed
                     .iter()
                     .filter(|((from, _), _)| *from == i)
                     .map(|(_, ig)| ig - yellow_of(i))
@@ -252,51 +307,16 @@ impl LightSite {
                     .unwrap_or(0)
             })
             .collect();
-        let mut intergreens = BTreeMap::new();
-        for i in 0..groups_n {
-            for j in 0..groups_n {
-                if conflicts[i][j] == Conflict::Forbidden {
-                    let ig = observed.get(&(i, j)).copied().unwrap_or(yellow_of(i) + red_clearance[i]);
-                    intergreens.insert((i, j), ig);
-                }
-            }
+        let intergreens = pairs()
+            .filter(|&(i, j)| forbidden(i, j))
+            .map(|(i, j)| ((i, j), timed.get(&(i, j)).copied().unwrap_or(yellow_of(i) + red_clearance[i])))
+            .collect();
+        let phases = green_phases(&table, program, tick_ms);
+        if let Some(g) = (0..n).find(|g| !phases.iter().any(|p| p.groups.contains(g))) {
+            return Err(fail(format!("group {} is green only in transition phases", table.name(g))));
         }
-
-        // Phases: green, no clearance shown; the same groups merge.
-        let mut phases: Vec<PhaseSpec> = Vec::new();
-        for (k, row) in table.iter().enumerate() {
-            let transition = row.iter().any(|s| matches!(s, Shows::Yellow | Shows::RedYellow));
-            let groups: Vec<usize> = (0..groups_n).filter(|&g| green(g, k)).collect();
-            if transition || groups.is_empty() {
-                continue;
-            }
-            let p = &program.phases[k];
-            let min = round_up_ms(if p.min_dur > 0.0 { p.min_dur } else { p.duration }, tick_ms).max(tick_ms);
-            let max =
-                (p.max_dur > 0.0 && p.max_dur < 1.0e6).then(|| round_up_ms(p.max_dur, tick_ms).max(min));
-            if let Some(same) = phases.iter_mut().find(|q| q.groups == groups) {
-                same.min_green_ms = same.min_green_ms.min(min);
-                same.max_green_ms = same.max_green_ms.zip(max).map(|(a, b)| a.max(b));
-                continue;
-            }
-            phases.push(PhaseSpec {
-                name: format!("p{k}"),
-                groups,
-                min_green_ms: min,
-                max_green_ms: max,
-                program_index: k,
-            });
-        }
-        for g in 0..groups_n {
-            if !phases.iter().any(|p| p.groups.contains(&g)) {
-                return Err(fail(format!(
-                    "group {} is green only in transition phases",
-                    group_name(&members[g])
-                )));
-            }
-        }
-
-        let groups = members
+        let groups = table
+            .members
             .iter()
             .enumerate()
             .map(|(g, signals)| {
@@ -320,8 +340,8 @@ impl LightSite {
             phases,
             conflicts,
             intergreens,
-            unserved,
-            signals: n,
+            unserved: table.unserved.clone(),
+            signals: links.len(),
         })
     }
 
@@ -332,6 +352,33 @@ impl LightSite {
             .flat_map(move |a| ((a + 1)..n).map(move |b| (a, b)))
             .filter(|&(a, b)| self.conflicts[a][b] == Conflict::Forbidden)
     }
+}
+
+/// The program's green phases with `minDur`/`maxDur` as minimum and maximum green; phases
+/// with the same groups merge (the shortest minimum, the longest maximum).
+fn green_phases(table: &ProgramTable, program: &Program, tick_ms: u32) -> Vec<PhaseSpec> {
+    let mut phases: Vec<PhaseSpec> = Vec::new();
+    for (k, p) in program.phases.iter().enumerate() {
+        let groups: Vec<usize> = (0..table.groups()).filter(|&g| table.green(g, k)).collect();
+        if !table.is_green_phase(k) || groups.is_empty() {
+            continue;
+        }
+        let min = round_up_ms(if p.min_dur > 0.0 { p.min_dur } else { p.duration }, tick_ms).max(tick_ms);
+        let max = (p.max_dur > 0.0 && p.max_dur < 1.0e6).then(|| round_up_ms(p.max_dur, tick_ms).max(min));
+        if let Some(same) = phases.iter_mut().find(|q| q.groups == groups) {
+            same.min_green_ms = same.min_green_ms.min(min);
+            same.max_green_ms = same.max_green_ms.zip(max).map(|(a, b)| a.max(b));
+            continue;
+        }
+        phases.push(PhaseSpec {
+            name: format!("p{k}"),
+            groups,
+            min_green_ms: min,
+            max_green_ms: max,
+            program_index: k,
+        });
+    }
+    phases
 }
 
 fn group_name(signals: &[usize]) -> String {

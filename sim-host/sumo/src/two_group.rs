@@ -58,7 +58,7 @@ impl TwoGroupLight {
         let horizontal = |g: usize| -> Result<f64, SumoError> {
             let mut sum = 0.0;
             for lane in &site.groups[g].lanes {
-                let l = net.lane(lane).map_err(|detail| fail(detail))?;
+                let l = net.lane(lane).map_err(&fail)?;
                 sum += l.heading.0.abs() - l.heading.1.abs();
             }
             Ok(sum)
