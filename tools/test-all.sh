@@ -67,6 +67,11 @@ dbc_interop() {
   bash protocol/tools/dbc_roundtrip.sh
 }
 
+sumo_cosim() {
+  # the one-way 3x3 grid driven by the project's controllers through TraCI against real SUMO
+  bash tools/sumo-ci.sh
+}
+
 boards() {
   # both board packages for thumbv7em-none-eabihf with flash/RAM budgets, and the emulated board
   # under QEMU: on-target selftest, instructions per control step, SLCAN smoke test
@@ -101,6 +106,7 @@ tier "host tests (workspace)" host_tests
 tier "long property tests with random faults" long_properties
 tier "thumbv7em-none-eabihf builds and sizes" thumb_builds
 tier "DBC interop with python cantools" dbc_interop
+tier "SUMO co-simulation (short)" sumo_cosim
 tier "boards: builds, sizes, emulated board under QEMU" boards
 tier "HIL suite: native node and emulated board" hil_suite
 tier "SocketCAN on vcan0 in a VM" vcan_vm

@@ -208,11 +208,12 @@ fn main() -> anyhow::Result<()> {
                     let out = window.out.join(format!("{}-seed{seed}", cosim::file_safe(&c.name())));
                     let report = cosim::run(&sumo, &config(&window, c, seed, out)?)?;
                     eprintln!(
-                        "{} seed {seed}: {} trips, mean time loss {:.1} s, {:.0} steps/s",
+                        "{} seed {seed}: {} trips, mean time loss {:.1} s, {:.0} steps/s, {} states checked by the conflict monitor, no conflict",
                         c.name(),
                         report.metrics.trips,
                         report.metrics.mean_time_loss,
-                        report.steps_per_second()
+                        report.steps_per_second(),
+                        report.checked
                     );
                     rows.push(Row {
                         network: network_name(&window.net),

@@ -73,9 +73,12 @@ impl SumoProcess {
         }
     }
 
-    /// `err` as SUMO's own failure when SUMO has exited (a refused option, a broken network),
-    /// with the end of its log; `err` unchanged while SUMO runs.
+    /// A TraCI `err` as SUMO's own failure when SUMO has exited (a refused option, a broken
+    /// network), with the end of its log; any other error, or one while SUMO runs, unchanged.
     pub fn explain(&mut self, err: SumoError) -> SumoError {
+        if !matches!(err, SumoError::Traci(_)) {
+            return err;
+        }
         std::thread::sleep(Duration::from_millis(100));
         let Some(Ok(Some(status))) = self.child.as_mut().map(Child::try_wait) else { return err };
         let log = std::fs::read_to_string(&self.log).unwrap_or_default();
