@@ -29,7 +29,7 @@ use crate::site_from_program::LightSite;
 use crate::site_toml;
 use crate::sumo_home::SumoHome;
 use crate::sumo_process::SumoProcess;
-use crate::traci::induction_loop::LoopReading;
+use crate::traci::induction_loop;
 use crate::traci::traffic_light::{Link, Program};
 use crate::two_group::{TwoGroupLight, optim_site};
 
@@ -391,7 +391,7 @@ fn step_project(
     bar: &indicatif::ProgressBar,
 ) -> Result<(Duration, u64, u64), SumoError> {
     let mut client = process.connect()?;
-    client.subscribe_loops(loop_ids)?;
+    client.subscribe_loops(loop_ids, &[induction_loop::VAR_LAST_STEP_VEHICLE_NUMBER])?;
     let mut presence = vec![false; loop_ids.len()];
     let (mut pushed, mut checked) = (0u64, 0u64);
     let started = WallClock::now();
@@ -428,7 +428,7 @@ fn step_project(
         presence.iter_mut().for_each(|p| *p = false);
         for r in &results {
             if let Some(&i) = loop_index.get(&r.object) {
-                presence[i] = LoopReading::from_subscription(r)?.presence();
+                presence[i] = induction_loop::presence_from_subscription(r)?;
             }
         }
         if k % 64 == 0 {

@@ -86,7 +86,7 @@ fn the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops() {
     let states: Vec<&str> = programs[0].phases.iter().map(|p| p.state.as_str()).collect();
     assert_eq!(states, ["GGrr", "yyrr", "rrrr", "rrGG", "rryy", "rrrr"]);
 
-    client.subscribe_loops(&["probe".to_owned()]).unwrap_or_else(|e| panic!("{e}"));
+    client.subscribe_loops(&["probe".to_owned()], &[0x10, 0x13]).unwrap_or_else(|e| panic!("{e}"));
     let results = client.set_states_and_step(&[("B1", "rrGG")]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(results.len(), 1, "one subscribed loop, one result per step");
     assert_eq!(client.state("B1").unwrap_or_default(), "rrGG");

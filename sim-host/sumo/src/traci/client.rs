@@ -119,13 +119,13 @@ impl Client {
         })
     }
 
-    /// Subscribes to the vehicle number and occupancy of every loop in `ids`, in one message;
-    /// from then on every [`step`](Self::step) returns their readings.
+    /// Subscribes to `vars` (induction-loop variables) of every loop in `ids`, 256 loops a
+    /// message; from then on every [`set_states_and_step`](Self::set_states_and_step) returns
+    /// their values.
     ///
     /// # Errors
     /// A refusal (an unknown loop) or a malformed reply.
-    pub fn subscribe_loops(&mut self, ids: &[String]) -> Result<(), TraciError> {
-        let vars = [induction_loop::VAR_LAST_STEP_VEHICLE_NUMBER, induction_loop::VAR_LAST_STEP_OCCUPANCY];
+    pub fn subscribe_loops(&mut self, ids: &[String], vars: &[u8]) -> Result<(), TraciError> {
         for chunk in ids.chunks(256) {
             let mut req = Request::new();
             for id in chunk {

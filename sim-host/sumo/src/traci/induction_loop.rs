@@ -41,6 +41,20 @@ impl LoopReading {
     }
 }
 
+/// A loop's presence in a subscription result for [`VAR_LAST_STEP_VEHICLE_NUMBER`] alone:
+/// what a co-simulation subscribes to (SUMO counts every vehicle that touched the loop during
+/// the step, so the number alone gives presence, at half the cost of two variables).
+///
+/// # Errors
+/// A missing, mistyped or negative vehicle number.
+pub fn presence_from_subscription(result: &SubscriptionResult) -> Result<bool, TraciError> {
+    let n = result.value(VAR_LAST_STEP_VEHICLE_NUMBER)?.as_int("loop vehicle number")?;
+    if n < 0 {
+        return Err(TraciError::NegativeLength { what: "loop vehicle number", value: n });
+    }
+    Ok(n > 0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,6 +73,14 @@ mod tests {
         );
         assert!(LoopReading { vehicles: 0, occupancy: 12.0 }.presence());
         assert!(!LoopReading::default().presence());
+    }
+
+    #[test]
+    fn presence_needs_only_the_vehicle_number() {
+        assert_eq!(presence_from_subscription(&result(vec![(0x10, Ok(Value::Int(2)))])).ok(), Some(true));
+        assert_eq!(presence_from_subscription(&result(vec![(0x10, Ok(Value::Int(0)))])).ok(), Some(false));
+        assert!(presence_from_subscription(&result(vec![(0x13, Ok(Value::Double(1.0)))])).is_err());
+        assert!(presence_from_subscription(&result(vec![(0x10, Ok(Value::Int(-1)))])).is_err());
     }
 
     #[test]
