@@ -133,7 +133,7 @@ impl Client {
                     &mut req,
                     subscription::CMD_SUBSCRIBE_INDUCTION_LOOP,
                     id,
-                    &vars,
+                    vars,
                 )?;
             }
             self.exchange(&req, |r| {
