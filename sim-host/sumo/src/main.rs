@@ -92,6 +92,11 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
+    /// A Markdown table of a results.csv: per controller, the seeds' means.
+    Summary {
+        /// The results.csv of a comparison.
+        results: PathBuf,
+    },
     /// Every controller on the same seeds; writes results.csv.
     Compare {
         #[command(flatten)]
@@ -137,6 +142,13 @@ fn config(w: &Window, controller: ControllerChoice, seed: u64, out: PathBuf) -> 
 
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
+    if let Command::Summary { results } = &cli.command {
+        let csv =
+            std::fs::read_to_string(results).with_context(|| format!("reading {}", results.display()))?;
+        let table = results::summary(&csv).map_err(|e| anyhow::anyhow!("{}: {e}", results.display()))?;
+        print!("{table}");
+        return Ok(());
+    }
     let python = cli.python.unwrap_or_else(SumoHome::default_python);
     let sumo = SumoHome::locate(&python)?;
     match cli.command {
@@ -194,6 +206,7 @@ fn main() -> anyhow::Result<()> {
                 report.checked
             );
         }
+        Command::Summary { .. } => {}
         Command::Compare { window, methods, sumo_types, seeds } => {
             let mut controllers = Vec::new();
             for m in &methods {

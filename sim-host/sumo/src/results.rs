@@ -64,9 +64,79 @@ pub fn to_csv(rows: &[Row]) -> String {
     s
 }
 
+/// Per network and controller, in first-seen order: the seeds' mean of each figure and the
+/// range of the mean time loss, as a Markdown table.
+///
+/// # Errors
+/// A message naming the line of `csv` that is not a row of [`HEADER`].
+pub fn summary(csv: &str) -> Result<String, String> {
+    let mut lines = csv.lines();
+    if lines.next() != Some(HEADER) {
+        return Err("line 1: not the header of results.csv".into());
+    }
+    // (network, controller) and the numeric fields of each of its rows.
+    type Group = ((String, String), Vec<Vec<f64>>);
+    let mut groups: Vec<Group> = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let fields: Vec<&str> = line.split(',').collect();
+        let [network, controller, _seed, rest @ ..] = fields.as_slice() else {
+            return Err(format!("line {}: too few fields", n + 2));
+        };
+        let values = rest
+            .iter()
+            .map(|v| v.parse::<f64>().map_err(|_| format!("line {}: `{v}` is not a number", n + 2)))
+            .collect::<Result<Vec<f64>, String>>()?;
+        if values.len() != 10 {
+            return Err(format!("line {}: {} fields, expected 13", n + 2, values.len() + 3));
+        }
+        let key = ((*network).to_owned(), (*controller).to_owned());
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, rows)) => rows.push(values),
+            None => groups.push((key, vec![values])),
+        }
+    }
+    let mut s = String::from(
+        "| network | controller | seeds | trips | mean time loss, s (min–max) | mean travel time, s | mean waiting, s | stops | p95 time loss, s | unfinished | teleports |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for ((network, controller), rows) in &groups {
+        let mean = |i: usize| rows.iter().map(|r| r[i]).sum::<f64>() / rows.len() as f64;
+        let loss = rows.iter().map(|r| r[2]);
+        let (lo, hi) = loss.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+        let _ = writeln!(
+            s,
+            "| {network} | {controller} | {} | {:.0} | {:.1} ({lo:.1}–{hi:.1}) | {:.1} | {:.1} | {:.2} | {:.1} | {:.0} | {:.0} |",
+            rows.len(),
+            mean(0),
+            mean(2),
+            mean(1),
+            mean(3),
+            mean(4),
+            mean(9),
+            mean(7),
+            mean(5)
+        );
+    }
+    Ok(s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_summary_averages_seeds_and_gives_the_time_loss_range() {
+        let row = |seed, loss| Row {
+            network: "grid3".into(),
+            controller: "optim".into(),
+            seed,
+            metrics: Metrics { trips: 10, mean_time_loss: loss, ..Metrics::default() },
+        };
+        let table = summary(&to_csv(&[row(1, 10.0), row(2, 20.0)])).unwrap_or_else(|e| panic!("{e}"));
+        assert!(table.contains("| grid3 | optim | 2 | 10 | 15.0 (10.0–20.0) |"), "{table}");
+        assert_eq!(summary("a,b\n"), Err("line 1: not the header of results.csv".into()));
+        let bad = format!("{HEADER}\ngrid3,optim,1,x,0,0,0,0,0,0,0,0,0\n");
+        assert_eq!(summary(&bad), Err("line 2: `x` is not a number".into()));
+    }
 
     #[test]
     fn a_row_has_a_field_per_header_column() {

@@ -129,12 +129,7 @@ impl Client {
         for chunk in ids.chunks(256) {
             let mut req = Request::new();
             for id in chunk {
-                subscription::push_subscribe(
-                    &mut req,
-                    subscription::CMD_SUBSCRIBE_INDUCTION_LOOP,
-                    id,
-                    vars,
-                )?;
+                subscription::push_subscribe(&mut req, subscription::CMD_SUBSCRIBE_INDUCTION_LOOP, id, vars)?;
             }
             self.exchange(&req, |r| {
                 for id in chunk {
