@@ -129,7 +129,7 @@ pub struct LightInfo {
     pub id: String,
     /// Links per signal index.
     pub links: Vec<Vec<Link>>,
-    /// The program SUMO runs at the start.
+    /// The program SUMO runs at the start (its current program).
     pub program: Program,
 }
 
@@ -144,11 +144,14 @@ pub fn inspect(sumo: &SumoHome, net: &Path, log: &Path) -> Result<Vec<LightInfo>
     let mut lights = Vec::new();
     for id in client.traffic_light_ids()? {
         let links = client.controlled_links(&id)?;
-        let mut programs = client.programs(&id)?;
-        if programs.is_empty() {
-            return Err(SumoError::Program { light: id, detail: "no program".into() });
-        }
-        let program = programs.swap_remove(0);
+        let current = client.current_program(&id)?;
+        let programs = client.programs(&id)?;
+        let Some(program) = programs.into_iter().find(|p| p.id == current) else {
+            return Err(SumoError::Program {
+                light: id,
+                detail: format!("no definition of its program `{current}`"),
+            });
+        };
         lights.push(LightInfo { id, links, program });
     }
     client.close()?;

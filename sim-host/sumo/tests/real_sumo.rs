@@ -82,6 +82,7 @@ fn the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops() {
     let links = client.controlled_links("B1").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(links.len(), 4);
     assert_eq!(links[2][0].incoming, "A1B1_0");
+    assert_eq!(client.current_program("B1").unwrap_or_default(), "0");
     let programs = client.programs("B1").unwrap_or_else(|e| panic!("{e}"));
     let states: Vec<&str> = programs[0].phases.iter().map(|p| p.state.as_str()).collect();
     assert_eq!(states, ["GGrr", "yyrr", "rrrr", "rrGG", "rryy", "rrrr"]);

@@ -88,6 +88,14 @@ impl Client {
         traffic_light::programs(&self.get_tls(traffic_light::VAR_COMPLETE_DEFINITION, id)?)
     }
 
+    /// The id of the program light `id` runs.
+    ///
+    /// # Errors
+    /// A refusal or a malformed reply.
+    pub fn current_program(&mut self, id: &str) -> Result<String, TraciError> {
+        Ok(self.get_tls(traffic_light::VAR_CURRENT_PROGRAM, id)?.as_str("current program")?.to_owned())
+    }
+
     /// The red-yellow-green state light `id` shows.
     ///
     /// # Errors

@@ -16,6 +16,8 @@ pub const VAR_CONTROLLED_LANES: u8 = 0x26;
 pub const VAR_CONTROLLED_LINKS: u8 = 0x27;
 /// The current phase index.
 pub const VAR_PHASE: u8 = 0x28;
+/// The id of the program the light runs.
+pub const VAR_CURRENT_PROGRAM: u8 = 0x29;
 /// Every program of the light.
 pub const VAR_COMPLETE_DEFINITION: u8 = 0x2B;
 /// The id list of the domain (object id ignored).
