@@ -15,6 +15,8 @@
 //! - [`signal`]: [`SignalTiming`], the only thing that changes lamps: green → yellow →
 //!   all-red → other green, never two groups permissive.
 //! - [`Controller`]: one intersection, a method and its timing.
+//! - [`lamp_sequence`]: the lamp-sequence rule set every test, the on-target selftest, the
+//!   node fuzz target and the HIL evaluator check lamps against (a test oracle, data-driven).
 //! - [`safety`]: an independent conflict monitor, the start-up sequence, and the
 //!   [`safety::Supervisor`] that puts a controller behind both (fail-safe: flashing red, latched).
 //!
@@ -51,6 +53,7 @@ pub mod demand;
 pub mod detector;
 pub mod field_timing;
 pub mod group;
+pub mod lamp_sequence;
 pub mod method;
 pub mod methods;
 pub mod params;
