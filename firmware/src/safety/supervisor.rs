@@ -1,6 +1,7 @@
 //! The supervisor: a controller behind the start-up sequence and an independent conflict monitor.
 //!
-//! Modes: start-up flashing red → start-up all-red → running → (on a monitor trip) fail-safe,
+//! Modes: start-up flashing red → start-up all-red (after a flash at least the controller's
+//! all-red, and one tick) → running → (on a monitor trip) fail-safe,
 //! every head flashing red, latched until [`Supervisor::manual_reset`], after which the start-up
 //! sequence runs again. The monitor watches either the commanded lamps (simulation) or the lamps
 //! read back from the drivers (a board calls [`Supervisor::observe_readback`] every tick).
@@ -107,6 +108,7 @@ impl Supervisor {
         if controller.params().yellow.get() < monitor.min_yellow.get() {
             return Err(SupervisorError::YellowBelowMonitorMinimum);
         }
+        let startup = clearing(startup, controller.params().all_red);
         Ok(Supervisor {
             controller,
             monitor: ConflictMonitor::new(monitor),
@@ -191,6 +193,20 @@ impl Supervisor {
     pub const fn controller(&self) -> &Controller {
         &self.controller
     }
+}
+
+/// `startup` with its all-red raised, after a flash, to the controller's all-red `clearance`
+/// and at least one tick: vehicles may be inside the intersection when the flash ends, so a
+/// flash is never left straight to green.
+const fn clearing(startup: StartupSequence, clearance: Ticks) -> StartupSequence {
+    if startup.flash.get() == 0 {
+        return startup;
+    }
+    let mut all_red = if clearance.get() > startup.all_red.get() { clearance } else { startup.all_red };
+    if all_red.get() == 0 {
+        all_red = Ticks(1);
+    }
+    StartupSequence { flash: startup.flash, all_red }
 }
 
 const fn first_mode(startup: &StartupSequence) -> SupervisorMode {
