@@ -12,7 +12,6 @@
 //!   detector frames in, lamp-state / status / fault frames out, local mode on sync loss.
 //! - [`loop_inputs`], [`signal_head`]: loop-amplifier inputs and lamp outputs on `embedded-hal`
 //!   pins, for boards with real pins.
-//! - [`lamp_rules`]: the lamp-sequence rules, checked from lamps alone (a test oracle).
 //! - [`scenario`]: scripted detector timelines with their exact expected lamp changes, run by
 //!   the emulated board's selftest on the target and by this crate's tests on the host.
 //! - [`args`]: a node's configuration from `key=value` arguments (the emulated board's command
@@ -31,7 +30,6 @@
 
 pub mod args;
 pub mod control;
-pub mod lamp_rules;
 pub mod loop_inputs;
 pub mod loops;
 pub mod node;

@@ -3,18 +3,18 @@
 //! A [`Scenario`] lists loop-presence pulses per approach, the method and parameters, and every
 //! lamp change expected, hand-derived from the paper's rules (each scenario's doc comment shows
 //! the arithmetic). [`Scenario::run`] drives a [`Controller`] through [`IntersectionLoops`] exactly
-//! as a board's control tick does and checks, on every tick, the [`LampRules`] and the expected
+//! as a board's control tick does and checks, on every tick, the lamp-sequence rule set ([`LampRules`]) and the expected
 //! changes. The emulated board's `selftest` binary runs [`ALL`] on the target; the host tests of
 //! this crate run them natively, so both must agree.
 
 use core::fmt;
 
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
+use sotl_firmware::lamp_sequence::{LampRules, SequenceTiming, Violation};
 use sotl_firmware::{
     Aspect, Controller, Group, Instant, Lamps, Method, Params, ParamsError, PerGroup, Site, Ticks,
 };
 
-use crate::lamp_rules::{LampRules, LampTiming, Violation};
 use crate::loops::IntersectionLoops;
 use crate::rng::SplitMix64;
 
@@ -74,8 +74,13 @@ pub struct Scenario {
 pub enum ScenarioError {
     /// The scenario's parameters do not validate.
     Params(ParamsError),
-    /// The lamps broke a sequence rule.
-    Rule(Violation),
+    /// The lamps broke a lamp-sequence rule on `tick`.
+    Rule {
+        /// The tick.
+        tick: u32,
+        /// The rule.
+        violation: Violation,
+    },
     /// A lamp change differs from the expected one (`expected` is `None` past the list's end).
     Unexpected {
         /// The change seen.
@@ -94,7 +99,9 @@ impl fmt::Display for ScenarioError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ScenarioError::Params(e) => write!(f, "bad parameters: {e}"),
-            ScenarioError::Rule(v) => write!(f, "lamp rule broken: {v}"),
+            ScenarioError::Rule { tick, violation } => {
+                write!(f, "tick {tick}: lamp rule broken: {violation}")
+            }
             ScenarioError::Unexpected { got, expected } => {
                 write!(f, "lamp change {got:?} (tick, A code, B code), expected {expected:?}")
             }
@@ -155,11 +162,7 @@ impl Scenario {
     /// The first [`ScenarioError`] of the run.
     pub fn run(&self, mut on_tick: impl FnMut(u32, Lamps)) -> Result<Passed, ScenarioError> {
         let (mut controller, mut loops) = self.start()?;
-        let mut rules = LampRules::new(LampTiming {
-            yellow: self.params.yellow,
-            all_red: self.params.all_red,
-            min_green: self.min_green,
-        });
+        let mut rules = LampRules::two_groups(&SequenceTiming::of_params(&self.params, self.min_green));
         let mut expected = self.expected.iter();
         let mut changes: u16 = 0;
         let mut last: Option<Lamps> = None;
@@ -167,7 +170,7 @@ impl Scenario {
             let demand = loops.sample(self.sample(t));
             let lamps = controller.step(Instant(t), &demand);
             on_tick(t, lamps);
-            rules.observe(lamps).map_err(ScenarioError::Rule)?;
+            rules.observe_lamps(lamps).map_err(|violation| ScenarioError::Rule { tick: t, violation })?;
             if last != Some(lamps) {
                 let got = (t, lamps.a, lamps.b);
                 let want = expected.next().copied();
@@ -344,7 +347,10 @@ mod tests {
     fn a_minimum_green_the_method_does_not_keep_is_a_rule_violation() {
         // B's green of 20 ticks (21..=40) is the first one the rules judge.
         let strict = Scenario { min_green: Ticks(21), ..SOTL_PLATOON_CUTS };
-        assert!(matches!(strict.run(|_, _| ()), Err(ScenarioError::Rule(Violation::ShortGreen { .. }))));
+        assert!(matches!(
+            strict.run(|_, _| ()),
+            Err(ScenarioError::Rule { violation: Violation::TooShort { .. }, .. })
+        ));
     }
 
     #[test]
