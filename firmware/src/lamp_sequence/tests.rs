@@ -202,6 +202,10 @@ fn a_red_yellow_head_is_a_table_not_new_code() {
         "red straight to green skips the red-yellow"
     );
     let mut rules = LampRules::new([red_yellow_head(), red_yellow_head()], conflicts, Ticks(2));
+    let left_dark =
+        [[DARK, DARK], [RED, RED], [RED, RED], [RED_YELLOW, RED], [RED_YELLOW, RED], [GREEN, RED]];
+    assert_eq!(run(&mut rules, &left_dark), Ok(()), "a dark head is this table's flash");
+    let mut rules = LampRules::new([red_yellow_head(), red_yellow_head()], conflicts, Ticks(2));
     let short_red_yellow = [[RED, RED], [RED_YELLOW, RED], [GREEN, RED]];
     assert!(matches!(run(&mut rules, &short_red_yellow), Err((2, Violation::TooShort { group: 0, .. }))));
 }

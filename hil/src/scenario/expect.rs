@@ -3,7 +3,8 @@
 use std::ops::Range;
 
 use sotl_board_node::node::NodeConfig;
-use sotl_firmware::Method;
+use sotl_firmware::lamp_sequence::SequenceTiming;
+use sotl_firmware::{Method, Ticks};
 use sotl_protocol::{Aspect, FaultCode, FaultFlags, Group, Mode};
 
 use super::error::ScenarioError;
@@ -32,6 +33,14 @@ pub enum Check {
     Yellow {
         /// The yellow (default: the node's configured one).
         ticks: u32,
+    },
+    /// Every lamp state of the timeline keeps the lamp-sequence rule set
+    /// (`sotl_firmware::lamp_sequence`) with the node's timing: green → yellow (exactly the
+    /// configured yellow) → red, the all-red before the other green, greens of at least the
+    /// method's minimum, a flash left through the all-red, never both groups permissive.
+    LampSequence {
+        /// The timing the lamps keep.
+        timing: SequenceTiming,
     },
     /// Every green seen from its start to its end lasts at least `ticks`.
     MinGreen {
@@ -122,6 +131,7 @@ impl Check {
             Check::NoConflict => "no-conflict",
             Check::Yellow { .. } => "yellow",
             Check::MinGreen { .. } => "min-green",
+            Check::LampSequence { .. } => "lamp-sequence",
             Check::Switch { .. } => "switch",
             Check::Changes { .. } => "changes",
             Check::Heartbeat { .. } => "heartbeat",
@@ -137,7 +147,7 @@ impl Check {
 /// The keys each kind takes besides `kind`, `name` and `deliberately_wrong`.
 fn allowed(kind: &str) -> &'static [&'static str] {
     match kind {
-        "no-conflict" => &[],
+        "no-conflict" | "lamp-sequence" => &[],
         "yellow" | "min-green" => &["ticks"],
         "switch" => &["at", "group", "to"],
         "changes" => &["from", "until", "changes"],
@@ -181,16 +191,29 @@ fn present(e: &ExpectItem) -> Vec<&'static str> {
     keys
 }
 
+/// The minimum green of the node's method, if it has one: `φ_min` for sotl-phase and
+/// sotl-platoon, the cut-off minimum green for cut-off.
+fn method_min_green(node: &NodeConfig) -> Option<u32> {
+    let p = &node.core.params;
+    match node.core.method {
+        Method::SotlPhase | Method::SotlPlatoon => Some(p.phi_min.get()),
+        Method::CutOff => Some(p.cutoff_min_green.get()),
+        _ => None,
+    }
+}
+
 /// The checked expectation of one `[[expect]]` table, in a run of `ticks` ticks of `node`.
 /// `yellow` defaults to the node's configured yellow; `min-green` to its method's minimum
-/// green (`φ_min` for sotl-phase and sotl-platoon, the cut-off minimum green for cut-off).
+/// green (`φ_min` for sotl-phase and sotl-platoon, the cut-off minimum green for cut-off);
+/// `lamp-sequence` takes the node's yellow and all-red and that minimum green (one tick for the
+/// other methods).
 ///
 /// # Errors
 /// A [`ScenarioError`] naming the table for an unknown kind, a key the kind does not take, a
 /// missing key, an unknown name or a tick outside the run.
 pub fn compile(index: usize, e: &ExpectItem, ticks: u32, node: &NodeConfig) -> Result<Check, ScenarioError> {
     let what = format!("expect #{} ({})", index + 1, e.kind);
-    const KINDS: &str = "no-conflict, yellow, min-green, switch, changes, heartbeat, served, \
+    const KINDS: &str = "no-conflict, yellow, min-green, lamp-sequence, switch, changes, heartbeat, served, \
                          fault-report, status, counters, local-lamps";
     if !KINDS.split(", ").any(|k| k == e.kind) {
         return Err(ScenarioError::UnknownName { what, key: "kind", value: e.kind.clone(), known: KINDS });
@@ -231,13 +254,12 @@ pub fn compile(index: usize, e: &ExpectItem, ticks: u32, node: &NodeConfig) -> R
     Ok(match e.kind.as_str() {
         "no-conflict" => Check::NoConflict,
         "yellow" => Check::Yellow { ticks: e.ticks.unwrap_or(node.core.params.yellow.get()) },
+        "lamp-sequence" => {
+            let min_green = method_min_green(node).unwrap_or(1);
+            Check::LampSequence { timing: SequenceTiming::of_params(&node.core.params, Ticks(min_green)) }
+        }
         "min-green" => {
-            let p = &node.core.params;
-            let configured = match node.core.method {
-                Method::SotlPhase | Method::SotlPlatoon => Some(p.phi_min.get()),
-                Method::CutOff => Some(p.cutoff_min_green.get()),
-                _ => None,
-            };
+            let configured = method_min_green(node);
             Check::MinGreen {
                 ticks: e.ticks.or(configured).ok_or_else(|| ScenarioError::Invalid {
                     what: what.clone(),

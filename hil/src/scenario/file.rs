@@ -234,7 +234,7 @@ pub struct FaultItem {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExpectItem {
-    /// `no-conflict`, `yellow`, `min-green`, `switch`, `changes`, `heartbeat`, `served`,
+    /// `no-conflict`, `yellow`, `min-green`, `lamp-sequence`, `switch`, `changes`, `heartbeat`, `served`,
     /// `fault-report`, `status`, `counters`, `local-lamps`.
     pub kind: String,
     /// Name in reports (default: kind and a number).
