@@ -69,25 +69,41 @@ impl<const N: usize> LampRules<N> {
     /// against what was really shown.
     ///
     /// # Errors
-    /// The first [`Violation`] of this tick.
+    /// The first [`Violation`] of this tick (conflicts first, then by group).
     pub fn observe(&mut self, shown: [AspectId; N]) -> Result<(), Violation> {
+        let mut first = None;
+        self.observe_each(shown, |v| {
+            first.get_or_insert(v);
+        });
+        first.map_or(Ok(()), Err)
+    }
+
+    /// [`observe`](Self::observe), reporting every violation of this tick: each conflicting
+    /// pair, and each group's first broken rule.
+    pub fn observe_each(&mut self, shown: [AspectId; N], mut report: impl FnMut(Violation)) {
         let mut rules = [None::<&AspectRule>; N];
+        let mut unknown = false;
         for (g, (rule, (head, id))) in rules.iter_mut().zip(self.heads.iter().zip(shown)).enumerate() {
-            *rule =
-                Some(head.rule(id).ok_or(Violation::UnknownAspect { group: group_number(g), aspect: id })?);
+            *rule = head.rule(id);
+            if rule.is_none() {
+                unknown = true;
+                report(Violation::UnknownAspect { group: group_number(g), aspect: id });
+            }
+        }
+        if unknown {
+            return;
         }
         let roles = rules.map(|r| r.map_or(Role::Stop, |r| r.role));
-        let conflict = self.conflict(&roles);
+        self.conflicts_among(&roles, &mut report);
         let flashing = roles.contains(&Role::Flash);
         let Some(before) = self.history else {
             self.history =
                 Some(History { groups: first_tracks(shown, roles), since_flash: flashing.then_some(0) });
-            return conflict;
+            return;
         };
-        let mut verdict = conflict;
         for (g, (id, role)) in shown.into_iter().zip(roles).enumerate() {
-            if verdict.is_ok() {
-                verdict = self.change(&before, g, id, role);
+            if let Err(v) = self.change(&before, g, id, role) {
+                report(v);
             }
         }
         let mut after = before;
@@ -105,19 +121,17 @@ impl<const N: usize> LampRules<N> {
         }
         after.since_flash = if flashing { Some(0) } else { before.since_flash.map(|s| s.saturating_add(1)) };
         self.history = Some(after);
-        verdict
     }
 
-    /// Two conflicting groups permissive on this tick.
-    fn conflict(&self, roles: &[Role; N]) -> Result<(), Violation> {
+    /// Every pair of conflicting groups permissive on this tick.
+    fn conflicts_among(&self, roles: &[Role; N], report: &mut impl FnMut(Violation)) {
         for (i, a) in roles.iter().enumerate() {
             for (j, b) in roles.iter().enumerate().skip(i + 1) {
                 if *a == Role::Permissive && *b == Role::Permissive && self.conflicts.conflict(i, j) {
-                    return Err(Violation::Conflict { first: group_number(i), second: group_number(j) });
+                    report(Violation::Conflict { first: group_number(i), second: group_number(j) });
                 }
             }
         }
-        Ok(())
     }
 
     /// Group `g` showing `id` (of `role`) on this tick, after `before`.
