@@ -130,8 +130,10 @@ impl Controller {
         if let Some((green, phi)) = self.timing.green() {
             let capped = !began && max_green_reached(&self.params, phi, demand.get(green.other()));
             let ends = match &mut self.rule {
-                // The clock alone decides: a plan can never flip a green straight back.
-                Rule::FixedTime(plan) => plan.green_ends(now, green),
+                // The clock alone decides: a plan can never flip a green straight back. A green
+                // shows at least the tick it began on, even when the plan says it is over (the
+                // caller's ticks repeated or jumped): ending it at once would turn red to yellow.
+                Rule::FixedTime(plan) => !began && plan.green_ends(now, green),
                 Rule::Sotl(sotl) => {
                     let ends = sotl.tick(&self.params, green, phi, demand, !began) || capped;
                     if ends {

@@ -3,7 +3,9 @@
 mod support;
 
 use proptest::prelude::*;
-use sotl_firmware::{ApproachDemand, Aspect, Controller, Demand, Instant, Lamps, Params, Site, Ticks};
+use sotl_firmware::{
+    ApproachDemand, Aspect, Controller, Demand, Instant, Lamps, Method, Params, Site, Ticks,
+};
 use support::lamp_sequence::{check, min_green_of};
 use support::strategies::{arb_approach, arb_method, arb_params};
 use support::timeline::Fixed;
@@ -122,4 +124,31 @@ fn the_checker_rejects_unsafe_sequences() {
     assert!(check(&[l(G, R), l(Y, R), l(R, R), l(R, G)], &p2, 1).is_err(), "all-red of 1 < 2");
     assert!(check(&[l(G, R), l(Y, R), l(R, G)], &p2, 1).is_err(), "no all-red at all");
     assert!(check(&[l(G, R), l(Y, R), l(R, R), l(R, R), l(R, G)], &p2, 1).is_ok());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    /// A node re-steps a tick or jumps when the master's sync tick is not the one it expected
+    /// (back from local mode, a repeated or skipped sync): the lamps still keep the sequence.
+    #[test]
+    fn fixed_time_plans_keep_the_lamp_sequence_when_ticks_repeat_or_jump(
+        method in prop::sample::select(vec![Method::Marching, Method::Optim, Method::NoCorr]),
+        params in arb_params(),
+        seed in any::<u32>(),
+        steps in prop::collection::vec(prop::sample::select(vec![1i64, 1, 1, 1, 1, 1, 0, 2, -1]), 1..800),
+    ) {
+        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(seed)).unwrap();
+        let mut now = 1000i64;
+        let lamps: Vec<Lamps> = steps
+            .iter()
+            .map(|d| {
+                now += d;
+                c.step(Instant(now as u32), &Demand::default())
+            })
+            .collect();
+        if let Err(e) = support::lamp_sequence::check_rules(&lamps, &params, 1) {
+            prop_assert!(false, "{method} {params:?}: {e}");
+        }
+    }
 }
