@@ -51,6 +51,11 @@ long_properties() {
   # 20 million random control steps with random loop, card and lamp-driver faults (release build)
   SOTL_LONG_STEPS=20000000 cargo test --release --locked -q -p sotl-firmware --test long_random_faults -- --nocapture 2>&1 \
     | grep -E 'long random faults|test result|panicked|FAILED'
+  test "${PIPESTATUS[0]}" = 0 || return 1
+  # 10 million node steps driven by random frame scripts (resets, flash, banks, late and early
+  # syncs, clock steps), the lamp-sequence rules checked on every lamp state handed out
+  SOTL_LONG_STEPS=10000000 cargo test --release --locked -q -p sotl-board-node --test long_random_frames -- --nocapture 2>&1 \
+    | grep -E 'long random frames|test result|panicked|FAILED'
   test "${PIPESTATUS[0]}" = 0
 }
 

@@ -16,6 +16,9 @@
 //!   the emulated board's selftest on the target and by this crate's tests on the host.
 //! - [`args`]: a node's configuration from `key=value` arguments (the emulated board's command
 //!   line, the HIL harness's scenarios).
+//! - [`frame_script`]: adversarial frame scripts driving a node, every lamp state it hands out
+//!   checked against the lamp-sequence rule set (the `node_frames` fuzz target and the long
+//!   random frame test run them).
 //! - [`rng`]: the seeded random source a controller draws its no-corr offset from.
 //!
 //! ## Cargo features
@@ -30,6 +33,7 @@
 
 pub mod args;
 pub mod control;
+pub mod frame_script;
 pub mod loop_inputs;
 pub mod loops;
 pub mod node;
