@@ -3,51 +3,53 @@
 
     python3 protocol/fuzz/node_seeds.py
 
-Each seed: 4 configuration bytes, then operations (see fuzz_targets/node_frames.rs): op byte
-0 + a frame record (u32 LE header: id, bit 29 seal = the target writes a valid CRC; DLC byte;
-data), op 1 + 4k = the clock moves k * 7 ms and the node polls, op 2 = a local tick, op 3 + 4k =
-a lamp read-back. The seeds are valid lock-step sessions (sync, then the node's detector frame,
-every tick, alive counters in sequence), so the fuzzer starts from deep inside the node's logic.
+Each seed is a frame script (firmware/boards/node/src/frame_script.rs): 6 configuration bytes,
+then operations: 0 a raw frame, 1 a sync (flags: 1 reset, 2 flash, 4 end, tick step << 3,
+32 timed, 64 repeated counter), 2 a detector frame (flags: 1 bank CD, 2 the other kind, 4 the
+previous tick, 8 another node, 16 card fault; then a payload), 3 the clock moves on 3 k ms,
+4 a local tick, 5 a lamp read-back, 6 one lock-step tick, 7 a burst of lock-step ticks. The seeds
+are lock-step sessions that reach deep into the node, one per defect the rule set must catch
+(a reset during green, syncs faster than steps, a bank-CD frame first, leaving a flash order)
+and the old corpus's themes.
 """
 import os
 
 here = os.path.dirname(os.path.abspath(__file__))
-SEAL = 1 << 29
+
+# cfg: [method | (node - 1) << 4, detectors (0 presence, 1 counts, 2 pins) | 4 at boot |
+#       8 max green | 16 read-back | heartbeat << 5, start-up flash | start-up all-red << 2 |
+#       all-red << 4 | (yellow - 1) << 6, (period - 10) | (phi_min / 3) << 5,
+#       1 field profile | period selector << 1, detector timeout | sync timeout << 4]
+MARCHING, OPTIM, REQUEST, PHASE, PLATOON, CUT_OFF, NO_CORR = range(7)
+B_WAITS, A_WAITS = 0xF8, 0x07
 
 
-def record(can_id, data):
-    return bytes([0]) + (can_id | SEAL).to_bytes(4, "little") + bytes([len(data)]) + data
+def tick(payload):
+    return bytes([6, payload])
 
 
-def sync(counter, tick, reset=False, end=False, period_ms=0):
-    b1 = (counter & 15) | (reset << 4) | (end << 6)
-    return record(0x000, bytes([0, b1]) + tick.to_bytes(4, "little") + period_ms.to_bytes(2, "little"))
+def ticks(n, payload):
+    return tick(payload) * n
 
 
-def counts(node, counter, tick, a=(0, 0, 0), b=(0, 0, 0)):
-    def zone(z):
-        return z[0] | (z[1] << 6) | (z[2] << 10)
-    data = bytes([0, counter & 15]) + (tick & 0xFFFF).to_bytes(2, "little")
-    data += zone(a).to_bytes(2, "little") + zone(b).to_bytes(2, "little")
-    return record(0x180 + node, data)
+def sync(flags):
+    return bytes([1, flags])
 
 
-def presence(node, counter, tick, bits=0, faults=0, card_fault=False):
-    data = bytes([0, (counter & 15) | (card_fault << 4)]) + bits.to_bytes(2, "little")
-    data += faults.to_bytes(2, "little") + (tick & 0xFFFF).to_bytes(2, "little")
-    return record(0x200 + node, data)
+def detector(flags, payload):
+    return bytes([2, flags, payload])
 
 
-def poll(k):
-    return bytes([1 + 4 * k])
+def clock(k):
+    return bytes([3, k])
 
 
-def local():
-    return bytes([2])
+def local(pins):
+    return bytes([4, pins])
 
 
-def readback(k):
-    return bytes([3 + 4 * k])
+def readback(bits):
+    return bytes([5, bits])
 
 
 def write(name, blob):
@@ -57,54 +59,22 @@ def write(name, blob):
         f.write(blob)
 
 
-# cfg: [method code | (node - 1) << 4, detectors (0 presence, 1 counts, 2 pins) | 4 at boot |
-#       8 max green | 16 read-back | heartbeat << 5, start-up flash | all-red << 2 | all-red
-#       tick << 4 | yellow - 1 << 6, period - 10 | phi_min / 3 << 5]
-PLATOON, REQUEST, CUT_OFF, MARCHING, NO_CORR = 4, 2, 5, 0, 6
+counts = bytes([REQUEST, 1, 0x50, 0x29, 0, 0x22])  # sotl-request, counts, yellow 2, all-red 1
 
-s = bytes([PLATOON, 1, 0, 0x49])
-for t in range(80):
-    s += sync(t + 1, t) + counts(1, t + 1, t, a=(t % 5, t % 3, 0), b=(9, 1 if t % 7 else 0, t % 4))
-write("lockstep_counts", s)
-
-s = bytes([REQUEST, 0, 0, 0x29])
-for t in range(80):
-    bits = (1 << 4) if t % 3 == 0 else 0  # B's entry loop: a vehicle every third tick
-    bits |= (1 << 7) if t % 5 == 1 else 0  # B's stop-line loop
-    s += sync(t + 1, t) + presence(1, t + 1, t, bits=bits)
-write("lockstep_loops", s)
-
-s = bytes([CUT_OFF, 1, 0x5, 0x29])
-for t in range(30):
-    s += sync(t + 1, t, reset=(t == 12), end=(t == 29)) + counts(1, t + 1, t, a=(3, 1, 3), b=(6, 2, 5))
-write("reset_and_end", s)
-
-s = bytes([PLATOON | (2 << 4), 1, 0, 0x49])
-for t in range(10):
-    s += sync(t + 1, t) + counts(3, t + 1, t, b=(4, 0, 0))
-s += sync(11, 10) + poll(10)  # the detector frame never comes: timeout
-s += poll(50) + local() + local() + local()  # the master is gone: local mode
-for t in range(40, 45):
-    s += sync(12 + t - 40, t) + counts(3, 11 + t - 40, t, b=(4, 0, 0))  # back in lock-step
-write("timeouts_and_local", s)
-
-s = bytes([MARCHING, 1 | 16, 0x2, 0x49])
-for t in range(12):
-    s += sync(t + 1, t) + counts(1, t + 1, t) + readback(4 | (1 << 3))  # A green, B red
-s += readback(4 | (4 << 3))  # both heads green: the monitor trips
-for t in range(12, 20):
-    s += sync(t + 1, t) + counts(1, t + 1, t)
-write("readback_trip", s)
-
-s = bytes([NO_CORR, 2 | 4, 0x6, 0x49])
-for k in range(30):
-    s += bytes([2 + 4 * (k % 64)])
-for t in range(10):
-    s += sync(t + 1, t)
-write("pins_standalone", s)
-
-s = bytes([PLATOON, 0, 0, 0x49])
-for t in range(40):
-    faults = (1 << 7) if 5 <= t < 20 else 0  # B's stop-line loop reported open
-    s += sync(t + 1, t) + presence(1, t + 1, t, bits=(1 << 4) if t % 2 else 0, faults=faults, card_fault=(t == 25))
-write("card_faults", s)
+write("reset_during_green", counts + ticks(10, B_WAITS) + sync(1) + detector(0, A_WAITS) + ticks(30, A_WAITS))
+write("syncs_faster_than_steps", counts + ticks(10, B_WAITS) + (sync(0) + tick(A_WAITS)) * 30)
+write("bank_cd_first", counts + (sync(0) + detector(1, 0) + detector(0, B_WAITS)) * 30)
+write("leaving_flash", counts + ticks(10, B_WAITS) + (sync(2) + detector(0, B_WAITS)) * 5 + ticks(20, B_WAITS))
+write("startup_flash", bytes([PLATOON, 1, 0x1B, 0x49, 0, 0x22]) + ticks(60, B_WAITS))
+write("field_profile", bytes([PHASE, 1, 0, 0, 1 | (9 << 1), 0x22]) + bytes([7, 0xF5]) * 20 + ticks(40, A_WAITS))
+write("lockstep_loops", bytes([REQUEST, 0, 0, 0x29, 0, 0x22]) + b"".join(tick(0x10 if t % 3 else 0x90) for t in range(80)))
+write("clock_steps", bytes([MARCHING, 1, 0x10, 0x49, 0, 0x22]) + b"".join(
+    sync(8 * (t % 4)) + detector(0, B_WAITS) for t in range(60)))
+write("timeouts_and_local", bytes([PLATOON | (2 << 4), 1, 0, 0x49, 0, 0x22]) + ticks(10, B_WAITS) + sync(0) + clock(20)
+      + clock(255) + local(0) * 3 + ticks(5, B_WAITS))
+write("readback_trip", bytes([MARCHING, 1 | 16, 0x2, 0x49, 0, 0x22]) + (tick(0) + readback(4 | (1 << 3))) * 12
+      + readback(4 | (4 << 3)) + ticks(8, 0))
+write("pins_standalone", bytes([NO_CORR, 2 | 4, 0x6, 0x49, 0, 0x22]) + b"".join(local(k) for k in range(30))
+      + b"".join(sync(0) for _ in range(10)))
+write("card_faults", bytes([PLATOON, 0, 0, 0x49, 0, 0x22]) + b"".join(
+    sync(0) + detector(16 if t == 25 else 0, 0x10 if t % 2 else 0) for t in range(40)))

@@ -1,0 +1,43 @@
+//! The `node_frames` fuzz target's seed corpus (`protocol/fuzz/corpus/node_frames`), run as frame
+//! scripts on the host: a plain `cargo test` sees what the fuzz smoke run sees on its seeds.
+//! The seeds named after a hole (reset during green, syncs faster than steps, bank CD first,
+//! leaving flash) fail until the node closes it.
+
+use sotl_board_node::frame_script;
+
+fn seed(name: &str) -> Vec<u8> {
+    let path = format!("{}/../../../protocol/fuzz/corpus/node_frames/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+#[test]
+fn the_seeds_without_a_known_hole_keep_the_lamp_rules() {
+    for name in [
+        "startup_flash",
+        "field_profile",
+        "lockstep_loops",
+        "clock_steps",
+        "timeouts_and_local",
+        "readback_trip",
+        "pins_standalone",
+        "card_faults",
+    ] {
+        let ran = frame_script::run(&seed(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(ran.is_some_and(|r| r.steps > 0), "{name}: configuration refused or no step");
+    }
+}
+
+#[test]
+fn the_reset_during_green_seed_keeps_the_lamp_rules() {
+    assert_eq!(frame_script::run(&seed("reset_during_green")).map(|r| r.is_some()), Ok(true));
+}
+
+#[test]
+fn the_syncs_faster_than_steps_seed_keeps_the_lamp_rules() {
+    assert_eq!(frame_script::run(&seed("syncs_faster_than_steps")).map(|r| r.is_some()), Ok(true));
+}
+
+#[test]
+fn the_leaving_flash_seed_keeps_the_lamp_rules() {
+    assert_eq!(frame_script::run(&seed("leaving_flash")).map(|r| r.is_some()), Ok(true));
+}
