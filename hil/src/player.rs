@@ -5,7 +5,10 @@
 //! the last tick), the injected bad detector frames (bad CRC with every loop occupied or
 //! saturated counts, a replay, a 7-byte frame on the detector id), then the node's detector frame
 //! for `t` unless it is withheld; then the harness waits for the node's lamp state for `t` (at
-//! most the reply timeout), keeping every frame that arrives. A silent tick sends nothing and
+//! most the reply timeout), keeping every frame that arrives. A sync may carry the reset or flash
+//! order, a valid bank-CD counts frame may come before the node's own, and an early sync leaves
+//! out the tick's detector frame and does not wait: the next tick's sync follows at once, and the
+//! late tick's lamp state is recorded for its tick when it comes. A silent tick sends nothing and
 //! listens for the tick's length. The node sends its lamp state last in a step, so every frame
 //! of tick `t` is recorded under `t` on every device.
 
@@ -14,7 +17,7 @@ use std::time::Duration;
 
 use embedded_can::Frame;
 use sotl_protocol::frames::{detector_counts, loop_presence, sync};
-use sotl_protocol::{AliveCounter, CanFrame, LoopBits, Message, TickEcho, ZoneCounts};
+use sotl_protocol::{AliveCounter, Bank, CanFrame, LoopBits, Message, TickEcho, ZoneCounts};
 
 use crate::device::{Device, DeviceError};
 use crate::recording::{Lamps, Received, Recording};
@@ -88,7 +91,15 @@ impl Master {
             out.push(f);
         }
         self.sync_counter = self.sync_counter.next();
-        let sync = sync::Repr { counter: self.sync_counter, tick: t, end: last, ..Default::default() }.emit();
+        let sync = sync::Repr {
+            counter: self.sync_counter,
+            tick: t,
+            end: last,
+            reset: plan.reset_sync,
+            flash: plan.flash_sync,
+            ..Default::default()
+        }
+        .emit();
         remember(&mut self.syncs, sync);
         out.push(sync);
         if plan.corrupt_detector {
@@ -108,7 +119,18 @@ impl Master {
                 out.push(short);
             }
         }
-        if !plan.withhold_detector {
+        if plan.bank_cd_frame {
+            self.detector_counter = self.detector_counter.next();
+            let other_bank = detector_counts::Repr {
+                node: s.node.id,
+                counter: self.detector_counter,
+                bank: Bank::CD,
+                tick: TickEcho::of(t),
+                ..Default::default()
+            };
+            out.push(other_bank.emit());
+        }
+        if !plan.withhold_detector && !plan.early_sync {
             self.detector_counter = self.detector_counter.next();
             let f = self.detector_frame(s, t, plan, self.detector_counter);
             remember(&mut self.detectors, f);
@@ -151,6 +173,8 @@ pub fn play(s: &Scenario, device: &mut dyn Device) -> Result<Recording, PlayErro
         syncs: VecDeque::new(),
         detectors: VecDeque::new(),
     };
+    // The tick whose detector frame was lost to an early sync, until its lamp state comes.
+    let mut early: Option<u32> = None;
     let tick_len = Duration::from_millis(u64::from(s.run.tick_ms));
     let reply_timeout = Duration::from_millis(u64::from(s.run.reply_timeout_ms));
     for (t, plan) in (0..s.run.ticks).zip(&s.plan) {
@@ -182,6 +206,11 @@ pub fn play(s: &Scenario, device: &mut dyn Device) -> Result<Recording, PlayErro
                 return Err(fail(&mut rec, e));
             }
         }
+        if plan.early_sync {
+            // The next sync follows at once; this tick's lamp state comes when the node steps it.
+            early = Some(t);
+            continue;
+        }
         let deadline = device.now() + reply_timeout;
         let answered = loop {
             let left = deadline.saturating_sub(device.now());
@@ -192,18 +221,29 @@ pub fn play(s: &Scenario, device: &mut dyn Device) -> Result<Recording, PlayErro
                 Ok(Some(f)) => {
                     if let Some(Message::LampState(l)) = record(&mut rec, t, f)
                         && l.node == s.node.id
-                        && l.tick.matches(t)
                     {
-                        if let Some(slot) = rec.lamps.get_mut(t as usize) {
+                        if l.tick.matches(t) {
+                            if let Some(slot) = rec.lamps.get_mut(t as usize) {
+                                *slot = Some(Lamps::of(&l));
+                            }
+                            break true;
+                        }
+                        if let Some(slot) =
+                            early.filter(|&e| l.tick.matches(e)).and_then(|e| rec.lamps.get_mut(e as usize))
+                        {
                             *slot = Some(Lamps::of(&l));
                         }
-                        break true;
                     }
                 }
                 Ok(None) => break false,
                 Err(e) => return Err(fail(&mut rec, e)),
             }
         };
+        if let Some(e) = early.take()
+            && rec.lamps.get(e as usize).is_some_and(Option::is_none)
+        {
+            rec.unanswered.push(e);
+        }
         if !answered {
             rec.unanswered.push(t);
         }

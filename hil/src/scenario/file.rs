@@ -207,7 +207,8 @@ pub struct CountsItem {
 #[serde(deny_unknown_fields)]
 pub struct FaultItem {
     /// `stuck-on`, `chatter`, `card-fault`, `loop-fault`, `missing-detector`, `bus-silence`,
-    /// `corrupt-crc`, `replay`, `malformed`.
+    /// `corrupt-crc`, `replay`, `malformed`, `reset-sync`, `flash-sync`, `early-sync`,
+    /// `bank-cd-frame`.
     pub kind: String,
     /// The approach (loop faults).
     pub approach: Option<String>,

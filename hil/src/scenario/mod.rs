@@ -96,6 +96,17 @@ pub struct TickPlan {
     pub replay_detector: Option<u32>,
     /// Send a 7-byte frame on the node's detector id before the real one.
     pub malformed: bool,
+    /// The sync carries the `reset` order.
+    pub reset_sync: bool,
+    /// The sync carries the `flash` order.
+    pub flash_sync: bool,
+    /// The tick's detector frame is lost and the next tick's sync follows at once (syncs faster
+    /// than the node's steps): the harness does not wait for this tick's lamp state, which
+    /// comes when the node steps the tick late.
+    pub early_sync: bool,
+    /// Send a valid detector-counts frame for bank CD (groups the node does not serve, zero
+    /// counts) before the real one.
+    pub bank_cd_frame: bool,
 }
 
 /// A checked scenario, ready to play.
@@ -412,6 +423,29 @@ impl Scenario {
                     }
                     fault.kind.clone()
                 }
+                "reset-sync" | "flash-sync" | "early-sync" | "bank-cd-frame" => {
+                    no_target()?;
+                    if fault.kind == "bank-cd-frame" && node.input != Input::Counts {
+                        return Err(invalid(
+                            "bank-cd-frame needs node.input = \"counts\" (bank CD is a counts frame)",
+                        ));
+                    }
+                    if fault.kind == "early-sync" && span.contains(ticks - 1) {
+                        return Err(invalid(
+                            "an early sync must end before the last tick (the next sync follows it)",
+                        ));
+                    }
+                    for t in ticks_of(&span) {
+                        let tp = &mut plan[t as usize];
+                        match fault.kind.as_str() {
+                            "reset-sync" => tp.reset_sync = true,
+                            "flash-sync" => tp.flash_sync = true,
+                            "early-sync" => tp.early_sync = true,
+                            _ => tp.bank_cd_frame = true,
+                        }
+                    }
+                    fault.kind.clone()
+                }
                 "corrupt-crc" | "replay" => {
                     no_target()?;
                     let s = stream()?;
@@ -444,7 +478,8 @@ impl Scenario {
                         key: "kind",
                         value: other.to_owned(),
                         known: "stuck-on, chatter, card-fault, loop-fault, missing-detector, bus-silence, \
-                                corrupt-crc, replay, malformed",
+                                corrupt-crc, replay, malformed, reset-sync, flash-sync, early-sync, \
+                                bank-cd-frame",
                     });
                 }
             };

@@ -353,3 +353,42 @@ proptest::proptest! {
         let _ = Scenario::from_toml(&text, "prop");
     }
 }
+
+#[test]
+fn sync_orders_early_syncs_and_bank_cd_frames_reach_the_plan() {
+    let s = parse(
+        "[[fault]]\nkind = \"reset-sync\"\nat = [3]\n[[fault]]\nkind = \"flash-sync\"\nfrom = 5\nuntil = 7\n\
+         [[fault]]\nkind = \"early-sync\"\nat = [9]\n",
+    )
+    .unwrap();
+    assert!(s.plan[3].reset_sync && !s.plan[4].reset_sync);
+    assert!(s.plan[5].flash_sync && s.plan[6].flash_sync && !s.plan[7].flash_sync);
+    assert!(s.plan[9].early_sync && !s.plan[8].early_sync);
+    let counts = BASE.replace("\"presence\"", "\"counts\"");
+    let cd = format!("{counts}[[fault]]\nkind = \"bank-cd-frame\"\nfrom = 2\n{EXPECT}");
+    let s = Scenario::from_toml(&cd, "t").unwrap();
+    assert!(!s.plan[1].bank_cd_frame && s.plan[2].bank_cd_frame && s.plan[19].bank_cd_frame);
+}
+
+#[test]
+fn a_bank_cd_frame_needs_counts_and_an_early_sync_a_next_tick() {
+    let e = parse("[[fault]]\nkind = \"bank-cd-frame\"\nat = [2]\n").unwrap_err();
+    assert!(e.to_string().contains("counts"), "{e}");
+    let e = parse("[[fault]]\nkind = \"early-sync\"\nat = [19]\n").unwrap_err();
+    assert!(e.to_string().contains("before the last tick"), "{e}");
+}
+
+#[test]
+fn the_lamp_hole_scenarios_parse() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/lamp-holes");
+    let files: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
+    assert_eq!(files.len(), 4);
+    for path in files {
+        let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            s.expectations
+                .iter()
+                .any(|e| matches!(e.check, Check::LampSequence { .. } | Check::Served { .. }))
+        );
+    }
+}
