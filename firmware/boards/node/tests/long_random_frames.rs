@@ -4,7 +4,8 @@
 //! bank and kind, for another node or the previous tick, lost detector frames, clock steps,
 //! local ticks and rare lamp read-backs, on the paper profile (and its monitor) and on the
 //! field profile (`FieldTiming`, and its monitor). Every lamp state the node hands out must keep
-//! the lamp-sequence rule set.
+//! the lamp-sequence rule set. 10 million steps take about 35 s in a release build on a shared
+//! 2-core machine.
 //!
 //! `SOTL_LONG_STEPS` sets the number of node steps (default 200 000, a few seconds in a debug
 //! build); CI's long tier runs
@@ -78,8 +79,10 @@ fn script(g: &mut Gen, ops: u32) -> Vec<u8> {
                 s.extend([0, g.byte() & 1, g.byte(), g.byte() & 7, dlc]);
                 s.extend((0..dlc).map(|_| g.byte()));
             }
-            // A lamp read-back (mostly what a healthy head reads; it trips the monitor otherwise).
-            _ => s.extend([5, g.byte()]),
+            // A lamp read-back of random lamps, rarely: it trips a read-back monitor, which then
+            // latches the fail-safe for the rest of the script.
+            _ if g.chance(100) => s.extend([5, g.byte()]),
+            _ => s.extend([3, 0]),
         }
     }
     s
