@@ -2,9 +2,9 @@
 //! own checks that every scenario gets (every synced tick answered, the device runs the
 //! scenario's method).
 //!
-//! One function per kind of expectation: the lamp timeline's ([`lamp_checks`]; the yellow,
+//! One function per kind of expectation: the lamp timeline's (`lamp_checks.rs`; the yellow,
 //! minimum-green and lamp-sequence checks judge with `sotl_firmware::lamp_sequence`, the one
-//! rule set) and the other frames' ([`frame_checks`]).
+//! rule set) and the other frames' (`frame_checks.rs`).
 
 mod frame_checks;
 mod lamp_checks;
