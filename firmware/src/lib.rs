@@ -17,6 +17,8 @@
 //! - [`Controller`]: one intersection, a method and its timing.
 //! - [`site`]: a real intersection ([`site::Intersection`]): signal groups, conflict and
 //!   intergreen matrices, phases and detectors, validated; not yet run by the controller.
+//! - [`lamp_sequence`]: the lamp-sequence rule set every test, the on-target selftest, the
+//!   node fuzz target and the HIL evaluator check lamps against (a test oracle, data-driven).
 //! - [`safety`]: an independent conflict monitor, the start-up sequence, and the
 //!   [`safety::Supervisor`] that puts a controller behind both (fail-safe: flashing red, latched).
 //!
@@ -53,6 +55,7 @@ pub mod demand;
 pub mod detector;
 pub mod field_timing;
 pub mod group;
+pub mod lamp_sequence;
 pub mod method;
 pub mod methods;
 pub mod params;

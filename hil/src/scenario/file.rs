@@ -207,7 +207,8 @@ pub struct CountsItem {
 #[serde(deny_unknown_fields)]
 pub struct FaultItem {
     /// `stuck-on`, `chatter`, `card-fault`, `loop-fault`, `missing-detector`, `bus-silence`,
-    /// `corrupt-crc`, `replay`, `malformed`.
+    /// `corrupt-crc`, `replay`, `malformed`, `reset-sync`, `flash-sync`, `early-sync`,
+    /// `bank-cd-frame`.
     pub kind: String,
     /// The approach (loop faults).
     pub approach: Option<String>,
@@ -234,7 +235,7 @@ pub struct FaultItem {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExpectItem {
-    /// `no-conflict`, `yellow`, `min-green`, `switch`, `changes`, `heartbeat`, `served`,
+    /// `no-conflict`, `yellow`, `min-green`, `lamp-sequence`, `switch`, `changes`, `heartbeat`, `served`,
     /// `fault-report`, `status`, `counters`, `local-lamps`.
     pub kind: String,
     /// Name in reports (default: kind and a number).

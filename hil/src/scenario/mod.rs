@@ -101,6 +101,17 @@ pub struct TickPlan {
     pub replay_detector: Option<u32>,
     /// Send a 7-byte frame on the node's detector id before the real one.
     pub malformed: bool,
+    /// The sync carries the `reset` order.
+    pub reset_sync: bool,
+    /// The sync carries the `flash` order.
+    pub flash_sync: bool,
+    /// The tick's detector frame is lost and the next tick's sync follows at once (syncs faster
+    /// than the node's steps): the harness does not wait for this tick's lamp state, which
+    /// comes when the node steps the tick late.
+    pub early_sync: bool,
+    /// Send a valid detector-counts frame for bank CD (groups the node does not serve, zero
+    /// counts) before the real one.
+    pub bank_cd_frame: bool,
 }
 
 /// A checked scenario, ready to play.
@@ -395,13 +406,17 @@ fn fault_table(faults: &[file::FaultItem], input: Input, plan: &mut [TickPlan]) 
             "card-fault" => f.card_fault(plan)?,
             "missing-detector" | "bus-silence" | "malformed" => f.frame_withheld_or_malformed(plan)?,
             "corrupt-crc" | "replay" => f.frame_injected(plan)?,
+            "reset-sync" | "flash-sync" => f.sync_order(plan)?,
+            "early-sync" => f.early_sync(plan)?,
+            "bank-cd-frame" => f.bank_cd_frame(plan)?,
             other => {
                 return Err(ScenarioError::UnknownName {
                     what,
                     key: "kind",
                     value: other.to_owned(),
                     known: "stuck-on, chatter, card-fault, loop-fault, missing-detector, bus-silence, \
-                            corrupt-crc, replay, malformed",
+                            corrupt-crc, replay, malformed, reset-sync, flash-sync, early-sync, \
+                            bank-cd-frame",
                 });
             }
         };
@@ -553,6 +568,50 @@ impl FaultContext<'_> {
             }
         }
         Ok(format!("{kind} {s:?}"))
+    }
+
+    /// `reset-sync`, `flash-sync`: the tick's sync carries the reset or the flash order.
+    fn sync_order(&self, plan: &mut [TickPlan]) -> Result<String, ScenarioError> {
+        let kind = self.fault.kind.as_str();
+        self.no_target()?;
+        for t in self.ticks(plan) {
+            let tp = &mut plan[t as usize];
+            if kind == "reset-sync" {
+                tp.reset_sync = true;
+            } else {
+                tp.flash_sync = true;
+            }
+        }
+        Ok(kind.to_owned())
+    }
+
+    /// `early-sync`: the tick's detector frame is lost and the next sync follows at once.
+    fn early_sync(&self, plan: &mut [TickPlan]) -> Result<String, ScenarioError> {
+        self.no_target()?;
+        if self.span.contains(plan_ticks(plan) - 1) {
+            return Err(
+                self.invalid("an early sync must end before the last tick (the next sync follows it)")
+            );
+        }
+        for t in self.ticks(plan) {
+            plan[t as usize].early_sync = true;
+        }
+        Ok("early-sync".to_owned())
+    }
+
+    /// `bank-cd-frame`: a valid counts frame for bank CD (groups the node does not serve) before
+    /// the node's own.
+    fn bank_cd_frame(&self, plan: &mut [TickPlan]) -> Result<String, ScenarioError> {
+        self.no_target()?;
+        if self.input != Input::Counts {
+            return Err(
+                self.invalid("bank-cd-frame needs node.input = \"counts\" (bank CD is a counts frame)")
+            );
+        }
+        for t in self.ticks(plan) {
+            plan[t as usize].bank_cd_frame = true;
+        }
+        Ok("bank-cd-frame".to_owned())
     }
 }
 
