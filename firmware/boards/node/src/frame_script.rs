@@ -38,7 +38,7 @@ use sotl_protocol::frames::{detector_counts, loop_presence, sync};
 use sotl_protocol::{AliveCounter, Bank, CanFrame, LoopBits, Message, Node as NodeId, TickEcho, ZoneCounts};
 
 use crate::control::CoreConfig;
-use crate::node::{DetectorSource, LocalStart, Node, NodeConfig};
+use crate::node::{DetectorSource, LAMP_QUEUE, LocalStart, Node, NodeConfig};
 
 /// Configuration bytes at the start of a script.
 pub const CONFIG_LEN: usize = 6;
@@ -75,16 +75,16 @@ pub enum Drive {
 /// The only place a script touches the node's API, so a change of that API changes this
 /// function alone.
 pub fn drive(node: &mut Node, input: Drive, mut lamps: impl FnMut(Lamps)) {
-    let handed = match input {
+    match input {
         Drive::Frame { now_ms, frame, pins } => node.receive(now_ms, &frame, || pins),
         Drive::Poll { now_ms } => node.poll(now_ms),
         Drive::LocalTick { pins } => node.local_tick(|| pins),
         Drive::ReadBack(readings) => {
-            let _ = node.core_mut().supervisor_mut().observe_readback(readings);
-            None
+            let _ = node.observe_readback(readings);
         }
-    };
-    if let Some(l) = handed {
+    }
+    // Every lamp state queued by the call, oldest first, as a board drives its outputs.
+    while let Some(l) = node.poll_lamps() {
         lamps(l);
     }
 }
@@ -440,7 +440,7 @@ pub fn run(script: &[u8]) -> Result<Option<Ran>, ScriptError> {
         };
         debug_assert!(pushed.is_ok(), "at most 32 inputs per op");
         for input in inputs.iter().copied() {
-            let mut handed: heapless::Vec<Lamps, 8> = heapless::Vec::new();
+            let mut handed: heapless::Vec<Lamps, LAMP_QUEUE> = heapless::Vec::new();
             drive(&mut node, input, |l| {
                 let _ = handed.push(l);
             });
