@@ -48,7 +48,7 @@ fn every_scenario_is_correct_on_the_native_node() {
         }
         results.push(r);
     }
-    assert!(results.len() >= 14, "{} scenarios", results.len());
+    assert!(results.len() >= 19, "{} scenarios", results.len());
     assert!(results.iter().any(|r| r.must_fail), "the suite holds a must-fail harness check");
     let list = verdicts::render(&results);
     assert!(list.contains("must-fail-wrong-switch\t*\texpected-fail\n"), "{list}");

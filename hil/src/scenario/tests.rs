@@ -422,10 +422,9 @@ fn a_bank_cd_frame_needs_counts_and_an_early_sync_a_next_tick() {
 
 #[test]
 fn the_lamp_hole_scenarios_parse() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/lamp-holes");
-    let files: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
-    assert_eq!(files.len(), 4);
-    for path in files {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let files = ["reset-during-green", "syncs-faster-than-steps", "bank-cd-first", "leaving-flash"];
+    for path in files.map(|f| dir.join(f).with_extension("toml")) {
         let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(
             s.expectations

@@ -1,7 +1,9 @@
 //! The `node_frames` fuzz target's seed corpus (`protocol/fuzz/corpus/node_frames`), run as frame
 //! scripts on the host: a plain `cargo test` sees what the fuzz smoke run sees on its seeds.
-//! The seeds named after a hole (reset during green, syncs faster than steps, bank CD first,
-//! leaving flash) fail until the node closes it.
+//! The seeds named after a lamp hole the node once had (reset during green, syncs faster than
+//! steps, leaving flash) are regression tests: each failed before the node finished the
+//! clearance on a reset, handed out every step's lamps and left a flash through all-red. The
+//! bank-CD seed breaks no lamp rule (the hole starved B); `handed_out_lamps_defects.rs` checks it.
 
 use sotl_board_node::frame_script;
 
