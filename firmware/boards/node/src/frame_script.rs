@@ -300,7 +300,7 @@ fn raw_frame(args: &[u8]) -> Option<(CanFrame, &[u8])> {
 /// What a script did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Ran {
-    /// Lamp states handed out (each one node step).
+    /// Lamp states handed out: one per node step, and the flashing red a read-back trip queues.
     pub steps: u64,
     /// Lamp states handed out while the supervisor was in fail-safe.
     pub fail_safe_steps: u64,
