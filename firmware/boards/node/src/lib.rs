@@ -9,14 +9,18 @@
 //! - [`control`]: one intersection's control core: loop samples → zone counts → supervised
 //!   controller (start-up, conflict monitor, fail-safe) → lamps, once per tick.
 //! - [`node`]: the control core behind the sotl CAN protocol: lock-step on sync frames,
-//!   detector frames in, lamp-state / status / fault frames out, local mode on sync loss.
+//!   detector frames in, the lamps of every step queued for the outputs (`Node::poll_lamps`),
+//!   lamp-state / status / fault frames out, local mode on sync loss; reset syncs clear the lamps
+//!   before the rule restarts and never touch the monitor.
 //! - [`loop_inputs`], [`signal_head`]: loop-amplifier inputs and lamp outputs on `embedded-hal`
 //!   pins, for boards with real pins.
-//! - [`lamp_rules`]: the lamp-sequence rules, checked from lamps alone (a test oracle).
 //! - [`scenario`]: scripted detector timelines with their exact expected lamp changes, run by
 //!   the emulated board's selftest on the target and by this crate's tests on the host.
 //! - [`args`]: a node's configuration from `key=value` arguments (the emulated board's command
 //!   line, the HIL harness's scenarios).
+//! - [`frame_script`]: adversarial frame scripts driving a node, every lamp state it hands out
+//!   checked against the lamp-sequence rule set (the `node_frames` fuzz target and the long
+//!   random frame test run them).
 //! - [`rng`]: the seeded random source a controller draws its no-corr offset from.
 //!
 //! ## Cargo features
@@ -31,7 +35,7 @@
 
 pub mod args;
 pub mod control;
-pub mod lamp_rules;
+pub mod frame_script;
 pub mod loop_inputs;
 pub mod loops;
 pub mod node;
