@@ -1,0 +1,252 @@
+//! Phase signal timing, safe by construction: the only code that changes a site's lamps.
+//!
+//! A method names the next phase, nothing else. [`PhaseTiming::change_to`] refuses while the
+//! green phase is younger than its minimum green or a leaving pedestrian group has not shown
+//! its whole walk; otherwise the groups that leave begin their clearance (yellow, flashing
+//! don't-walk) on that tick, the groups in both phases stay green (overlaps), and each entering
+//! group starts (red-yellow first where it has one) on the first tick on which
+//! - no group it may never show together with is anywhere but at its stop indication, and
+//! - every group `i` with an intergreen to it has been out of its go for at least that
+//!   intergreen by the time its green begins (after the red-yellow), unless `i` stays green in
+//!   the new phase.
+//!
+//! The new phase rests green (and its `φ` counts from 0) once all its groups show their go. A
+//! change under way is never redirected, and no other request is taken until it is over.
+
+use heapless::Vec;
+
+use crate::phase_control::group_signal::{GroupSignal, Stage};
+use crate::phase_control::program::{PhaseProgram, minus};
+use crate::site::{GroupId, GroupSet, Indication, PhaseId};
+use crate::time::Ticks;
+
+/// Where the phase timing stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum PhaseState {
+    /// `phase` rests green, for `elapsed` ticks (`φ`; 0 on its first tick).
+    Green {
+        /// The served phase.
+        phase: PhaseId,
+        /// Ticks since every group of the phase showed its go.
+        elapsed: Ticks,
+    },
+    /// A change to `to`: leaving groups clear, entering groups wait for their intergreens.
+    Changing {
+        /// The phase being brought in.
+        to: PhaseId,
+        /// Ticks before any entering group may start, whatever the intergreens (a controller
+        /// joining a fixed-time plan waits for the plan's next green).
+        hold: Ticks,
+    },
+}
+
+/// The lamps of a site of up to `G` groups on one tick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct PhaseLamps<const G: usize = 32> {
+    shown: [Indication; G],
+    len: u8,
+}
+
+impl<const G: usize> PhaseLamps<G> {
+    /// The indications of the site's groups, in group order.
+    #[must_use]
+    pub fn as_slice(&self) -> &[Indication] {
+        self.shown.get(..usize::from(self.len)).unwrap_or(&[])
+    }
+
+    /// Group `group`'s indication; `None` beyond the site's groups.
+    #[must_use]
+    pub fn get(&self, group: GroupId) -> Option<Indication> {
+        self.as_slice().get(group.index()).copied()
+    }
+}
+
+/// The signal timing of one site: every group's sequence, driven phase by phase.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PhaseTiming<const G: usize = 32, const P: usize = 16> {
+    program: PhaseProgram<G, P>,
+    signals: Vec<GroupSignal, G>,
+    state: PhaseState,
+}
+
+impl<const G: usize, const P: usize> PhaseTiming<G, P> {
+    /// `phase` green for `elapsed` ticks already, every other group at its stop indication (a
+    /// phase beyond the program is taken as phase 0).
+    #[must_use]
+    pub fn green(program: PhaseProgram<G, P>, phase: PhaseId, elapsed: Ticks) -> PhaseTiming<G, P> {
+        let phase = if program.phase(phase).is_some() { phase } else { PhaseId(0) };
+        let groups = program.phase(phase).map_or(GroupSet::EMPTY, |p| p.groups);
+        let signals = program
+            .groups()
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                if groups.contains(group(i)) {
+                    GroupSignal::going(t, elapsed)
+                } else {
+                    GroupSignal::stopped(t)
+                }
+            })
+            .collect();
+        PhaseTiming { program, signals, state: PhaseState::Green { phase, elapsed } }
+    }
+
+    /// Every group at its stop indication, `to` to be brought in no earlier than `hold` ticks
+    /// from now (the lamps having been dark or red before).
+    #[must_use]
+    pub fn all_stop(program: PhaseProgram<G, P>, to: PhaseId, hold: Ticks) -> PhaseTiming<G, P> {
+        let to = if program.phase(to).is_some() { to } else { PhaseId(0) };
+        let signals = program.groups().iter().map(GroupSignal::stopped).collect();
+        PhaseTiming { program, signals, state: PhaseState::Changing { to, hold } }
+    }
+
+    /// The site's tables.
+    #[must_use]
+    pub const fn program(&self) -> &PhaseProgram<G, P> {
+        &self.program
+    }
+
+    /// Where the timing stands.
+    #[must_use]
+    pub const fn state(&self) -> PhaseState {
+        self.state
+    }
+
+    /// The resting green phase and its `φ`, or `None` during a change.
+    #[must_use]
+    pub const fn resting(&self) -> Option<(PhaseId, Ticks)> {
+        match self.state {
+            PhaseState::Green { phase, elapsed } => Some((phase, elapsed)),
+            PhaseState::Changing { .. } => None,
+        }
+    }
+
+    /// Each group's sequence state, in group order.
+    #[must_use]
+    pub fn signals(&self) -> &[GroupSignal] {
+        &self.signals
+    }
+
+    /// The lamps shown now.
+    #[must_use]
+    pub fn lamps(&self) -> PhaseLamps<G> {
+        let mut shown = [Indication::Dark; G];
+        for (cell, signal) in shown.iter_mut().zip(&self.signals) {
+            *cell = signal.shown();
+        }
+        PhaseLamps { shown, len: u8::try_from(self.signals.len()).unwrap_or(u8::MAX) }
+    }
+
+    /// True when `change_to(next)` would be taken now.
+    #[must_use]
+    pub fn may_change_to(&self, next: PhaseId) -> bool {
+        match self.state {
+            PhaseState::Green { phase, elapsed } => {
+                next != phase
+                    && self.program.phase(next).is_some()
+                    && elapsed >= self.program.shortest_green(phase, next)
+                    && self.walks_done(phase, next)
+            }
+            PhaseState::Changing { .. } => false,
+        }
+    }
+
+    /// Asks for `next` to follow the resting phase; returns `true` when the change began on
+    /// this tick (see the module docs for when it is refused).
+    pub fn change_to(&mut self, next: PhaseId) -> bool {
+        let PhaseState::Green { phase, .. } = self.state else { return false };
+        if !self.may_change_to(next) {
+            return false;
+        }
+        let (Some(from), Some(to)) = (self.program.phase(phase), self.program.phase(next)) else {
+            return false;
+        };
+        let leaving = minus(from.groups, to.groups);
+        for (i, (signal, times)) in self.signals.iter_mut().zip(self.program.groups()).enumerate() {
+            if leaving.contains(group(i)) {
+                signal.end_go(times);
+            }
+        }
+        self.state = PhaseState::Changing { to: next, hold: Ticks::ZERO };
+        true
+    }
+
+    /// Moves time on by one tick; returns `true` when a phase began resting green on this tick.
+    pub fn advance(&mut self) -> bool {
+        for (signal, times) in self.signals.iter_mut().zip(self.program.groups()) {
+            signal.advance(times);
+        }
+        match self.state {
+            PhaseState::Green { phase, elapsed } => {
+                self.state = PhaseState::Green { phase, elapsed: elapsed.saturating_inc() };
+                false
+            }
+            PhaseState::Changing { to, hold } if hold.get() > 1 => {
+                self.state = PhaseState::Changing { to, hold: Ticks(hold.get() - 1) };
+                false
+            }
+            PhaseState::Changing { to, .. } => self.bring_in(to),
+        }
+    }
+
+    /// Starts every entering group of `to` whose conflicts allow it; rests `to` green once all
+    /// its groups show their go.
+    fn bring_in(&mut self, to: PhaseId) -> bool {
+        let target = self.program.phase(to).map_or(GroupSet::EMPTY, |p| p.groups);
+        self.state = PhaseState::Changing { to, hold: Ticks::ZERO };
+        for j in target.iter() {
+            if self.signals.get(j.index()).is_some_and(|s| s.stage() == Stage::Stop)
+                && self.may_start(j, target)
+                && let (Some(signal), Some(times)) =
+                    (self.signals.get_mut(j.index()), self.program.groups().get(j.index()))
+            {
+                signal.start_go(times);
+            }
+        }
+        let all_go =
+            target.iter().all(|j| self.signals.get(j.index()).is_some_and(|s| s.stage() == Stage::Go));
+        if all_go {
+            self.state = PhaseState::Green { phase: to, elapsed: Ticks::ZERO };
+        }
+        all_go
+    }
+
+    /// True when group `j` of phase `target` may start its go (its red-yellow, if any) now.
+    fn may_start(&self, j: GroupId, target: GroupSet) -> bool {
+        let red_yellow = self.program.groups().get(j.index()).map_or(0, |t| t.red_yellow.get());
+        let forbidden = self.program.forbidden_with(j);
+        self.signals.iter().enumerate().all(|(i, other)| {
+            let i = group(i);
+            if i == j {
+                return true;
+            }
+            if forbidden.contains(i) && other.stage() != Stage::Stop {
+                return false;
+            }
+            let intergreen = self.program.intergreen(i, j).get();
+            if intergreen == 0 || (target.contains(i) && other.stage() == Stage::Go) {
+                return true;
+            }
+            other.stage() != Stage::Go && other.since_go().get().saturating_add(red_yellow) >= intergreen
+        })
+    }
+
+    /// True when each pedestrian group leaving `phase` for `next` has shown its whole walk.
+    fn walks_done(&self, phase: PhaseId, next: PhaseId) -> bool {
+        let (Some(from), Some(to)) = (self.program.phase(phase), self.program.phase(next)) else {
+            return false;
+        };
+        minus(from.groups, to.groups).iter().all(|g| {
+            match (self.signals.get(g.index()), self.program.groups().get(g.index())) {
+                (Some(signal), Some(times)) => !times.pedestrian || signal.run() >= times.walk,
+                _ => true,
+            }
+        })
+    }
+}
+
+fn group(i: usize) -> GroupId {
+    GroupId(u8::try_from(i).unwrap_or(u8::MAX))
+}

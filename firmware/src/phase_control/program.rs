@@ -1,0 +1,190 @@
+//! [`PhaseProgram`]: a validated site reduced to what the phase signal timing runs, in ticks:
+//! each group's sequence times, the intergreen matrix, the forbidden pairs and the phases.
+
+use heapless::Vec;
+
+use crate::site::{Conflict, GroupId, GroupSet, Intersection, PhaseId, PhaseOrder, SiteError, TimeItem};
+use crate::time::Ticks;
+
+/// One group's sequence times in ticks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct GroupTimes {
+    /// True for a pedestrian group (walk, flashing don't-walk, don't-walk).
+    pub pedestrian: bool,
+    /// The clearance after every go: the yellow, or the flashing don't-walk (at least 1).
+    pub clearance: Ticks,
+    /// Red-yellow before every green (0: none; always 0 for a pedestrian group).
+    pub red_yellow: Ticks,
+    /// The shortest walk of a pedestrian group (0 for a vehicle group).
+    pub walk: Ticks,
+}
+
+/// One phase in ticks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct PhaseTimes {
+    /// The groups green in this phase.
+    pub groups: GroupSet,
+    /// Minimum green (at least 1 tick).
+    pub min_green: Ticks,
+    /// Maximum green once another phase has demand; `None`: the controller's
+    /// [`crate::Params::max_green`], if any.
+    pub max_green: Option<Ticks>,
+}
+
+/// The tables the phase signal timing keeps, for up to `G` groups and `P` phases.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PhaseProgram<const G: usize = 32, const P: usize = 16> {
+    groups: Vec<GroupTimes, G>,
+    /// Ticks from the end of row `i`'s go to the start of column `j`'s (0: none required).
+    intergreen: [[u16; G]; G],
+    /// The groups each group may never show a go or clearance together with.
+    forbidden: [GroupSet; G],
+    phases: Vec<PhaseTimes, P>,
+    order: PhaseOrder,
+}
+
+impl<const G: usize, const P: usize> PhaseProgram<G, P> {
+    /// Validates `site` and converts its times to ticks of its tick length.
+    ///
+    /// # Errors
+    /// The first [`SiteError`] of [`Intersection::validate`], or a phase time off the tick.
+    pub fn from_site<const L: usize>(site: &Intersection<G, P, L>) -> Result<PhaseProgram<G, P>, SiteError> {
+        let safety = site.safety_program()?;
+        let mut groups = Vec::new();
+        for (i, g) in safety.groups.iter().enumerate() {
+            let id = GroupId(u8::try_from(i).unwrap_or(u8::MAX));
+            let times = GroupTimes {
+                pedestrian: g.pedestrian,
+                clearance: Ticks(g.clearance.get().max(1)),
+                red_yellow: g.red_yellow,
+                walk: g.walk,
+            };
+            groups.push(times).map_err(|_| SiteError::UnknownGroup(id))?;
+        }
+        let mut forbidden = [GroupSet::EMPTY; G];
+        for (i, row) in forbidden.iter_mut().enumerate() {
+            for j in 0..groups.len() {
+                let (a, b) = (group(i), group(j));
+                if safety.conflict(a, b) == Some(Conflict::Forbidden) {
+                    *row = row.with(b).ok_or(SiteError::UnknownGroup(b))?;
+                }
+            }
+        }
+        let tick = site.tick();
+        let mut phases = Vec::new();
+        for (p, phase) in site.phases().iter().enumerate() {
+            let id = PhaseId(u8::try_from(p).unwrap_or(u8::MAX));
+            let min_green =
+                tick.ticks(phase.min_green).ok_or(SiteError::TimeNotOnTick(TimeItem::MinGreen(id)))?;
+            let max_green = match phase.max_green {
+                Some(max) => Some(tick.ticks(max).ok_or(SiteError::TimeNotOnTick(TimeItem::MaxGreen(id)))?),
+                None => None,
+            };
+            let times =
+                PhaseTimes { groups: phase.groups, min_green: Ticks(min_green.get().max(1)), max_green };
+            phases.push(times).map_err(|_| SiteError::CapacityExceeded(crate::site::Capacity::Phases))?;
+        }
+        Ok(PhaseProgram { groups, intergreen: safety.intergreen, forbidden, phases, order: site.order() })
+    }
+
+    /// The groups' times, in group order.
+    #[must_use]
+    pub fn groups(&self) -> &[GroupTimes] {
+        &self.groups
+    }
+
+    /// The phases, in list order.
+    #[must_use]
+    pub fn phases(&self) -> &[PhaseTimes] {
+        &self.phases
+    }
+
+    /// One phase, `None` beyond the list.
+    #[must_use]
+    pub fn phase(&self, id: PhaseId) -> Option<&PhaseTimes> {
+        self.phases.get(id.index())
+    }
+
+    /// The number of phases (at least 1 for a validated site).
+    #[must_use]
+    pub fn phase_count(&self) -> usize {
+        self.phases.len()
+    }
+
+    /// The site's order policy (read by the sotl family and cut-off).
+    #[must_use]
+    pub const fn order(&self) -> PhaseOrder {
+        self.order
+    }
+
+    /// The intergreen from the end of `from`'s go to the start of `to`'s (0: none required).
+    #[must_use]
+    pub fn intergreen(&self, from: GroupId, to: GroupId) -> Ticks {
+        Ticks(u32::from(
+            self.intergreen.get(from.index()).and_then(|r| r.get(to.index())).copied().unwrap_or(0),
+        ))
+    }
+
+    /// The groups `group` may never show a go or clearance together with.
+    #[must_use]
+    pub fn forbidden_with(&self, group: GroupId) -> GroupSet {
+        self.forbidden.get(group.index()).copied().unwrap_or(GroupSet::EMPTY)
+    }
+
+    /// The phase after `phase` in list order, round and round.
+    #[must_use]
+    pub fn following(&self, phase: PhaseId) -> PhaseId {
+        let n = self.phases.len().max(1);
+        PhaseId(u8::try_from((phase.index() + 1) % n).unwrap_or(0))
+    }
+
+    /// The ticks from a change request out of `from` to the first tick `to` is fully green when
+    /// nothing but this change's own intergreens holds it: for each entering group, the longest
+    /// intergreen from a leaving group, a forbidden leaving group's clearance plus its own
+    /// red-yellow, or one tick plus its red-yellow, whichever is longest.
+    #[must_use]
+    pub fn transition(&self, from: PhaseId, to: PhaseId) -> Ticks {
+        let (Some(a), Some(b)) = (self.phase(from), self.phase(to)) else { return Ticks(1) };
+        let leaving = minus(a.groups, b.groups);
+        let entering = minus(b.groups, a.groups);
+        let mut longest = 1;
+        for j in entering.iter() {
+            let ry = self.groups.get(j.index()).map_or(0, |g| g.red_yellow.get());
+            let mut need = ry.saturating_add(1);
+            for i in leaving.iter() {
+                need = need.max(self.intergreen(i, j).get());
+                if self.forbidden_with(j).contains(i) {
+                    // A red-yellow waits for a forbidden group's clearance to end.
+                    let clearance = self.groups.get(i.index()).map_or(0, |g| g.clearance.get());
+                    need = need.max(clearance.saturating_add(ry));
+                }
+            }
+            longest = longest.max(need);
+        }
+        Ticks(longest)
+    }
+
+    /// The shortest time phase `phase` must rest green before a change to `next`: its minimum
+    /// green, and the walk of each pedestrian group that leaves.
+    #[must_use]
+    pub fn shortest_green(&self, phase: PhaseId, next: PhaseId) -> Ticks {
+        let (Some(a), Some(b)) = (self.phase(phase), self.phase(next)) else { return Ticks(1) };
+        let mut shortest = a.min_green.get();
+        for g in minus(a.groups, b.groups).iter() {
+            shortest = shortest.max(self.groups.get(g.index()).map_or(0, |t| t.walk.get()));
+        }
+        Ticks(shortest)
+    }
+}
+
+/// The groups of `a` that are not in `b`.
+#[must_use]
+pub const fn minus(a: GroupSet, b: GroupSet) -> GroupSet {
+    GroupSet::from_bits(a.bits() & !b.bits())
+}
+
+fn group(i: usize) -> GroupId {
+    GroupId(u8::try_from(i).unwrap_or(u8::MAX))
+}
