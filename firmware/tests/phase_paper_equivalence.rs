@@ -1,0 +1,109 @@
+//! The paper's crossing is the two-phase site: on `firmware/sites/paper.toml` the phase
+//! controller shows exactly the lamps of the two-group `Controller`, tick for tick, for every
+//! method, random demand, random no-corr seeds, optim positions and start ticks.
+
+mod support;
+
+use proptest::prelude::*;
+use sotl_firmware::site::{GroupId, Indication, Intersection};
+use sotl_firmware::{
+    ApproachDemand, Aspect, Controller, Demand, Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks,
+};
+use support::strategies::{arb_approach, arb_method};
+use support::timeline::Fixed;
+
+fn paper_site() -> (Intersection, GroupId, GroupId) {
+    let file = sotl_site_file::read_str(include_str!("../sites/paper.toml")).unwrap();
+    let (a, b) = (file.group("A").unwrap(), file.group("B").unwrap());
+    (file.intersection, a, b)
+}
+
+/// The paper's profile with the demand-method parameters drawn at random: the paper site's
+/// one-tick yellow and no all-red are the timing both controllers must share.
+fn arb_paper_params() -> impl Strategy<Value = Params> {
+    (2u32..200, 0u32..200, 0u32..40, 1u16..8, 0u16..6, 1u16..6, 0u32..30, prop::option::of(1u32..120)).prop_map(
+        |(period, theta, phi_min, omega, mu, lambda, cutoff, max)| Params {
+            period: Ticks(period),
+            theta,
+            phi_min: Ticks(phi_min),
+            omega,
+            mu,
+            lambda,
+            cutoff_min_green: Ticks(cutoff),
+            max_green: max.map(|m| Ticks(m.max(phi_min).max(cutoff))),
+            ..Params::PAPER
+        },
+    )
+}
+
+fn aspect(indication: Option<Indication>) -> Aspect {
+    match indication {
+        Some(Indication::Green) => Aspect::Green,
+        Some(Indication::Yellow) => Aspect::Yellow,
+        Some(Indication::Red) => Aspect::Red,
+        other => panic!("the paper site shows only red, green and yellow, not {other:?}"),
+    }
+}
+
+/// Runs both controllers on `script` and returns the first tick where they differ.
+fn first_difference(
+    method: Method,
+    params: Params,
+    position: Site,
+    seed: u32,
+    start: u32,
+    script: &[(ApproachDemand, ApproachDemand)],
+) -> Option<String> {
+    let (site, a, b) = paper_site();
+    let mut two = Controller::new(method, params, position, Instant(start), &mut Fixed(seed)).unwrap();
+    let mut phases: PhaseController =
+        PhaseController::new(method, params, &site, position, Instant(start), &mut Fixed(seed)).unwrap();
+    for (t, (da, db)) in script.iter().enumerate() {
+        let now = Instant(start + t as u32);
+        let old = two.step(now, &Demand::new(*da, *db));
+        let new = phases.step(now, &SiteDemand::NONE.with_group(a, *da).with_group(b, *db));
+        let new = (aspect(new.get(a)), aspect(new.get(b)));
+        if (old.a, old.b) != new {
+            return Some(format!("tick {t}: two-group {:?}, phases {new:?}", (old.a, old.b)));
+        }
+    }
+    None
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 384, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_phase_controller_on_the_paper_site_shows_the_two_group_lamps_tick_for_tick(
+        method in arb_method(),
+        params in arb_paper_params(),
+        x in -80i16..=80, y in -80i16..=80, seed in any::<u32>(),
+        start in 0u32..1000,
+        script in prop::collection::vec((arb_approach(), arb_approach()), 1..700),
+    ) {
+        let position = Site { x, y, r: 80 };
+        let diff = first_difference(method, params, position, seed, start, &script);
+        prop_assert!(diff.is_none(), "{method} {params:?}: {}", diff.unwrap_or_default());
+    }
+}
+
+#[test]
+fn every_method_matches_for_a_long_run_of_the_papers_profile() {
+    // Ten thousand ticks of a demand that changes every tick, for each method and a few seeds.
+    let script: Vec<(ApproachDemand, ApproachDemand)> = (0u32..10_000)
+        .map(|t| {
+            let n = |k: u32| u16::try_from((t.wrapping_mul(2_654_435_761) >> k) % 9).unwrap();
+            (
+                ApproachDemand { approaching: n(3), near: n(7) % 5, stopped: n(11) % 5 },
+                ApproachDemand { approaching: n(13), near: n(17) % 5, stopped: n(19) % 5 },
+            )
+        })
+        .collect();
+    for method in Method::ALL {
+        for seed in [0, 1 << 31, u32::MAX] {
+            let position = Site { x: 13, y: -40, r: 80 };
+            let diff = first_difference(method, Params::PAPER, position, seed, 7, &script);
+            assert!(diff.is_none(), "{method} seed {seed}: {}", diff.unwrap_or_default());
+        }
+    }
+}
