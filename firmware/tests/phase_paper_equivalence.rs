@@ -7,7 +7,8 @@ mod support;
 use proptest::prelude::*;
 use sotl_firmware::site::{GroupId, Indication, Intersection};
 use sotl_firmware::{
-    ApproachDemand, Aspect, Controller, Demand, Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks,
+    ApproachDemand, Aspect, Controller, Demand, Instant, Method, Params, PhaseController, Site, SiteDemand,
+    Ticks,
 };
 use support::strategies::{arb_approach, arb_method};
 use support::timeline::Fixed;
@@ -21,8 +22,8 @@ fn paper_site() -> (Intersection, GroupId, GroupId) {
 /// The paper's profile with the demand-method parameters drawn at random: the paper site's
 /// one-tick yellow and no all-red are the timing both controllers must share.
 fn arb_paper_params() -> impl Strategy<Value = Params> {
-    (2u32..200, 0u32..200, 0u32..40, 1u16..8, 0u16..6, 1u16..6, 0u32..30, prop::option::of(1u32..120)).prop_map(
-        |(period, theta, phi_min, omega, mu, lambda, cutoff, max)| Params {
+    (2u32..200, 0u32..200, 0u32..40, 1u16..8, 0u16..6, 1u16..6, 0u32..30, prop::option::of(1u32..120))
+        .prop_map(|(period, theta, phi_min, omega, mu, lambda, cutoff, max)| Params {
             period: Ticks(period),
             theta,
             phi_min: Ticks(phi_min),
@@ -32,8 +33,7 @@ fn arb_paper_params() -> impl Strategy<Value = Params> {
             cutoff_min_green: Ticks(cutoff),
             max_green: max.map(|m| Ticks(m.max(phi_min).max(cutoff))),
             ..Params::PAPER
-        },
-    )
+        })
 }
 
 fn aspect(indication: Option<Indication>) -> Aspect {

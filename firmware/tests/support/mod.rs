@@ -2,5 +2,6 @@
 #![allow(dead_code, unused_imports, missing_docs)]
 
 pub mod lamp_sequence;
+pub mod sites;
 pub mod strategies;
 pub mod timeline;
