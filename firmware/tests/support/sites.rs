@@ -199,11 +199,11 @@ impl<'a> Judge<'a> {
                     }
                 }
                 if !is_go(was) && is_go(now) {
-                    for i in 0..n {
+                    for (i, other) in shown.iter().enumerate() {
                         let from = GroupId(i as u8);
                         let Some(ig) = site.intergreen(from, id) else { continue };
                         let ig = ticks(site, ig.0);
-                        if is_go(shown[i]) {
+                        if is_go(*other) {
                             continue; // a permissive partner green together: no change between them
                         }
                         if let Some(end) = self.go_end[i]
