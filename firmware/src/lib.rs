@@ -16,7 +16,11 @@
 //!   all-red → other green, never two groups permissive.
 //! - [`Controller`]: one intersection, a method and its timing.
 //! - [`site`]: a real intersection ([`site::Intersection`]): signal groups, conflict and
-//!   intergreen matrices, phases and detectors, validated; not yet run by the controller.
+//!   intergreen matrices, phases and detectors, validated.
+//! - [`phase_control`]: [`PhaseController`], every method over the phases of any validated
+//!   site. Its [`phase_control::PhaseTiming`] is the only code that changes a site's lamps: a
+//!   method names the next phase, the timing holds every intergreen, minimum green, walk and
+//!   clearance. On the paper's two-phase site it shows the [`Controller`]'s lamps tick for tick.
 //! - [`lamp_sequence`]: the lamp-sequence rule set every test, the on-target selftest, the
 //!   node fuzz target and the HIL evaluator check lamps against (a test oracle, data-driven).
 //! - [`safety`]: an independent conflict monitor, the start-up sequence, and the

@@ -27,6 +27,9 @@ pub mod program;
 pub mod site_demand;
 pub mod waiting_demand;
 
+#[cfg(test)]
+mod tests;
+
 pub use group_signal::{GroupSignal, Stage};
 pub use next_phase::next_phase;
 pub use phase_controller::{PhaseController, PhaseControllerError};

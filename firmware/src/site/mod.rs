@@ -3,8 +3,8 @@
 //!
 //! The main type is [`Intersection`] (named so because [`crate::Site`] already names an
 //! intersection's position in the grid, which the optim method reads). The paper's crossing of
-//! two one-way groups is one site among many; the controller does not run sites yet, this module
-//! describes and checks them.
+//! two one-way groups is one site among many. This module describes and checks sites;
+//! [`crate::phase_control`] runs them.
 //!
 //! - [`SignalGroup`]: vehicle or pedestrian lamps with the times of their sequence
 //!   ([`aspect_sequence`]: red → (red-yellow) → green → yellow → red; walk → flashing

@@ -1,0 +1,172 @@
+//! Unit tests of the phase timing on small sites built in code.
+
+use crate::phase_control::{PhaseController, PhaseProgram, PhaseState, PhaseTiming, SiteDemand};
+use crate::site::{
+    Conflict, GroupId, GroupKind, GroupSet, Indication, Intersection, Millis, Phase, PhaseId, SignalGroup,
+    TickLength,
+};
+use crate::time::Ticks;
+
+type Small = Intersection<4, 4, 4>;
+
+fn set(groups: &[u8]) -> GroupSet {
+    GroupSet::from_bits(groups.iter().fold(0, |b, g| b | 1 << g))
+}
+
+/// Four vehicle groups, 0–2, 1–2 and 1–3 forbidden; tick 1 s, yellow 3 s, red clearance 2 s:
+/// intergreens of 5 ticks. Phases {0, 1}, {2, 3} and {0, 3}: group 0 is an overlap of the
+/// first and the last.
+fn site(red_yellow: Option<u32>) -> Small {
+    let mut s = Small::new(TickLength::PAPER);
+    for _ in 0..4 {
+        let mut g = SignalGroup::vehicle(Millis(3000), Millis(2000));
+        if let GroupKind::Vehicle(v) = &mut g.kind {
+            v.red_yellow = red_yellow.map(Millis);
+        }
+        s.add_group(g).unwrap();
+    }
+    for (a, b) in [(0, 2), (1, 2), (1, 3)] {
+        s.set_conflict_pair(GroupId(a), GroupId(b), Conflict::Forbidden).unwrap();
+    }
+    s.fill_intergreens_from_clearances().unwrap();
+    for groups in [&[0, 1][..], &[2, 3], &[0, 3]] {
+        s.add_phase(Phase { groups: set(groups), min_green: Millis(4000), max_green: None }).unwrap();
+    }
+    s
+}
+
+fn timing(red_yellow: Option<u32>) -> PhaseTiming<4, 4> {
+    PhaseTiming::green(PhaseProgram::from_site(&site(red_yellow)).unwrap(), PhaseId(0), Ticks::ZERO)
+}
+
+fn shown(t: &PhaseTiming<4, 4>) -> [Indication; 4] {
+    let l = t.lamps();
+    [0, 1, 2, 3].map(|g| l.get(GroupId(g)).unwrap())
+}
+
+#[test]
+fn a_change_is_refused_before_the_minimum_green_and_to_the_green_phase_itself() {
+    let mut t = timing(None);
+    for _ in 0..3 {
+        t.advance();
+        assert!(!t.change_to(PhaseId(1)), "minimum green is 4 ticks");
+    }
+    t.advance();
+    assert!(!t.change_to(PhaseId(0)));
+    assert!(!t.change_to(PhaseId(7)), "a phase the site does not have");
+    assert!(t.change_to(PhaseId(1)));
+    assert_eq!(shown(&t), [Indication::Yellow, Indication::Yellow, Indication::Red, Indication::Red]);
+    assert!(!t.change_to(PhaseId(2)), "a change under way is never redirected");
+}
+
+#[test]
+fn entering_groups_wait_for_every_intergreen_and_the_phase_rests_when_all_are_green() {
+    let mut t = timing(None);
+    for _ in 0..4 {
+        t.advance();
+    }
+    assert!(t.change_to(PhaseId(1)));
+    let mut began = Vec::new();
+    for tick in 1..=6 {
+        if t.advance() {
+            began.push(tick);
+        }
+        let s = shown(&t);
+        let yellow = if tick < 3 { Indication::Yellow } else { Indication::Red };
+        assert_eq!(s[0], yellow, "tick {tick}: a yellow of exactly 3");
+        let green = if tick >= 5 { Indication::Green } else { Indication::Red };
+        assert_eq!([s[2], s[3]], [green, green], "tick {tick}: intergreen 5 from 0 and 1");
+    }
+    assert_eq!(began, [5]);
+    assert_eq!(t.state(), PhaseState::Green { phase: PhaseId(1), elapsed: Ticks(1) });
+}
+
+#[test]
+fn a_group_in_both_phases_stays_green_across_the_change() {
+    let mut t = timing(None);
+    for _ in 0..4 {
+        t.advance();
+    }
+    assert!(t.change_to(PhaseId(2)));
+    assert_eq!(shown(&t)[0], Indication::Green, "the overlap keeps its green");
+    assert_eq!(shown(&t)[1], Indication::Yellow);
+    for _ in 0..5 {
+        t.advance();
+        assert_eq!(shown(&t)[0], Indication::Green);
+    }
+    assert_eq!(shown(&t)[3], Indication::Green, "3 waits for 1's intergreen of 5");
+    assert_eq!(t.resting(), Some((PhaseId(2), Ticks::ZERO)));
+}
+
+#[test]
+fn red_yellow_is_shown_inside_the_intergreen_so_the_green_starts_on_time() {
+    let mut t = timing(Some(2000));
+    for _ in 0..4 {
+        t.advance();
+    }
+    assert!(t.change_to(PhaseId(1)));
+    let mut groups_2 = Vec::new();
+    for _ in 0..6 {
+        t.advance();
+        groups_2.push(shown(&t)[2]);
+    }
+    use Indication::*;
+    // The yellow of 0 and 1 ends on tick 3; red-yellow on ticks 3 and 4; green on tick 5.
+    assert_eq!(groups_2, [Red, Red, RedYellow, RedYellow, Green, Green]);
+}
+
+#[test]
+fn a_joining_timing_holds_every_group_red_for_its_hold() {
+    let program = PhaseProgram::from_site(&site(None)).unwrap();
+    let mut t: PhaseTiming<4, 4> = PhaseTiming::all_stop(program, PhaseId(1), Ticks(3));
+    let mut began = Vec::new();
+    for tick in 1..=4 {
+        if t.advance() {
+            began.push(tick);
+        }
+    }
+    assert_eq!(began, [3]);
+}
+
+#[test]
+fn a_pedestrian_group_ends_its_walk_only_after_the_whole_walk() {
+    let mut s = Intersection::<2, 2, 2>::new(TickLength::PAPER);
+    let car = s.add_group(SignalGroup::vehicle(Millis(3000), Millis(1000))).unwrap();
+    let walker = s
+        .add_group(SignalGroup::pedestrian(crate::site::PedestrianTiming {
+            walk: Millis(8000),
+            flashing_dont_walk: Millis(10_000),
+            red_clearance: Millis(2000),
+            crossing_length: crate::site::Centimetres(1000),
+        }))
+        .unwrap();
+    s.set_conflict_pair(car, walker, Conflict::Forbidden).unwrap();
+    s.fill_intergreens_from_clearances().unwrap();
+    s.add_phase(Phase { groups: set(&[1]), min_green: Millis(2000), max_green: None }).unwrap();
+    s.add_phase(Phase { groups: set(&[0]), min_green: Millis(2000), max_green: None }).unwrap();
+    let mut t: PhaseTiming<2, 2> =
+        PhaseTiming::green(PhaseProgram::from_site(&s).unwrap(), PhaseId(0), Ticks::ZERO);
+    for tick in 1..=8 {
+        t.advance();
+        assert_eq!(t.change_to(PhaseId(1)), tick == 8, "tick {tick}: the walk is 8 ticks");
+    }
+    assert_eq!(t.lamps().get(walker), Some(Indication::FlashingDontWalk));
+    let mut green = None;
+    for tick in 9..30 {
+        t.advance();
+        if green.is_none() && t.lamps().get(car) == Some(Indication::Green) {
+            green = Some(tick);
+        }
+    }
+    assert_eq!(green, Some(8 + 12), "flashing don't-walk 10 + red clearance 2");
+}
+
+#[test]
+fn default_capacities_fit_a_board() {
+    let controller = core::mem::size_of::<PhaseController>();
+    let timing = core::mem::size_of::<PhaseTiming>();
+    let demand = core::mem::size_of::<SiteDemand>();
+    println!("size_of: PhaseController {controller}, PhaseTiming {timing}, SiteDemand {demand}");
+    assert!(controller <= 4 * 1024, "a PhaseController with default capacities takes {controller} bytes");
+    assert!(demand <= 256);
+}
