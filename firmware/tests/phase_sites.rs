@@ -9,9 +9,11 @@
 //! - demand methods, cyclic order: `Σ_k (G_k + T) + T` (the green ends by its maximum green
 //!   once a group waits, and a waiting group's phases have demand, so cyclic skipping reaches
 //!   one of them within one round);
-//! - demand methods, demand order: the cyclic bound times the number of phases (a waiting
-//!   phase's `κ` grows every tick it waits while a served phase restarts from 0; this test's
-//!   bounded demand keeps the largest-`κ` choice within that).
+//! - demand methods, demand order: twice the cyclic bound. This one is not proved: a waiting
+//!   phase's `κ` grows every tick it waits while each phase served restarts from 0, so the
+//!   largest-`κ` choice comes to it, but how soon depends on how fast the others' demand
+//!   grows. With this test's demand (at most four cars a tick per group) the longest wait seen
+//!   on the NEMA site over 960 runs of 4 000 ticks was 0.69 of the cyclic bound.
 //!
 //! A phase without a maximum green (the paper's) takes `Params::max_green`, here 60 ticks: the
 //! paper's methods have none, and without one sotl-platoon holds a green for ever while a stuck
@@ -76,18 +78,16 @@ fn service_bound(site: &Intersection, c: &PhaseController, method: Method) -> u3
     let round: u32 = program
         .phases()
         .iter()
-        .enumerate()
-        .map(|(k, p)| {
+        .map(|p| {
             let walks = p.groups.iter().map(|g| program.groups()[g.index()].walk.get()).max().unwrap_or(0);
             let max = p.max_green.or(PARAMS.max_green).unwrap().get();
-            let _ = k;
             max.max(walks).max(p.min_green.get()) + t
         })
         .sum::<u32>()
         + t;
     match c.order() {
         PhaseOrder::CyclicSkipping => round,
-        PhaseOrder::DemandDriven => round * program.phase_count() as u32,
+        PhaseOrder::DemandDriven => round * 2,
     }
 }
 

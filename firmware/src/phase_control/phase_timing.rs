@@ -12,6 +12,10 @@
 //!
 //! The new phase rests green (and its `φ` counts from 0) once all its groups show their go. A
 //! change under way is never redirected, and no other request is taken until it is over.
+//!
+//! Every vehicle group's go is a steady green: a flashing-yellow-arrow group shows its protected
+//! green arrow in every phase that holds it (no shipped site has one; showing the flashing
+//! yellow while a permissive partner is green is not driven yet).
 
 use heapless::Vec;
 
