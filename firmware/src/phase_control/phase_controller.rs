@@ -159,11 +159,56 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         program: PhaseProgram<G, P>,
         start: Instant,
     ) -> PhaseController<G, P> {
-        let timing = match &rule {
-            PhaseRule::FixedTime(cycle) => entry_timing(cycle, program, start),
-            PhaseRule::Sotl(_) | PhaseRule::CutOff => PhaseTiming::green(program, PhaseId(0), Ticks::ZERO),
-        };
-        PhaseController { method, params, rule, timing, calls: GroupSet::EMPTY, fresh: true }
+        let timing = PhaseTiming::all_stop(program, PhaseId(0), Ticks(1));
+        let mut c = PhaseController { method, params, rule, timing, calls: GroupSet::EMPTY, fresh: true };
+        c.take_over(start);
+        c
+    }
+
+    /// The timing the controller takes over with at `now`, the lamps having been dark or red:
+    /// the demand methods rest phase 0 green; a fixed-time cycle its phase's green when `now`
+    /// falls inside it, else every group stopped until the next phase's split begins (never
+    /// inside a change it did not time). The next step must be at `now`.
+    fn take_over(&mut self, now: Instant) {
+        match &self.rule {
+            PhaseRule::FixedTime(cycle) => {
+                let position = cycle.position(now);
+                if position.into < cycle.green_of(position.serving) {
+                    self.timing.jump_to_green(position.serving, position.into);
+                } else {
+                    let next = self.timing.program().following(position.serving);
+                    let left = cycle.split_of(position.serving).get().saturating_sub(position.into.get());
+                    self.timing.jump_to_all_stop(next, Ticks(left.max(1)));
+                }
+            }
+            PhaseRule::Sotl(_) | PhaseRule::CutOff => self.timing.jump_to_green(PhaseId(0), Ticks::ZERO),
+        }
+        self.fresh = true;
+    }
+
+    /// Restarts lights and counters as at power-on, at `now` (the paper's reset experiment):
+    /// demand methods return to phase 0 green with every `κ = 0` and no call, fixed-time
+    /// cycles restart at `now` with their own offset. Lamps jump, as the two-group
+    /// [`crate::Controller::reset`]'s do; a field cabinet goes through its start-up sequence
+    /// instead.
+    pub fn reset(&mut self, now: Instant) {
+        match &mut self.rule {
+            PhaseRule::FixedTime(cycle) => *cycle = cycle.restarted(now),
+            PhaseRule::Sotl(sotl) => sotl.reset(),
+            PhaseRule::CutOff => {}
+        }
+        self.calls = GroupSet::EMPTY;
+        self.take_over(now);
+    }
+
+    /// Takes over at `now` after the lamps were dark or red (start-up, a fail-safe reset): the
+    /// next step must be at `now`. Demand methods start with phase 0 green and every `κ = 0`;
+    /// fixed-time cycles keep their epoch and join where they stand. Pending calls are kept.
+    pub fn rejoin(&mut self, now: Instant) {
+        if let PhaseRule::Sotl(sotl) = &mut self.rule {
+            sotl.reset();
+        }
+        self.take_over(now);
     }
 
     /// One control tick at `now` with this tick's detector `demand`; returns the lamps to show.
@@ -302,23 +347,5 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
     #[must_use]
     pub fn order(&self) -> PhaseOrder {
         self.timing.program().order()
-    }
-}
-
-/// The timing a fixed-time controller takes over with at `now`, the lamps having been dark or
-/// red: the cycle's phase green when `now` falls inside its green, else every group stopped
-/// until the next phase's split begins (never inside a change it did not time).
-fn entry_timing<const G: usize, const P: usize>(
-    cycle: &PhaseCycle<P>,
-    program: PhaseProgram<G, P>,
-    now: Instant,
-) -> PhaseTiming<G, P> {
-    let position = cycle.position(now);
-    if position.into < cycle.green_of(position.serving) {
-        PhaseTiming::green(program, position.serving, position.into)
-    } else {
-        let next = program.following(position.serving);
-        let left = cycle.split_of(position.serving).get().saturating_sub(position.into.get());
-        PhaseTiming::all_stop(program, next, Ticks(left.max(1)))
     }
 }

@@ -80,9 +80,32 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
     /// phase beyond the program is taken as phase 0).
     #[must_use]
     pub fn green(program: PhaseProgram<G, P>, phase: PhaseId, elapsed: Ticks) -> PhaseTiming<G, P> {
-        let phase = if program.phase(phase).is_some() { phase } else { PhaseId(0) };
-        let groups = program.phase(phase).map_or(GroupSet::EMPTY, |p| p.groups);
-        let signals = program
+        let mut timing = PhaseTiming {
+            program,
+            signals: Vec::new(),
+            state: PhaseState::Changing { to: phase, hold: Ticks(1) },
+        };
+        timing.jump_to_green(phase, elapsed);
+        timing
+    }
+
+    /// Every group at its stop indication, `to` to be brought in no earlier than `hold` ticks
+    /// from now (the lamps having been dark or red before).
+    #[must_use]
+    pub fn all_stop(program: PhaseProgram<G, P>, to: PhaseId, hold: Ticks) -> PhaseTiming<G, P> {
+        let mut timing =
+            PhaseTiming { program, signals: Vec::new(), state: PhaseState::Changing { to, hold } };
+        timing.jump_to_all_stop(to, hold);
+        timing
+    }
+
+    /// Takes over as [`PhaseTiming::green`] does, whatever the lamps showed: only for a
+    /// controller taking over after the lamps were dark or red (start-up, a reset, a fail-safe).
+    pub(crate) fn jump_to_green(&mut self, phase: PhaseId, elapsed: Ticks) {
+        let phase = if self.program.phase(phase).is_some() { phase } else { PhaseId(0) };
+        let groups = self.program.phase(phase).map_or(GroupSet::EMPTY, |p| p.groups);
+        self.signals = self
+            .program
             .groups()
             .iter()
             .enumerate()
@@ -94,16 +117,15 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
                 }
             })
             .collect();
-        PhaseTiming { program, signals, state: PhaseState::Green { phase, elapsed } }
+        self.state = PhaseState::Green { phase, elapsed };
     }
 
-    /// Every group at its stop indication, `to` to be brought in no earlier than `hold` ticks
-    /// from now (the lamps having been dark or red before).
-    #[must_use]
-    pub fn all_stop(program: PhaseProgram<G, P>, to: PhaseId, hold: Ticks) -> PhaseTiming<G, P> {
-        let to = if program.phase(to).is_some() { to } else { PhaseId(0) };
-        let signals = program.groups().iter().map(GroupSignal::stopped).collect();
-        PhaseTiming { program, signals, state: PhaseState::Changing { to, hold } }
+    /// Takes over as [`PhaseTiming::all_stop`] does, whatever the lamps showed (see
+    /// [`PhaseTiming::jump_to_green`]).
+    pub(crate) fn jump_to_all_stop(&mut self, to: PhaseId, hold: Ticks) {
+        let to = if self.program.phase(to).is_some() { to } else { PhaseId(0) };
+        self.signals = self.program.groups().iter().map(GroupSignal::stopped).collect();
+        self.state = PhaseState::Changing { to, hold };
     }
 
     /// The site's tables.

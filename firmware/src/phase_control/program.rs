@@ -3,7 +3,10 @@
 
 use heapless::Vec;
 
-use crate::site::{Conflict, GroupId, GroupSet, Intersection, PhaseId, PhaseOrder, SiteError, TimeItem};
+use crate::site::{
+    Capacity, Conflict, GroupId, GroupKind, GroupSet, Intersection, Millis, PhaseId, PhaseOrder, SiteError,
+    TimeItem,
+};
 use crate::time::Ticks;
 
 /// One group's sequence times in ticks.
@@ -51,28 +54,45 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
     /// # Errors
     /// The first [`SiteError`] of [`Intersection::validate`], or a phase time off the tick.
     pub fn from_site<const L: usize>(site: &Intersection<G, P, L>) -> Result<PhaseProgram<G, P>, SiteError> {
-        let safety = site.safety_program()?;
+        site.validate()?;
+        let tick = site.tick();
+        let ticks = |time: Millis, item: TimeItem| tick.ticks(time).ok_or(SiteError::TimeNotOnTick(item));
         let mut groups = Vec::new();
-        for (i, g) in safety.groups.iter().enumerate() {
-            let id = GroupId(u8::try_from(i).unwrap_or(u8::MAX));
-            let times = GroupTimes {
-                pedestrian: g.pedestrian,
-                clearance: Ticks(g.clearance.get().max(1)),
-                red_yellow: g.red_yellow,
-                walk: g.walk,
-            };
-            groups.push(times).map_err(|_| SiteError::UnknownGroup(id))?;
-        }
+        let mut intergreen = [[0u16; G]; G];
         let mut forbidden = [GroupSet::EMPTY; G];
-        for (i, row) in forbidden.iter_mut().enumerate() {
-            for j in 0..groups.len() {
-                let (a, b) = (group(i), group(j));
-                if safety.conflict(a, b) == Some(Conflict::Forbidden) {
-                    *row = row.with(b).ok_or(SiteError::UnknownGroup(b))?;
+        for (i, (g, (row, forbidden))) in
+            site.groups().iter().zip(intergreen.iter_mut().zip(forbidden.iter_mut())).enumerate()
+        {
+            let id = group(i);
+            let times = match g.kind {
+                GroupKind::Vehicle(v) => GroupTimes {
+                    pedestrian: false,
+                    clearance: ticks(v.yellow, TimeItem::Yellow(id))?,
+                    red_yellow: ticks(v.red_yellow.unwrap_or(Millis::ZERO), TimeItem::RedYellow(id))?,
+                    walk: Ticks::ZERO,
+                },
+                GroupKind::Pedestrian(p) => GroupTimes {
+                    pedestrian: true,
+                    clearance: ticks(p.flashing_dont_walk, TimeItem::FlashingDontWalk(id))?,
+                    red_yellow: Ticks::ZERO,
+                    walk: ticks(p.walk, TimeItem::Walk(id))?,
+                },
+            };
+            let times = GroupTimes { clearance: Ticks(times.clearance.get().max(1)), ..times };
+            groups.push(times).map_err(|_| SiteError::CapacityExceeded(Capacity::Groups))?;
+            for (j, cell) in row.iter_mut().enumerate().take(site.groups().len()) {
+                let to = group(j);
+                if site.conflict(id, to) == Some(Conflict::Forbidden) {
+                    *forbidden = forbidden.with(to).ok_or(SiteError::UnknownGroup(to))?;
+                }
+                if let Some(time) = site.intergreen(id, to) {
+                    let t = ticks(time, TimeItem::Intergreen(id, to))?;
+                    // At most 65 534 ms, so at most 65 534 ticks of at least 1 ms.
+                    *cell = u16::try_from(t.get())
+                        .map_err(|_| SiteError::TimeOutOfRange(TimeItem::Intergreen(id, to)))?;
                 }
             }
         }
-        let tick = site.tick();
         let mut phases = Vec::new();
         for (p, phase) in site.phases().iter().enumerate() {
             let id = PhaseId(u8::try_from(p).unwrap_or(u8::MAX));
@@ -84,9 +104,9 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
             };
             let times =
                 PhaseTimes { groups: phase.groups, min_green: Ticks(min_green.get().max(1)), max_green };
-            phases.push(times).map_err(|_| SiteError::CapacityExceeded(crate::site::Capacity::Phases))?;
+            phases.push(times).map_err(|_| SiteError::CapacityExceeded(Capacity::Phases))?;
         }
-        Ok(PhaseProgram { groups, intergreen: safety.intergreen, forbidden, phases, order: site.order() })
+        Ok(PhaseProgram { groups, intergreen, forbidden, phases, order: site.order() })
     }
 
     /// The groups' times, in group order.
