@@ -17,6 +17,40 @@
 //! exactly the lamps of the two-group [`crate::Controller`], tick for tick, for every method;
 //! `firmware/tests/phase_paper_equivalence.rs` checks it.
 
+//!
+//! ## Example
+//! ```
+//! use sotl_firmware::site::*;
+//! use sotl_firmware::{ApproachDemand, Instant, Method, Params, PhaseController, SiteDemand};
+//! # struct Zero; impl rand_core::TryRng for Zero { type Error = core::convert::Infallible;
+//! #   fn try_next_u32(&mut self) -> Result<u32, Self::Error> { Ok(0) }
+//! #   fn try_next_u64(&mut self) -> Result<u64, Self::Error> { Ok(0) }
+//! #   fn try_fill_bytes(&mut self, d: &mut [u8]) -> Result<(), Self::Error> { d.fill(0); Ok(()) } }
+//! // Two conflicting groups, a 3 s yellow and a 2 s red clearance: intergreens of 5 ticks.
+//! let mut site: Intersection = Intersection::new(TickLength::PAPER);
+//! let main = site.add_group(SignalGroup::vehicle(Millis(3000), Millis(2000)))?;
+//! let side = site.add_group(SignalGroup::vehicle(Millis(3000), Millis(2000)))?;
+//! site.set_conflict_pair(main, side, Conflict::Forbidden)?;
+//! site.fill_intergreens_from_clearances()?;
+//! for group in [main, side] {
+//!     let groups = GroupSet::EMPTY.with(group).ok_or(SiteError::UnknownGroup(group))?;
+//!     site.add_phase(Phase { groups, min_green: Millis(10_000), max_green: None })?;
+//! }
+//! let mut c: PhaseController =
+//!     PhaseController::new(Method::SotlRequest, Params::PAPER, &site, Default::default(), Instant(0), &mut Zero)
+//!         .map_err(|_| SiteError::NoGroups)?;
+//! // Ten cars wait at the side street: κ reaches θ = 41 on tick 4, the minimum green holds
+//! // the main street's green to tick 10, then 3 ticks of yellow and 2 of red clearance.
+//! let cars = SiteDemand::NONE.with_group(side, ApproachDemand { approaching: 10, ..Default::default() });
+//! let lamps: Vec<_> = (0..16).map(|t| c.step(Instant(t), &cars)).collect();
+//! assert_eq!(lamps[9].get(main), Some(Indication::Green));
+//! assert_eq!(lamps[10].get(main), Some(Indication::Yellow));
+//! assert_eq!(lamps[13].get(main), Some(Indication::Red));
+//! assert_eq!(lamps[14].get(side), Some(Indication::Red));
+//! assert_eq!(lamps[15].get(side), Some(Indication::Green));
+//! # Ok::<(), SiteError>(())
+//! ```
+
 pub mod group_signal;
 pub mod next_phase;
 pub mod phase_controller;
