@@ -214,3 +214,38 @@ fn the_judge_catches_a_shortened_intergreen_and_yellow() {
     let short = judge.observe(50, &lamps);
     assert!(short.is_err(), "E_T green 5.0 s after N_T's green ended, intergreen 5.5 s");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    #[test]
+    fn any_detector_input_and_any_button_keep_every_site_safe(
+        method in arb_method(),
+        seed in any::<u32>(),
+        script in prop::collection::vec((any::<[(u16, u16, u16); 16]>(), any::<u64>()), 1..800),
+    ) {
+        // Counts up to u16::MAX on every group and presses on any group, vehicle groups and
+        // groups the site does not have included: the counters saturate, presses on vehicle
+        // groups are ignored, and the lamps keep every rule.
+        for (name, file) in shipped_sites() {
+            let site = &file.intersection;
+            let mut c: PhaseController =
+                PhaseController::new(method, PARAMS, site, Site::default(), Instant(0), &mut Fixed(seed)).unwrap();
+            let mut judge = Judge::new(site);
+            for (t, (counts, calls)) in script.iter().enumerate() {
+                let mut demand = SiteDemand::NONE;
+                for (g, (approaching, near, stopped)) in counts.iter().enumerate() {
+                    demand = demand.with_group(GroupId(g as u8), ApproachDemand { approaching: *approaching, near: *near, stopped: *stopped });
+                }
+                demand.calls = sotl_firmware::site::GroupSet::from_bits(*calls);
+                let lamps = c.step(Instant(t as u32), &demand);
+                let result = judge.observe(t as u32, lamps.as_slice());
+                prop_assert!(result.is_ok(), "{name}, {method}: {}", result.unwrap_err());
+                let vehicles = site.groups().iter().enumerate().filter(|(_, g)| !g.is_pedestrian());
+                for (g, _) in vehicles {
+                    prop_assert!(!c.calls().contains(GroupId(g as u8)), "a vehicle group never holds a call");
+                }
+            }
+        }
+    }
+}
