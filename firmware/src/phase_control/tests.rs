@@ -170,3 +170,78 @@ fn default_capacities_fit_a_board() {
     assert!(controller <= 4 * 1024, "a PhaseController with default capacities takes {controller} bytes");
     assert!(demand <= 256);
 }
+
+#[test]
+fn a_cycle_refuses_a_split_too_short_for_its_green_and_change_and_a_wrong_count() {
+    use crate::phase_control::{CycleError, PhaseCycle};
+    use crate::time::Instant;
+    let program: PhaseProgram<4, 4> = PhaseProgram::from_site(&site(None)).unwrap();
+    // Phase 0 needs its minimum green of 4 and the change 0 → 1 of 5.
+    assert_eq!(program.transition(PhaseId(0), PhaseId(1)), Ticks(5));
+    let splits = [Ticks(8), Ticks(20), Ticks(20)];
+    assert_eq!(
+        PhaseCycle::new(&program, &splits, Ticks::ZERO, Instant::ZERO),
+        Err(CycleError::SplitTooShort(PhaseId(0)))
+    );
+    let splits = [Ticks(9), Ticks(20), Ticks(20)];
+    let cycle = PhaseCycle::new(&program, &splits, Ticks(50), Instant::ZERO).unwrap();
+    assert_eq!((cycle.cycle(), cycle.offset(), cycle.green_of(PhaseId(0))), (Ticks(49), Ticks(1), Ticks(4)));
+    assert_eq!(
+        PhaseCycle::new(&program, &splits[..2], Ticks::ZERO, Instant::ZERO),
+        Err(CycleError::SplitCount)
+    );
+}
+
+#[test]
+fn a_site_that_does_not_validate_is_refused_with_its_error() {
+    use crate::Params;
+    use crate::method::Method;
+    use crate::phase_control::PhaseControllerError;
+    use crate::site::SiteError;
+    use crate::time::Instant;
+    let mut broken = site(None);
+    broken.add_phase(Phase { groups: set(&[0, 2]), min_green: Millis(4000), max_green: None }).unwrap();
+    let mut rng = ZeroRng;
+    let c = PhaseController::<4, 4>::new(
+        Method::Marching,
+        Params::PAPER,
+        &broken,
+        Default::default(),
+        Instant(0),
+        &mut rng,
+    );
+    assert_eq!(
+        c.err(),
+        Some(PhaseControllerError::Site(SiteError::PhaseHoldsForbiddenPair {
+            phase: PhaseId(3),
+            a: GroupId(0),
+            b: GroupId(2)
+        }))
+    );
+    let bad = Params { omega: 0, ..Params::PAPER };
+    let c = PhaseController::<4, 4>::new(
+        Method::SotlPlatoon,
+        bad,
+        &site(None),
+        Default::default(),
+        Instant(0),
+        &mut rng,
+    );
+    assert!(matches!(c, Err(PhaseControllerError::Params(_))));
+}
+
+struct ZeroRng;
+
+impl rand_core::TryRng for ZeroRng {
+    type Error = core::convert::Infallible;
+    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
+        Ok(0)
+    }
+    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
+        Ok(0)
+    }
+    fn try_fill_bytes(&mut self, d: &mut [u8]) -> Result<(), Self::Error> {
+        d.fill(0);
+        Ok(())
+    }
+}
