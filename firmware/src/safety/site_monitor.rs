@@ -1,0 +1,388 @@
+//! The site monitor: a conflict monitor programmed with a site's conflict matrix, apart from
+//! the controller and from the lamp-sequence rule set, reading one [`LampReading`] per signal
+//! group per tick.
+//!
+//! Rules, each tripping into a latched fault that only [`SiteMonitor::manual_reset`] clears:
+//! - **conflict**: two groups of a forbidden pair both letting traffic in (green lit, or yellow
+//!   without red); permissive pairs may; timed by the profile ([`MonitorTiming`]: in field
+//!   profiles no trip at 200 ms or less, a trip by 500 ms, fault ticks added up across short
+//!   gaps so a chattering conflict trips; one tick in the paper profile);
+//! - **short yellow**: a group going from green or yellow to red after less than its minimum
+//!   yellow (a green straight to red is a yellow of 0; a yellow whose start the monitor did not
+//!   see is not judged, nor a green or yellow shorter than the trip time that falls back to
+//!   red: that transient is the conflict rule's);
+//! - **red fail**: a group with no lamp lit (a dead red), with the same timing;
+//! - **multiple indications**: green lit with red or yellow, or red with yellow on a group not
+//!   programmed for red-yellow, with the same timing;
+//! - **short clearance**: a group starting to let traffic in fewer ticks after the end of a
+//!   conflicting group's green than the programmed minimum clearance (the intergreen).
+//!
+//! A reading missing from the slice (fewer readings than groups) reads as dark: an unreported
+//! channel is a dead one. A flashing output reads as lit, so a flashing yellow arrow's minimum
+//! yellow counts its whole yellow run.
+
+use core::fmt;
+
+use crate::safety::fault_integrator::FaultIntegrator;
+use crate::safety::lamp_reading::LampReading;
+use crate::safety::monitor_program::{MonitorProgram, group};
+use crate::safety::monitor_timing::{MonitorProfile, MonitorTiming};
+use crate::safety::program_check::{ProgramMismatch, check_program};
+use crate::site::{GroupId, SafetyProgram};
+use crate::time::Ticks;
+
+/// Why the site monitor tripped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[non_exhaustive]
+pub enum SiteMonitorFault {
+    /// Forbidden pair `a`, `b` let traffic in together (the pair seen on the tripping tick).
+    Conflict {
+        /// The lower-numbered group.
+        a: GroupId,
+        /// The other one.
+        b: GroupId,
+    },
+    /// `group` turned red after `yellow` ticks of yellow, less than its `min`.
+    ShortYellow {
+        /// The group.
+        group: GroupId,
+        /// The yellow it showed.
+        yellow: Ticks,
+        /// The programmed minimum.
+        min: Ticks,
+    },
+    /// `group` lit no lamp (red fail: a dead red).
+    RedFail {
+        /// The group.
+        group: GroupId,
+    },
+    /// `group` lit lamps that make no aspect together.
+    MultipleIndications {
+        /// The group.
+        group: GroupId,
+    },
+    /// `to` started letting traffic in `clearance` ticks after the end of `from`'s green, less
+    /// than the programmed `min`.
+    ShortClearance {
+        /// The group whose green ended.
+        from: GroupId,
+        /// The group that started.
+        to: GroupId,
+        /// Ticks from the end of `from`'s green.
+        clearance: Ticks,
+        /// The programmed minimum.
+        min: Ticks,
+    },
+}
+
+impl SiteMonitorFault {
+    /// Wire code of the fault class, as the two-group monitor's where the classes match:
+    /// conflict 1, short yellow 2, red fail 3, multiple indications 4, short clearance 5.
+    #[must_use]
+    pub const fn code(self) -> u8 {
+        match self {
+            SiteMonitorFault::Conflict { .. } => 1,
+            SiteMonitorFault::ShortYellow { .. } => 2,
+            SiteMonitorFault::RedFail { .. } => 3,
+            SiteMonitorFault::MultipleIndications { .. } => 4,
+            SiteMonitorFault::ShortClearance { .. } => 5,
+        }
+    }
+}
+
+impl fmt::Display for SiteMonitorFault {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            SiteMonitorFault::Conflict { a, b } => write!(f, "conflict: {a} and {b} let traffic in together"),
+            SiteMonitorFault::ShortYellow { group, yellow, min } => {
+                write!(f, "{group} yellow of {} ticks, minimum {}", yellow.get(), min.get())
+            }
+            SiteMonitorFault::RedFail { group } => write!(f, "{group} is dark (red fail)"),
+            SiteMonitorFault::MultipleIndications { group } => {
+                write!(f, "{group} lights lamps that make no aspect together")
+            }
+            SiteMonitorFault::ShortClearance { from, to, clearance, min } => write!(
+                f,
+                "{to} started {} ticks after the end of {from}'s green, minimum clearance {}",
+                clearance.get(),
+                min.get()
+            ),
+        }
+    }
+}
+
+/// One channel's reading, as the site monitor classifies it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+enum Channel {
+    Red,
+    RedYellow,
+    Yellow,
+    Green,
+    Dark,
+    Multiple,
+}
+
+impl Channel {
+    const fn of(reading: LampReading, red_yellow_allowed: bool) -> Channel {
+        match (reading.red, reading.yellow, reading.green) {
+            (false, false, false) => Channel::Dark,
+            (true, false, false) => Channel::Red,
+            (false, true, false) => Channel::Yellow,
+            (false, false, true) => Channel::Green,
+            (true, true, false) if red_yellow_allowed => Channel::RedYellow,
+            _ => Channel::Multiple,
+        }
+    }
+}
+
+/// Lets traffic in: green lit (with any other lamp), or yellow without red.
+const fn lets_traffic_in(reading: LampReading) -> bool {
+    reading.green || (reading.yellow && !reading.red)
+}
+
+/// What the monitor remembers of one channel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+struct ChannelTrack {
+    /// The last clear aspect (red, red-yellow, yellow, green), `None` before the first.
+    last: Option<Channel>,
+    /// Ticks of the current yellow run (0 when not yellow).
+    yellow_run: u32,
+    /// True when the current yellow run's start was seen.
+    yellow_whole: bool,
+    /// Ticks of the current run of green and yellow (0 when neither).
+    go_run: u32,
+    /// True when the current go run's start was seen.
+    go_whole: bool,
+    /// Ticks since the last tick with green lit, up to the tick before (`u32::MAX`: never seen).
+    since_green: u32,
+    /// True when the channel let traffic in on the tick before.
+    was_in: bool,
+    dark: FaultIntegrator,
+    multiple: FaultIntegrator,
+}
+
+const FRESH: ChannelTrack = ChannelTrack {
+    last: None,
+    yellow_run: 0,
+    yellow_whole: false,
+    go_run: 0,
+    go_whole: false,
+    since_green: u32::MAX,
+    was_in: false,
+    dark: FaultIntegrator::NEW,
+    multiple: FaultIntegrator::NEW,
+};
+
+/// A conflict monitor for one site of up to `G` groups (at most 64); fixed memory, never
+/// panics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SiteMonitor<const G: usize = 32> {
+    program: MonitorProgram<G>,
+    timing: MonitorTiming,
+    channels: [ChannelTrack; G],
+    conflict: FaultIntegrator,
+    started: bool,
+    tripped: Option<SiteMonitorFault>,
+}
+
+impl<const G: usize> SiteMonitor<G> {
+    /// Starts a monitor with `program` and the timing of `profile`, after checking the program
+    /// against `site` ([`check_program`]).
+    ///
+    /// # Errors
+    /// [`ProgramMismatch`] naming the pair or group that does not match, or
+    /// [`ProgramMismatch::NoTs2Timing`] for a field profile at a tick too long for TS2.
+    pub fn start(
+        program: MonitorProgram<G>,
+        profile: MonitorProfile,
+        site: &SafetyProgram<G>,
+    ) -> Result<SiteMonitor<G>, ProgramMismatch> {
+        check_program(&program, site)?;
+        let timing = MonitorTiming::of(profile, program.tick())?;
+        Ok(SiteMonitor {
+            program,
+            timing,
+            channels: [FRESH; G],
+            conflict: FaultIntegrator::NEW,
+            started: false,
+            tripped: None,
+        })
+    }
+
+    /// The program.
+    #[must_use]
+    pub const fn program(&self) -> &MonitorProgram<G> {
+        &self.program
+    }
+
+    /// The fault timing in ticks.
+    #[must_use]
+    pub const fn timing(&self) -> MonitorTiming {
+        self.timing
+    }
+
+    /// Checks this tick's readings, `readings[g]` for group `g`; returns the latched fault, if
+    /// the monitor has tripped.
+    pub fn observe(&mut self, readings: &[LampReading]) -> Option<SiteMonitorFault> {
+        if self.tripped.is_some() {
+            return self.tripped;
+        }
+        let fault = self.check(readings);
+        self.started = true;
+        if fault.is_some() {
+            self.tripped = fault;
+        }
+        self.tripped
+    }
+
+    fn check(&mut self, readings: &[LampReading]) -> Option<SiteMonitorFault> {
+        let n = usize::from(self.program.groups()).min(G);
+        let reading = |g: usize| readings.get(g).copied().unwrap_or_default();
+        let conflicting = self.conflicting_pair(n, &reading);
+        if self.conflict.observe(conflicting.is_some(), self.timing)
+            && let Some((a, b)) = conflicting
+        {
+            return Some(SiteMonitorFault::Conflict { a, b });
+        }
+        for g in 0..n {
+            if let Some(fault) = self.observe_channel(g, reading(g)) {
+                return Some(fault);
+            }
+        }
+        let fault = (0..n).find_map(|to| self.clearance_fault(n, to, &reading));
+        for (g, track) in self.channels.iter_mut().enumerate().take(n) {
+            let now = reading(g);
+            track.since_green = if now.green { 0 } else { track.since_green.saturating_add(1) };
+            track.was_in = lets_traffic_in(now);
+        }
+        fault
+    }
+
+    /// The first forbidden pair letting traffic in together on this tick.
+    fn conflicting_pair(
+        &self,
+        n: usize,
+        reading: &impl Fn(usize) -> LampReading,
+    ) -> Option<(GroupId, GroupId)> {
+        (0..n).filter(|i| lets_traffic_in(reading(*i))).find_map(|i| {
+            ((i + 1)..n)
+                .find(|j| lets_traffic_in(reading(*j)) && self.program.forbids(group(i), group(*j)))
+                .map(|j| (group(i), group(j)))
+        })
+    }
+
+    /// Red fail, multiple indications and short yellow of channel `g`.
+    fn observe_channel(&mut self, g: usize, reading: LampReading) -> Option<SiteMonitorFault> {
+        let id = group(g);
+        let channel = Channel::of(reading, self.program.allows_red_yellow(id));
+        let min_yellow = self.program.min_yellow(id);
+        let timing = self.timing;
+        let track = self.channels.get_mut(g)?;
+        if track.dark.observe(channel == Channel::Dark, timing) {
+            return Some(SiteMonitorFault::RedFail { group: id });
+        }
+        if track.multiple.observe(channel == Channel::Multiple, timing) {
+            return Some(SiteMonitorFault::MultipleIndications { group: id });
+        }
+        if matches!(channel, Channel::Dark | Channel::Multiple) {
+            return None;
+        }
+        // A go shorter than the trip time that falls back to red is a transient, left to the
+        // conflict rule (which adds transients up); in the paper profile no go is that short.
+        let transient = track.go_whole && track.go_run < timing.trip.get();
+        let fault = match (track.last, channel) {
+            _ if transient => None,
+            (Some(Channel::Green), Channel::Red) if min_yellow.get() > 0 => {
+                Some(SiteMonitorFault::ShortYellow { group: id, yellow: Ticks::ZERO, min: min_yellow })
+            }
+            (Some(Channel::Yellow), Channel::Red)
+                if track.yellow_whole && track.yellow_run < min_yellow.get() =>
+            {
+                Some(SiteMonitorFault::ShortYellow {
+                    group: id,
+                    yellow: Ticks(track.yellow_run),
+                    min: min_yellow,
+                })
+            }
+            _ => None,
+        };
+        if matches!(channel, Channel::Green | Channel::Yellow) {
+            if !matches!(track.last, Some(Channel::Green | Channel::Yellow)) {
+                track.go_whole = track.last.is_some();
+                track.go_run = 0;
+            }
+            track.go_run = track.go_run.saturating_add(1);
+        } else {
+            track.go_run = 0;
+            track.go_whole = false;
+        }
+        if channel == Channel::Yellow {
+            if track.last != Some(Channel::Yellow) {
+                track.yellow_whole = track.last.is_some();
+                track.yellow_run = 0;
+            }
+            track.yellow_run = track.yellow_run.saturating_add(1);
+        } else {
+            track.yellow_run = 0;
+            track.yellow_whole = false;
+        }
+        track.last = Some(channel);
+        fault
+    }
+
+    /// Group `to` starting to let traffic in before a conflicting group's clearance ran out.
+    /// A group still letting traffic in is left to the conflict rule and its timing.
+    fn clearance_fault(
+        &self,
+        n: usize,
+        to: usize,
+        reading: &impl Fn(usize) -> LampReading,
+    ) -> Option<SiteMonitorFault> {
+        let entering = self.started && lets_traffic_in(reading(to)) && !self.channels.get(to)?.was_in;
+        if !entering {
+            return None;
+        }
+        (0..n).filter(|from| *from != to && !lets_traffic_in(reading(*from))).find_map(|from| {
+            let min = self.program.min_clearance(group(from), group(to));
+            let since = self.channels.get(from)?.since_green;
+            (since < min.get()).then_some(SiteMonitorFault::ShortClearance {
+                from: group(from),
+                to: group(to),
+                clearance: Ticks(since),
+                min,
+            })
+        })
+    }
+
+    /// The latched fault, if tripped.
+    #[must_use]
+    pub const fn tripped(&self) -> Option<SiteMonitorFault> {
+        self.tripped
+    }
+
+    /// Latches `fault` (restored from non-volatile memory after a power cycle) unless a fault
+    /// is latched already.
+    pub const fn latch(&mut self, fault: SiteMonitorFault) {
+        if self.tripped.is_none() {
+            self.tripped = Some(fault);
+        }
+    }
+
+    /// Clears a latched fault (the technician's reset button) and forgets the lamp history.
+    pub const fn manual_reset(&mut self) {
+        self.channels = [FRESH; G];
+        self.conflict = FaultIntegrator::NEW;
+        self.started = false;
+        self.tripped = None;
+    }
+}
+
+#[cfg(feature = "defmt")]
+impl<const G: usize> defmt::Format for SiteMonitor<G> {
+    fn format(&self, f: defmt::Formatter<'_>) {
+        defmt::write!(f, "SiteMonitor<{=usize}> tripped: {}", G, self.tripped);
+    }
+}
