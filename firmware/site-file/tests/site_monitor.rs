@@ -427,6 +427,24 @@ fn reported(fault: SiteMonitorFault, violations: &[Violation]) -> bool {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
+    /// Any order of the four phases (a phase without demand skipped), with any green length,
+    /// changed with the site's clearances, never trips the monitor in the field profile.
+    #[test]
+    fn correct_changes_in_any_phase_order_never_trip(
+        order in proptest::collection::vec((1usize..4, 1usize..300), 1..12),
+    ) {
+        let s = FourPhase::load();
+        let mut m = s.monitor(MonitorProfile::Field);
+        let mut phase = 0;
+        let mut ticks = vec![s.showing(PHASES[phase]); 20];
+        for (skip, hold) in order {
+            let next = (phase + skip) % 4;
+            ticks.extend(s.change(PHASES[phase], PHASES[next], 0, hold));
+            phase = next;
+        }
+        prop_assert_eq!(trip(&mut m, &ticks), None);
+    }
+
     /// In the paper profile (every fault trips on its first tick) and with the clearance rule
     /// off (minimum clearances 0, which the program check allows), the site monitor trips on
     /// exactly the first tick on which the rule set reports a monitored violation (a conflict,
