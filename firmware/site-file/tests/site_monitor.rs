@@ -212,7 +212,7 @@ fn a_shortened_intergreen_trips_naming_the_pair() {
     // hold E_L's green for 155 ticks; one tick short trips.
     let ticks = [phase_two(&s, 50), s.change(PHASES[1], PHASES[2], 1, 10)].concat();
     let (at, fault) = trip(&mut m, &ticks).unwrap();
-    assert_eq!(at, 50 + 154);
+    assert_eq!(at, 50 + 154 + 2, "judged on the third tick of E_L's green, 300 ms");
     assert_eq!(
         fault,
         SiteMonitorFault::ShortClearance {
@@ -233,6 +233,36 @@ fn a_shortened_intergreen_trips_naming_the_pair() {
             clearance: Ticks(45),
             min: Ticks(50)
         })
+    );
+}
+
+#[test]
+fn a_green_started_in_the_last_200_ms_of_a_conflicting_yellow_trips_on_its_clearance() {
+    let s = FourPhase::load();
+    let mut m = s.monitor(MonitorProfile::Field);
+    let throughs = ["N_T", "S_T"];
+    let mut ticks = vec![s.showing(PHASES[0]); 50];
+    for k in 0..35 {
+        let mut tick = s.showing(if k < 33 { &[] } else { &throughs });
+        for name in PHASES[0] {
+            tick[s.g(name).index()] = Y;
+        }
+        ticks.push(tick);
+    }
+    ticks.extend(vec![s.showing(&throughs); 10]);
+    // The overlap is a conflict of 200 ms, tolerated; N_T's green came 33 ticks after S_L's
+    // ended, not 50.
+    assert_eq!(
+        trip(&mut m, &ticks),
+        Some((
+            85,
+            SiteMonitorFault::ShortClearance {
+                from: s.g("S_L"),
+                to: s.g("N_T"),
+                clearance: Ticks(33),
+                min: Ticks(50)
+            }
+        ))
     );
 }
 

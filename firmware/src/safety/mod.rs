@@ -27,8 +27,8 @@
 //!   test oracle); a property test in `firmware/site-file/tests/site_monitor.rs` requires the
 //!   two to agree on the rules both check.
 //!
-//! `SiteMonitor<32>` takes 3 504 bytes on `thumbv7em-none-eabihf` as on a 64-bit host (its
-//! program 2 448, the 2 KiB clearance matrix dominating); the unit test `the_monitor_of_32_groups_fits_a_board` prints it.
+//! `SiteMonitor<32>` takes 3 568 bytes on `thumbv7em-none-eabihf` as on a 64-bit host (its
+//! program 2 384, the 2 KiB clearance matrix dominating); the unit test `the_monitor_of_32_groups_fits_a_board` prints it.
 
 pub mod conflict_monitor;
 pub mod fault_integrator;

@@ -21,7 +21,7 @@ pub struct MonitorProgram<const G: usize = 32> {
     /// Row `i`: the groups `i` may never be green or yellow with.
     forbidden: [GroupSet; G],
     /// Each group's shortest yellow (or flashing don't-walk), in ticks.
-    min_yellow: [Ticks; G],
+    min_yellow: [u16; G],
     /// Row `from`, column `to`: the fewest ticks from the end of `from`'s green to the start of
     /// `to`'s (0: not checked).
     min_clearance: [[u16; G]; G],
@@ -42,7 +42,7 @@ impl<const G: usize> MonitorProgram<G> {
             tick,
             groups,
             forbidden: [GroupSet::EMPTY; G],
-            min_yellow: [Ticks::ZERO; G],
+            min_yellow: [0; G],
             min_clearance: [[0; G]; G],
             red_yellow: GroupSet::EMPTY,
         })
@@ -53,13 +53,16 @@ impl<const G: usize> MonitorProgram<G> {
     /// minimum clearances, and its red-yellow groups.
     ///
     /// # Errors
-    /// [`ProgramMismatch::TooManyGroups`] when the site has more than 255 groups.
+    /// [`ProgramMismatch::TooManyGroups`] when the site has more than 255 groups,
+    /// [`ProgramMismatch::TimeOutOfRange`] for a yellow or intergreen above 65 535 ticks.
     pub fn from_site(site: &SafetyProgram<G>) -> Result<MonitorProgram<G>, ProgramMismatch> {
         let count = u8::try_from(site.groups.len()).map_err(|_| ProgramMismatch::TooManyGroups)?;
         let mut program = MonitorProgram::new(site.tick, count).ok_or(ProgramMismatch::TooManyGroups)?;
         for (i, times) in site.groups.iter().enumerate() {
             let from = group(i);
-            program.set_min_yellow(from, times.clearance);
+            if !program.set_min_yellow(from, times.clearance) {
+                return Err(ProgramMismatch::TimeOutOfRange { group: from });
+            }
             if times.red_yellow.get() > 0 {
                 program.allow_red_yellow(from);
             }
@@ -68,7 +71,9 @@ impl<const G: usize> MonitorProgram<G> {
                 if site.conflict(from, to) == Some(Conflict::Forbidden) {
                     program.forbid(from, to);
                 }
-                program.set_min_clearance(from, to, site.intergreen(from, to).unwrap_or(Ticks::ZERO));
+                if !program.set_min_clearance(from, to, site.intergreen(from, to).unwrap_or(Ticks::ZERO)) {
+                    return Err(ProgramMismatch::TimeOutOfRange { group: from });
+                }
             }
         }
         Ok(program)
@@ -120,11 +125,13 @@ impl<const G: usize> MonitorProgram<G> {
         self.forbidden.get(a.index()).is_some_and(|set| set.contains(b))
     }
 
-    /// Sets `group`'s shortest yellow; `false` (changing nothing) outside the program.
+    /// Sets `group`'s shortest yellow; `false` (changing nothing) outside the program or above
+    /// 65 535 ticks.
     pub fn set_min_yellow(&mut self, group: GroupId, min: Ticks) -> bool {
+        let Ok(value) = u16::try_from(min.get()) else { return false };
         match self.min_yellow.get_mut(group.index()) {
             Some(cell) if self.groups as usize > group.index() => {
-                *cell = min;
+                *cell = value;
                 true
             }
             _ => false,
@@ -134,7 +141,7 @@ impl<const G: usize> MonitorProgram<G> {
     /// `group`'s shortest yellow (0 outside the program).
     #[must_use]
     pub fn min_yellow(&self, group: GroupId) -> Ticks {
-        self.min_yellow.get(group.index()).copied().unwrap_or(Ticks::ZERO)
+        self.min_yellow.get(group.index()).map_or(Ticks::ZERO, |t| Ticks(u32::from(*t)))
     }
 
     /// Sets the shortest clearance from the end of `from`'s green to the start of `to`'s;

@@ -16,6 +16,11 @@ use crate::time::Ticks;
 pub enum ProgramMismatch {
     /// The site has more groups than a monitor program holds.
     TooManyGroups,
+    /// A time of `group` is longer than a monitor program holds (65 535 ticks).
+    TimeOutOfRange {
+        /// The group.
+        group: GroupId,
+    },
     /// The program counts in a different tick length from the site.
     TickLength {
         /// The program's tick, in milliseconds.
@@ -81,6 +86,9 @@ impl fmt::Display for ProgramMismatch {
         match *self {
             ProgramMismatch::TooManyGroups => {
                 f.write_str("the site has more groups than a monitor program holds")
+            }
+            ProgramMismatch::TimeOutOfRange { group } => {
+                write!(f, "a time of {group} is longer than a monitor program holds (65 535 ticks)")
             }
             ProgramMismatch::TickLength { monitor_ms, site_ms } => {
                 write!(f, "the monitor counts {monitor_ms} ms ticks, the site {site_ms} ms ticks")

@@ -15,7 +15,9 @@
 //! - **multiple indications**: green lit with red or yellow, or red with yellow on a group not
 //!   programmed for red-yellow, with the same timing;
 //! - **short clearance**: a group starting to let traffic in fewer ticks after the end of a
-//!   conflicting group's green than the programmed minimum clearance (the intergreen).
+//!   conflicting group's green than the programmed minimum clearance (the intergreen), judged
+//!   once the start has lasted the trip time (at once in the paper profile), so that a transient
+//!   is the conflict rule's as above.
 //!
 //! A reading missing from the slice (fewer readings than groups) reads as dark: an unreported
 //! channel is a dead one. A flashing output reads as lit, so a flashing yellow arrow's minimum
@@ -142,24 +144,35 @@ const fn lets_traffic_in(reading: LampReading) -> bool {
     reading.green || (reading.yellow && !reading.red)
 }
 
-/// What the monitor remembers of one channel.
+/// A saturating tick counter's value; a saturated one reads as forever (longer than any
+/// minimum, which a program holds in 16 bits).
+const fn count(run: u16) -> u32 {
+    if run == u16::MAX { u32::MAX } else { run as u32 }
+}
+
+/// What the monitor remembers of one channel (16-bit counters, saturating).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 struct ChannelTrack {
     /// The last clear aspect (red, red-yellow, yellow, green), `None` before the first.
     last: Option<Channel>,
     /// Ticks of the current yellow run (0 when not yellow).
-    yellow_run: u32,
+    yellow_run: u16,
     /// True when the current yellow run's start was seen.
     yellow_whole: bool,
     /// Ticks of the current run of green and yellow (0 when neither).
-    go_run: u32,
+    go_run: u16,
     /// True when the current go run's start was seen.
     go_whole: bool,
-    /// Ticks since the last tick with green lit, up to the tick before (`u32::MAX`: never seen).
-    since_green: u32,
-    /// True when the channel let traffic in on the tick before.
-    was_in: bool,
+    /// Ticks since the last tick with green lit, up to the tick before (`u16::MAX`: never seen,
+    /// or longer ago than any clearance).
+    since_green: u16,
+    /// Ticks the channel has let traffic in, up to the tick before (0: it did not then).
+    in_run: u16,
+    /// The short clearance the current entry started with, judged once the entry has lasted
+    /// the trip time (a shorter one that falls back is a transient).
+    /// The conflicting group and the ticks since its green, as the entry began.
+    pending_clearance: Option<(GroupId, u16)>,
     dark: FaultIntegrator,
     multiple: FaultIntegrator,
 }
@@ -170,8 +183,9 @@ const FRESH: ChannelTrack = ChannelTrack {
     yellow_whole: false,
     go_run: 0,
     go_whole: false,
-    since_green: u32::MAX,
-    was_in: false,
+    since_green: u16::MAX,
+    in_run: 0,
+    pending_clearance: None,
     dark: FaultIntegrator::NEW,
     multiple: FaultIntegrator::NEW,
 };
@@ -252,11 +266,34 @@ impl<const G: usize> SiteMonitor<G> {
                 return Some(fault);
             }
         }
-        let fault = (0..n).find_map(|to| self.clearance_fault(n, to, &reading));
+        let mut fault = None;
+        for to in 0..n {
+            let now_in = lets_traffic_in(reading(to));
+            let Some(in_run) = self.channels.get(to).map(|track| track.in_run) else { continue };
+            let pending = if !now_in {
+                None
+            } else if in_run == 0 && self.started {
+                self.clearance_fault(n, to, &reading)
+            } else {
+                self.channels.get(to).and_then(|track| track.pending_clearance)
+            };
+            if let Some(track) = self.channels.get_mut(to) {
+                track.pending_clearance = pending;
+            }
+            if now_in
+                && count(in_run).saturating_add(1) >= self.timing.trip.get()
+                && let Some((from, clearance)) = pending
+            {
+                let min = self.program.min_clearance(from, group(to));
+                let clearance = Ticks(count(clearance));
+                fault =
+                    fault.or(Some(SiteMonitorFault::ShortClearance { from, to: group(to), clearance, min }));
+            }
+        }
         for (g, track) in self.channels.iter_mut().enumerate().take(n) {
             let now = reading(g);
             track.since_green = if now.green { 0 } else { track.since_green.saturating_add(1) };
-            track.was_in = lets_traffic_in(now);
+            track.in_run = if lets_traffic_in(now) { track.in_run.saturating_add(1) } else { 0 };
         }
         fault
     }
@@ -292,18 +329,18 @@ impl<const G: usize> SiteMonitor<G> {
         }
         // A go shorter than the trip time that falls back to red is a transient, left to the
         // conflict rule (which adds transients up); in the paper profile no go is that short.
-        let transient = track.go_whole && track.go_run < timing.trip.get();
+        let transient = track.go_whole && count(track.go_run) < timing.trip.get();
         let fault = match (track.last, channel) {
             _ if transient => None,
             (Some(Channel::Green), Channel::Red) if min_yellow.get() > 0 => {
                 Some(SiteMonitorFault::ShortYellow { group: id, yellow: Ticks::ZERO, min: min_yellow })
             }
             (Some(Channel::Yellow), Channel::Red)
-                if track.yellow_whole && track.yellow_run < min_yellow.get() =>
+                if track.yellow_whole && count(track.yellow_run) < min_yellow.get() =>
             {
                 Some(SiteMonitorFault::ShortYellow {
                     group: id,
-                    yellow: Ticks(track.yellow_run),
+                    yellow: Ticks(count(track.yellow_run)),
                     min: min_yellow,
                 })
             }
@@ -333,27 +370,19 @@ impl<const G: usize> SiteMonitor<G> {
         fault
     }
 
-    /// Group `to` starting to let traffic in before a conflicting group's clearance ran out.
-    /// A group still letting traffic in is left to the conflict rule and its timing.
+    /// Group `to` starting to let traffic in (this tick) before a conflicting group's clearance
+    /// ran out. A group whose green is still lit is left to the conflict rule and its timing; one
+    /// in its yellow has ended its green, and its clearance runs.
     fn clearance_fault(
         &self,
         n: usize,
         to: usize,
         reading: &impl Fn(usize) -> LampReading,
-    ) -> Option<SiteMonitorFault> {
-        let entering = self.started && lets_traffic_in(reading(to)) && !self.channels.get(to)?.was_in;
-        if !entering {
-            return None;
-        }
-        (0..n).filter(|from| *from != to && !lets_traffic_in(reading(*from))).find_map(|from| {
+    ) -> Option<(GroupId, u16)> {
+        (0..n).filter(|from| *from != to && !reading(*from).green).find_map(|from| {
             let min = self.program.min_clearance(group(from), group(to));
             let since = self.channels.get(from)?.since_green;
-            (since < min.get()).then_some(SiteMonitorFault::ShortClearance {
-                from: group(from),
-                to: group(to),
-                clearance: Ticks(since),
-                min,
-            })
+            (count(since) < min.get()).then_some((group(from), since))
         })
     }
 

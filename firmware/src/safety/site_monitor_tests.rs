@@ -156,3 +156,15 @@ fn the_monitor_of_32_groups_fits_a_board() {
     );
     assert!(size <= 4096, "{size} bytes");
 }
+
+#[test]
+fn counters_saturate_instead_of_wrapping() {
+    // A yellow of 65 546 ticks and a clearance of 65 556 overflow 16-bit counters (wrapped,
+    // they would read 10 and 20, below the minimums 30 and 50): they must read as long.
+    let mut m = monitor(MonitorProfile::Paper);
+    let mut ticks = vec![[G, R, R]];
+    ticks.extend(repeat([Y, R, R], 65_546));
+    ticks.extend(repeat([R, R, R], 10));
+    ticks.push([R, G, R]);
+    assert_eq!(trip(&mut m, &ticks), None);
+}
