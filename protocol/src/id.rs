@@ -55,7 +55,7 @@ impl Node {
 }
 
 /// The message functions of the catalogue; the code is the id's top four bits (lower = higher
-/// bus priority). Codes `6..=15` are reserved.
+/// bus priority). Codes `8..=15` are reserved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
@@ -72,17 +72,25 @@ pub enum Function {
     LoopPresence = 4,
     /// Controller status and heartbeat (not E2E protected: monitoring only).
     Status = 5,
+    /// Site controller → lamp driver: the aspects of up to 32 groups for a tick, eight per page
+    /// (E2E protected).
+    SiteLampState = 6,
+    /// Site detector card → controller: presence and faults of up to 64 loops and push
+    /// buttons, sixteen per page (E2E protected).
+    SiteDetectors = 7,
 }
 
 impl Function {
     /// Every function, in code (priority) order.
-    pub const ALL: [Function; 6] = [
+    pub const ALL: [Function; 8] = [
         Function::Sync,
         Function::FaultReport,
         Function::LampState,
         Function::DetectorCounts,
         Function::LoopPresence,
         Function::Status,
+        Function::SiteLampState,
+        Function::SiteDetectors,
     ];
 
     /// The function code, `0..=15`, the id's top four bits.
@@ -101,6 +109,8 @@ impl Function {
             3 => Some(Function::DetectorCounts),
             4 => Some(Function::LoopPresence),
             5 => Some(Function::Status),
+            6 => Some(Function::SiteLampState),
+            7 => Some(Function::SiteDetectors),
             _ => None,
         }
     }
@@ -115,6 +125,8 @@ impl Function {
             Function::DetectorCounts => "DetectorCounts",
             Function::LoopPresence => "LoopPresence",
             Function::Status => "Status",
+            Function::SiteLampState => "SiteLampState",
+            Function::SiteDetectors => "SiteDetectors",
         }
     }
 
@@ -136,7 +148,7 @@ impl Function {
         let raw = ((self as u16) << NODE_BITS) | node.0 as u16;
         match StandardId::new(raw) {
             Some(id) => id,
-            // Unreachable: the code is at most 5 and the node at most 127, so raw <= 0x2FF.
+            // Unreachable: the code is at most 7 and the node at most 127, so raw <= 0x3FF.
             None => StandardId::MAX,
         }
     }

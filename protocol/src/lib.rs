@@ -13,7 +13,9 @@
 //!   [`AliveCounter`], and the receiver-side [`E2eChecker`].
 //! - [`frames`]: the catalogue, one module per message, each a typed `Repr` with `parse` and
 //!   `emit`: [`frames::sync`], [`frames::fault_report`], [`frames::lamp_state`],
-//!   [`frames::detector_counts`], [`frames::loop_presence`], [`frames::status`].
+//!   [`frames::detector_counts`], [`frames::loop_presence`], [`frames::status`], and for sites
+//!   of up to 32 groups and 64 detectors the paged [`frames::site_lamp_state`] and
+//!   [`frames::site_detectors`].
 //! - [`Message::parse`]: the decoder for the whole catalogue, typed [`DecodeError`]s.
 //! - [`E2eReceiver`]: decode plus alive-counter check for every stream of a bus, with
 //!   [`RxStats`].
@@ -71,6 +73,7 @@ pub mod message;
 pub mod receiver;
 pub mod signal_group;
 pub mod signals;
+pub mod site_aspect;
 pub mod slcan;
 pub mod tick_echo;
 pub mod wire_uint;
@@ -81,10 +84,12 @@ pub use frame::CanFrame;
 pub use frames::detector_counts::{Bank, ZoneCounts};
 pub use frames::fault_report::FaultCode;
 pub use frames::loop_presence::{LoopBits, LoopKind};
+pub use frames::page::{Page, PageError, PageSet};
 pub use frames::status::{FaultFlags, MethodCode, Mode};
 pub use id::{Function, Node};
 pub use message::Message;
 pub use receiver::{E2eReceiver, Received, RxError, RxStats};
 pub use signal_group::{Aspect, Group};
+pub use site_aspect::SiteAspect;
 pub use tick_echo::TickEcho;
 pub use wire_uint::{U12, U24};

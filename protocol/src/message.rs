@@ -5,7 +5,9 @@ use embedded_can::{Frame, StandardId};
 use crate::e2e::AliveCounter;
 use crate::error::DecodeError;
 use crate::frame::CanFrame;
-use crate::frames::{detector_counts, fault_report, lamp_state, loop_presence, status, sync};
+use crate::frames::{
+    detector_counts, fault_report, lamp_state, loop_presence, site_detectors, site_lamp_state, status, sync,
+};
 use crate::id::{self, Function, Node};
 
 /// One decoded catalogue message.
@@ -25,6 +27,10 @@ pub enum Message {
     LoopPresence(loop_presence::Repr),
     /// [`status`]: controller status and heartbeat.
     Status(status::Repr),
+    /// [`site_lamp_state`]: one page of a site controller's lamp command.
+    SiteLampState(site_lamp_state::Repr),
+    /// [`site_detectors`]: one page of a site detector card's sample.
+    SiteDetectors(site_detectors::Repr),
 }
 
 impl Message {
@@ -39,6 +45,8 @@ impl Message {
             Function::DetectorCounts => Message::DetectorCounts(detector_counts::Repr::parse(frame)?),
             Function::LoopPresence => Message::LoopPresence(loop_presence::Repr::parse(frame)?),
             Function::Status => Message::Status(status::Repr::parse(frame)?),
+            Function::SiteLampState => Message::SiteLampState(site_lamp_state::Repr::parse(frame)?),
+            Function::SiteDetectors => Message::SiteDetectors(site_detectors::Repr::parse(frame)?),
         })
     }
 
@@ -52,6 +60,8 @@ impl Message {
             Message::DetectorCounts(r) => r.emit(),
             Message::LoopPresence(r) => r.emit(),
             Message::Status(r) => r.emit(),
+            Message::SiteLampState(r) => r.emit(),
+            Message::SiteDetectors(r) => r.emit(),
         }
     }
 
@@ -65,6 +75,8 @@ impl Message {
             Message::DetectorCounts(_) => Function::DetectorCounts,
             Message::LoopPresence(_) => Function::LoopPresence,
             Message::Status(_) => Function::Status,
+            Message::SiteLampState(_) => Function::SiteLampState,
+            Message::SiteDetectors(_) => Function::SiteDetectors,
         }
     }
 
@@ -78,6 +90,8 @@ impl Message {
             Message::DetectorCounts(r) => r.node,
             Message::LoopPresence(r) => r.node,
             Message::Status(r) => r.node,
+            Message::SiteLampState(r) => r.node,
+            Message::SiteDetectors(r) => r.node,
         }
     }
 
@@ -96,6 +110,8 @@ impl Message {
             Message::LampState(r) => Some(r.counter),
             Message::DetectorCounts(r) => Some(r.counter),
             Message::LoopPresence(r) => Some(r.counter),
+            Message::SiteLampState(r) => Some(r.counter),
+            Message::SiteDetectors(r) => Some(r.counter),
             Message::Status(_) => None,
         }
     }
@@ -131,6 +147,16 @@ impl From<status::Repr> for Message {
         Message::Status(r)
     }
 }
+impl From<site_lamp_state::Repr> for Message {
+    fn from(r: site_lamp_state::Repr) -> Message {
+        Message::SiteLampState(r)
+    }
+}
+impl From<site_detectors::Repr> for Message {
+    fn from(r: site_detectors::Repr) -> Message {
+        Message::SiteDetectors(r)
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -140,7 +166,7 @@ mod tests {
 
     #[test]
     fn test_unknown_id() {
-        for id in [0x300, 0x37F, 0x7FF, 0x001] {
+        for id in [0x400, 0x47F, 0x7FF, 0x001] {
             assert_eq!(
                 Message::parse(&raw(id, &[0; 8])),
                 Err(DecodeError::UnknownId { raw: u32::from(id), extended: false })

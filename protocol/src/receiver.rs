@@ -1,7 +1,7 @@
 //! [`E2eReceiver`]: decode and E2E-check every frame of a bus, one [`E2eChecker`] per stream.
 //!
-//! A stream is one protected function from one node, i.e. one id: 5 protected functions x 128
-//! nodes = 640 checkers, 3 bytes each, held inline (about 2 KiB, no heap). Each frame comes out
+//! A stream is one protected function from one node, i.e. one id: 7 protected functions x 128
+//! nodes = 896 checkers, 3 bytes each, held inline (about 2.7 KiB, no heap). Each frame comes out
 //! accepted with its [`Freshness`], or rejected with its own [`RxError`] variant, and is counted
 //! in [`RxStats`]: the figures a controller reports in its [`crate::frames::status`] heartbeat.
 
@@ -14,8 +14,17 @@ use crate::message::Message;
 
 /// Number of nodes a receiver tracks: every 7-bit address.
 const NODES: usize = 128;
-/// Number of protected functions (codes `0..=4`).
-const PROTECTED: usize = 5;
+/// Number of protected functions (codes `0..=4` and `6..=7`; Status, code 5, is not).
+const PROTECTED: usize = 7;
+
+/// The checker row of a protected function, `None` for Status.
+const fn stream_row(function: Function) -> Option<usize> {
+    match function.code() {
+        code @ 0..=4 => Some(code as usize),
+        code @ 6..=7 => Some(code as usize - 1),
+        _ => None,
+    }
+}
 
 /// A frame that passed every check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -195,11 +204,11 @@ impl E2eReceiver {
     /// The checker of one stream, `None` for an unprotected function.
     #[must_use]
     pub fn checker(&self, function: Function, node: Node) -> Option<&E2eChecker> {
-        self.checkers.get(usize::from(function.code()))?.get(usize::from(node.get()))
+        self.checkers.get(stream_row(function)?)?.get(usize::from(node.get()))
     }
 
     fn checker_mut(&mut self, function: Function, node: Node) -> Option<&mut E2eChecker> {
-        self.checkers.get_mut(usize::from(function.code()))?.get_mut(usize::from(node.get()))
+        self.checkers.get_mut(stream_row(function)?)?.get_mut(usize::from(node.get()))
     }
 
     /// Forgets one stream's reference counter (after its timeout), so its next frame is

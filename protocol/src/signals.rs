@@ -50,9 +50,154 @@ const ZONE_NAMES: [(&str, &str, &str); 4] = [
 /// Aspect signal names by group.
 const ASPECT_NAMES: [&str; 4] = ["AspectA", "AspectB", "AspectC", "AspectD"];
 
+/// SiteLampState aspect signal names by site group index.
+const SITE_ASPECT_NAMES: [&str; 32] = [
+    "Aspect0", "Aspect1", "Aspect2", "Aspect3", "Aspect4", "Aspect5", "Aspect6", "Aspect7", "Aspect8",
+    "Aspect9", "Aspect10", "Aspect11", "Aspect12", "Aspect13", "Aspect14", "Aspect15", "Aspect16",
+    "Aspect17", "Aspect18", "Aspect19", "Aspect20", "Aspect21", "Aspect22", "Aspect23", "Aspect24",
+    "Aspect25", "Aspect26", "Aspect27", "Aspect28", "Aspect29", "Aspect30", "Aspect31",
+];
+
+/// SiteDetectors presence signal names by site detector index.
+const SITE_DETECTOR_NAMES: [&str; 64] = [
+    "Detector0",
+    "Detector1",
+    "Detector2",
+    "Detector3",
+    "Detector4",
+    "Detector5",
+    "Detector6",
+    "Detector7",
+    "Detector8",
+    "Detector9",
+    "Detector10",
+    "Detector11",
+    "Detector12",
+    "Detector13",
+    "Detector14",
+    "Detector15",
+    "Detector16",
+    "Detector17",
+    "Detector18",
+    "Detector19",
+    "Detector20",
+    "Detector21",
+    "Detector22",
+    "Detector23",
+    "Detector24",
+    "Detector25",
+    "Detector26",
+    "Detector27",
+    "Detector28",
+    "Detector29",
+    "Detector30",
+    "Detector31",
+    "Detector32",
+    "Detector33",
+    "Detector34",
+    "Detector35",
+    "Detector36",
+    "Detector37",
+    "Detector38",
+    "Detector39",
+    "Detector40",
+    "Detector41",
+    "Detector42",
+    "Detector43",
+    "Detector44",
+    "Detector45",
+    "Detector46",
+    "Detector47",
+    "Detector48",
+    "Detector49",
+    "Detector50",
+    "Detector51",
+    "Detector52",
+    "Detector53",
+    "Detector54",
+    "Detector55",
+    "Detector56",
+    "Detector57",
+    "Detector58",
+    "Detector59",
+    "Detector60",
+    "Detector61",
+    "Detector62",
+    "Detector63",
+];
+
+/// SiteDetectors fault signal names by site detector index.
+const SITE_FAULT_NAMES: [&str; 64] = [
+    "Detector0Fault",
+    "Detector1Fault",
+    "Detector2Fault",
+    "Detector3Fault",
+    "Detector4Fault",
+    "Detector5Fault",
+    "Detector6Fault",
+    "Detector7Fault",
+    "Detector8Fault",
+    "Detector9Fault",
+    "Detector10Fault",
+    "Detector11Fault",
+    "Detector12Fault",
+    "Detector13Fault",
+    "Detector14Fault",
+    "Detector15Fault",
+    "Detector16Fault",
+    "Detector17Fault",
+    "Detector18Fault",
+    "Detector19Fault",
+    "Detector20Fault",
+    "Detector21Fault",
+    "Detector22Fault",
+    "Detector23Fault",
+    "Detector24Fault",
+    "Detector25Fault",
+    "Detector26Fault",
+    "Detector27Fault",
+    "Detector28Fault",
+    "Detector29Fault",
+    "Detector30Fault",
+    "Detector31Fault",
+    "Detector32Fault",
+    "Detector33Fault",
+    "Detector34Fault",
+    "Detector35Fault",
+    "Detector36Fault",
+    "Detector37Fault",
+    "Detector38Fault",
+    "Detector39Fault",
+    "Detector40Fault",
+    "Detector41Fault",
+    "Detector42Fault",
+    "Detector43Fault",
+    "Detector44Fault",
+    "Detector45Fault",
+    "Detector46Fault",
+    "Detector47Fault",
+    "Detector48Fault",
+    "Detector49Fault",
+    "Detector50Fault",
+    "Detector51Fault",
+    "Detector52Fault",
+    "Detector53Fault",
+    "Detector54Fault",
+    "Detector55Fault",
+    "Detector56Fault",
+    "Detector57Fault",
+    "Detector58Fault",
+    "Detector59Fault",
+    "Detector60Fault",
+    "Detector61Fault",
+    "Detector62Fault",
+    "Detector63Fault",
+];
+
 impl Message {
     /// Calls `f(name, raw)` for every DBC signal this message's frame carries (for the
-    /// multiplexed DetectorCounts, those of its bank), in `sotl.dbc` order.
+    /// multiplexed DetectorCounts, those of its bank; for the paged site frames, those of the
+    /// page), in `sotl.dbc` order.
     pub fn for_each_signal(&self, mut f: impl FnMut(&'static str, u64)) {
         let b = |v: bool| u64::from(v);
         let counter = |f: &mut dyn FnMut(&'static str, u64), crc: u8, c: crate::AliveCounter| {
@@ -136,6 +281,31 @@ impl Message {
                 f("CrcErrors", u64::from(r.crc_errors));
                 f("SequenceErrors", u64::from(r.sequence_errors));
                 f("Malformed", u64::from(r.malformed));
+            }
+            Message::SiteLampState(r) => {
+                counter(&mut f, crc, r.counter);
+                f("Page", u64::from(r.page.get()));
+                f("Last", b(r.last));
+                f("FailSafe", b(r.fail_safe));
+                f("TickEcho", u64::from(r.tick.0));
+                let names = SITE_ASPECT_NAMES.iter().skip(r.group_of_slot(0));
+                for (name, aspect) in names.zip(r.aspects) {
+                    f(name, u64::from(aspect.code()));
+                }
+            }
+            Message::SiteDetectors(r) => {
+                counter(&mut f, crc, r.counter);
+                f("Page", u64::from(r.page.get()));
+                f("Last", b(r.last));
+                f("CardFault", b(r.card_fault));
+                f("TickEcho", u64::from(r.tick.0));
+                let first = r.detector_of_slot(0);
+                for (slot, name) in SITE_DETECTOR_NAMES.iter().skip(first).take(16).enumerate() {
+                    f(name, u64::from((r.presence >> slot) & 1));
+                }
+                for (slot, name) in SITE_FAULT_NAMES.iter().skip(first).take(16).enumerate() {
+                    f(name, u64::from((r.fault >> slot) & 1));
+                }
             }
         }
     }
@@ -289,6 +459,11 @@ mod dbc_tests {
             assert_eq!(i64::from(c.code()), *id);
         }
         assert_eq!(names(0x280, "Mode").len(), 5);
+        let site_aspects: std::vec::Vec<_> =
+            crate::SiteAspect::ALL.iter().map(|a| (i64::from(a.code()), a.name().to_string())).collect();
+        for g in super::SITE_ASPECT_NAMES {
+            assert_eq!(names(0x300, g), site_aspects, "{g}");
+        }
     }
 
     #[test]

@@ -9,6 +9,8 @@
 //! | 3 | `0x180 + node` | [`detector_counts`] | zone-counting card → controller | yes |
 //! | 4 | `0x200 + node` | [`loop_presence`] | loop-detector card → controller | yes |
 //! | 5 | `0x280 + node` | [`status`] | controller → master, monitors | no |
+//! | 6 | `0x300 + node` | [`site_lamp_state`] | site controller → lamp driver (paged) | yes |
+//! | 7 | `0x380 + node` | [`site_detectors`] | site detector card → controller (paged) | yes |
 //!
 //! Every `Repr` holds the node and (for protected messages) the alive counter, so
 //! `Repr::parse(&repr.emit()) == Ok(repr)` for every value a `Repr` can hold, and a frame that
@@ -18,6 +20,9 @@ pub mod detector_counts;
 pub mod fault_report;
 pub mod lamp_state;
 pub mod loop_presence;
+pub mod page;
+pub mod site_detectors;
+pub mod site_lamp_state;
 pub mod status;
 pub mod sync;
 
@@ -129,6 +134,7 @@ pub(crate) mod strategies {
     use crate::frames::status::{FaultFlags, MethodCode, Mode};
     use crate::message::Message;
     use crate::signal_group::Aspect;
+    use crate::site_aspect::SiteAspect;
     use crate::tick_echo::TickEcho;
     use crate::wire_uint::{U12, U24};
 
@@ -232,6 +238,39 @@ pub(crate) mod strategies {
             },
         )
     }
+    fn page() -> impl Strategy<Value = page::Page> {
+        (0u8..=3).prop_map(|p| page::Page::new(p).unwrap())
+    }
+    fn site_aspect() -> impl Strategy<Value = SiteAspect> {
+        proptest::sample::select(&SiteAspect::ALL[..])
+    }
+    pub fn site_lamp_state() -> impl Strategy<Value = site_lamp_state::Repr> {
+        (
+            node(),
+            counter(),
+            page(),
+            any::<[bool; 2]>(),
+            proptest::array::uniform8(site_aspect()),
+            any::<u16>(),
+        )
+            .prop_map(|(node, counter, page, [last, fail_safe], aspects, tick)| {
+                site_lamp_state::Repr { node, counter, page, last, fail_safe, aspects, tick: TickEcho(tick) }
+            })
+    }
+    pub fn site_detectors() -> impl Strategy<Value = site_detectors::Repr> {
+        (node(), counter(), page(), any::<[bool; 2]>(), any::<[u16; 3]>()).prop_map(
+            |(node, counter, page, [last, card_fault], [presence, fault, tick])| site_detectors::Repr {
+                node,
+                counter,
+                page,
+                last,
+                card_fault,
+                presence,
+                fault,
+                tick: TickEcho(tick),
+            },
+        )
+    }
     pub fn status() -> impl Strategy<Value = status::Repr> {
         (
             node(),
@@ -264,6 +303,8 @@ pub(crate) mod strategies {
             detector_counts().prop_map(Message::DetectorCounts),
             loop_presence().prop_map(Message::LoopPresence),
             status().prop_map(Message::Status),
+            site_lamp_state().prop_map(Message::SiteLampState),
+            site_detectors().prop_map(Message::SiteDetectors),
         ]
     }
 }
@@ -300,6 +341,14 @@ mod round_trip {
         #[test]
         fn prop_status(r in strategies::status()) {
             prop_assert_eq!(status::Repr::parse(&r.emit()), Ok(r));
+        }
+        #[test]
+        fn prop_site_lamp_state(r in strategies::site_lamp_state()) {
+            prop_assert_eq!(site_lamp_state::Repr::parse(&r.emit()), Ok(r));
+        }
+        #[test]
+        fn prop_site_detectors(r in strategies::site_detectors()) {
+            prop_assert_eq!(site_detectors::Repr::parse(&r.emit()), Ok(r));
         }
         #[test]
         fn prop_message(m in strategies::message()) {
