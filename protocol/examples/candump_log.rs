@@ -10,17 +10,25 @@
 //!
 //! Traffic per tick: a sync, then per node detector counts (bank AB, and bank CD for every
 //! fourth node), loop presence, and the lamp state; every 10 ticks a status per node, and now
-//! and then a fault report. Field values come from a seeded xorshift generator, over their whole
-//! wire ranges.
+//! and then a fault report. Every fifth node is also a site of its own size (1..=32 groups,
+//! 0..=64 detectors, so every page count occurs) and sends its paged site detector sample after
+//! its loop presence and its paged site lamp command after its lamp state. Field values come
+//! from seeded xorshift generators, over their whole wire ranges; the site frames draw from a
+//! generator of their own, so the two-group frames are those of a log without sites.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
 
 use embedded_can::Frame;
-use sotl_protocol::frames::{detector_counts, fault_report, lamp_state, loop_presence, status, sync};
+use sotl_protocol::frames::page::Page;
+use sotl_protocol::frames::site_detectors::DETECTORS_PER_PAGE;
+use sotl_protocol::frames::site_lamp_state::GROUPS_PER_PAGE;
+use sotl_protocol::frames::{
+    detector_counts, fault_report, lamp_state, loop_presence, site_detectors, site_lamp_state, status, sync,
+};
 use sotl_protocol::{
     AliveCounter, Aspect, Bank, CanFrame, FaultCode, FaultFlags, LoopBits, Message, MethodCode, Mode, Node,
-    TickEcho, U12, U24, ZoneCounts,
+    SiteAspect, TickEcho, U12, U24, ZoneCounts,
 };
 
 /// xorshift64*: a small seeded generator, enough to spread values over their ranges.
@@ -70,7 +78,7 @@ fn parse_args() -> Result<Args, String> {
 }
 
 /// Per-id alive counters, as a sender keeps them.
-struct Counters([[AliveCounter; 128]; 5]);
+struct Counters([[AliveCounter; 128]; 8]);
 
 impl Counters {
     fn next(&mut self, function: usize, node: Node) -> AliveCounter {
@@ -81,10 +89,88 @@ impl Counters {
     }
 }
 
+/// The size of a node's made-up site: `groups` signal groups and `detectors` loops and buttons.
+#[derive(Clone, Copy)]
+struct Site {
+    groups: usize,
+    detectors: usize,
+}
+
+impl Site {
+    /// Spreads the sizes over `1..=32` groups and `0..=64` detectors.
+    fn of_node(n: u8) -> Site {
+        Site { groups: 1 + usize::from(n) * 7 % 32, detectors: usize::from(n) * 13 % 65 }
+    }
+
+    /// The tick's site detector pages, `0..=last`, in order.
+    fn push_detectors(
+        self,
+        rng: &mut Rng,
+        counters: &mut Counters,
+        node: Node,
+        tick: u32,
+        frames: &mut Vec<(u32, Message)>,
+    ) -> Result<(), String> {
+        let pages = Page::count_for(self.detectors, DETECTORS_PER_PAGE).ok_or("too many detectors")?;
+        let card_fault = rng.below(20) == 0;
+        for index in 0..pages {
+            let on_page = self.detectors.saturating_sub(DETECTORS_PER_PAGE * usize::from(index)).min(16);
+            let mask = if on_page == 16 { u16::MAX } else { (1u16 << on_page) - 1 };
+            let fault = if rng.below(8) == 0 { rng.next() as u16 } else { 0 };
+            let sample = site_detectors::Repr {
+                node,
+                counter: counters.next(7, node),
+                page: Page::new(index).ok_or("page")?,
+                last: index + 1 == pages,
+                card_fault,
+                presence: rng.next() as u16 & mask,
+                fault: fault & mask,
+                tick: TickEcho::of(tick),
+            };
+            frames.push((tick, sample.into()));
+        }
+        Ok(())
+    }
+
+    /// The tick's site lamp pages, `0..=last`, in order; slots past the last group dark.
+    fn push_lamps(
+        self,
+        rng: &mut Rng,
+        counters: &mut Counters,
+        node: Node,
+        tick: u32,
+        frames: &mut Vec<(u32, Message)>,
+    ) -> Result<(), String> {
+        let pages = Page::count_for(self.groups, GROUPS_PER_PAGE).ok_or("too many groups")?;
+        let fail_safe = rng.below(30) == 0;
+        for index in 0..pages {
+            let mut aspects = [SiteAspect::Dark; GROUPS_PER_PAGE];
+            let first = GROUPS_PER_PAGE * usize::from(index);
+            for (slot, aspect) in aspects.iter_mut().enumerate() {
+                if first + slot < self.groups {
+                    *aspect = SiteAspect::ALL[rng.below(SiteAspect::ALL.len() as u64) as usize];
+                }
+            }
+            let lamp = site_lamp_state::Repr {
+                node,
+                counter: counters.next(6, node),
+                page: Page::new(index).ok_or("page")?,
+                last: index + 1 == pages,
+                fail_safe,
+                aspects,
+                tick: TickEcho::of(tick),
+            };
+            frames.push((tick, lamp.into()));
+        }
+        Ok(())
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = parse_args()?;
     let mut rng = Rng(args.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
-    let mut counters = Counters([[AliveCounter::ZERO; 128]; 5]);
+    let mut counters = Counters([[AliveCounter::ZERO; 128]; 8]);
+    let mut site_rng = Rng(args.seed.wrapping_mul(0xD1B5_4A32_D192_ED03) | 1);
     let mut frames: Vec<(u32, Message)> = Vec::new();
     for tick in 0..args.ticks {
         let sync = sync::Repr {
@@ -122,6 +208,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 tick: TickEcho::of(tick),
             };
             frames.push((tick, presence.into()));
+            let site = (n % 5 == 0).then(|| Site::of_node(n));
+            if let Some(site) = site {
+                site.push_detectors(&mut site_rng, &mut counters, node, tick, &mut frames)?;
+            }
             let aspect = |rng: &mut Rng| Aspect::from_bits(rng.next() as u8);
             let lamp = lamp_state::Repr {
                 node,
@@ -134,6 +224,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 local: rng.below(30) == 0,
             };
             frames.push((tick, lamp.into()));
+            if let Some(site) = site {
+                site.push_lamps(&mut site_rng, &mut counters, node, tick, &mut frames)?;
+            }
             if tick % 10 == 0 {
                 let st = status::Repr {
                     node,

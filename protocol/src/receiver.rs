@@ -326,6 +326,29 @@ mod tests {
     }
 
     #[test]
+    fn the_pages_of_the_site_frames_are_each_one_counter_step_of_their_own_stream() {
+        use crate::frames::{page::Page, site_detectors, site_lamp_state};
+        let mut rx = E2eReceiver::default();
+        let node = Node::new(9).unwrap();
+        let lamp_page = |counter: u8, page: u8| site_lamp_state::Repr {
+            node,
+            counter: AliveCounter::new(counter).unwrap(),
+            page: Page::new(page).unwrap(),
+            last: page == 1,
+            ..Default::default()
+        };
+        assert_eq!(rx.receive(&lamp_page(0, 0).emit()).unwrap().freshness, Freshness::Initial);
+        assert_eq!(rx.receive(&lamp_page(1, 1).emit()).unwrap().freshness, Freshness::InSequence { lost: 0 });
+        // The detector stream of the same node starts on its own.
+        let det = site_detectors::Repr { node, counter: AliveCounter::new(1).unwrap(), ..Default::default() };
+        assert_eq!(rx.receive(&det.emit()).unwrap().freshness, Freshness::Initial);
+        assert!(matches!(rx.receive(&lamp_page(1, 1).emit()), Err(RxError::Repeated { .. })));
+        assert!(rx.checker(Function::SiteLampState, node).is_some());
+        assert!(rx.checker(Function::SiteDetectors, node).is_some());
+        assert_eq!(rx.checker(Function::Status, node), None);
+    }
+
+    #[test]
     fn test_streams_are_independent() {
         let mut rx = E2eReceiver::default();
         assert!(rx.receive(&lamp(1, 5)).is_ok());
