@@ -1,7 +1,8 @@
 //! Bus load of the lock-step traffic per control tick, from the lengths of the actual frames.
 //!
 //! ```text
-//! cargo run -p sotl-protocol --example bus_load
+//! cargo run -p sotl-protocol --example bus_load              # the shipped sites, firmware/sites/*.toml
+//! cargo run -p sotl-protocol --example bus_load -- SITE.toml # these site files instead
 //! ```
 //!
 //! Per tick the bus carries one sync, then per intersection its detector frame (zone counts, or
@@ -11,13 +12,26 @@
 //! payloads (Davis et al. 2007, every stuff bit that can occur), and the exact stuffed length
 //! of the frames the encoder emits, serialized bit by bit (mean and maximum over 2000 ticks of
 //! seeded random field values).
+//!
+//! Then the same per site file: a site sends `ceil(groups / 8)` SiteLampState pages and
+//! `ceil(detectors / 16)` SiteDetectors pages a tick (detectors: loops and push buttons), plus
+//! its heartbeat; the table gives its frames and bits per tick and how many such sites one
+//! 500 kbit/s bus carries at a 100 ms tick (one sync per tick for the whole bus).
 
 use sotl_protocol::bit_timing::{frame_bits, worst_case_bits};
 use sotl_protocol::frames::status::HEARTBEAT_PERIOD_TICKS;
-use sotl_protocol::frames::{detector_counts, lamp_state, loop_presence, status, sync};
+use std::path::{Path, PathBuf};
+
+use sotl_firmware::site::GroupKind;
+use sotl_protocol::frames::page::Page;
+use sotl_protocol::frames::site_detectors::DETECTORS_PER_PAGE;
+use sotl_protocol::frames::site_lamp_state::GROUPS_PER_PAGE;
+use sotl_protocol::frames::{
+    detector_counts, lamp_state, loop_presence, site_detectors, site_lamp_state, status, sync,
+};
 use sotl_protocol::{
-    AliveCounter, Aspect, Bank, CanFrame, FaultFlags, Function, LoopBits, MethodCode, Mode, Node, TickEcho,
-    U12, U24, ZoneCounts,
+    AliveCounter, Aspect, Bank, CanFrame, FaultFlags, Function, LoopBits, MethodCode, Mode, Node, SiteAspect,
+    TickEcho, U12, U24, ZoneCounts,
 };
 
 /// xorshift64*.
@@ -117,7 +131,198 @@ fn worst_tick_bits(nodes: u32) -> f64 {
     f64::from(frames_per_tick(nodes) * worst_case_bits(Function::Sync.dlc(), false))
 }
 
-fn main() {
+/// What the bus sees of a site: its name and its group and detector counts.
+struct SiteSize {
+    name: String,
+    vehicle_groups: usize,
+    pedestrian_groups: usize,
+    loops: usize,
+    push_buttons: usize,
+}
+
+impl SiteSize {
+    fn read(path: &Path) -> Result<SiteSize, sotl_site_file::ReadError> {
+        let site = sotl_site_file::read_path(path)?;
+        let groups = site.intersection.groups();
+        let detectors = site.intersection.detectors();
+        let pedestrian_groups = groups.iter().filter(|g| matches!(g.kind, GroupKind::Pedestrian(_))).count();
+        let loops = detectors.iter().filter(|d| d.kind.senses_vehicles()).count();
+        Ok(SiteSize {
+            name: site.name,
+            vehicle_groups: groups.len() - pedestrian_groups,
+            pedestrian_groups,
+            loops,
+            push_buttons: detectors.len() - loops,
+        })
+    }
+
+    fn lamp_pages(&self) -> u8 {
+        Page::count_for(self.vehicle_groups + self.pedestrian_groups, GROUPS_PER_PAGE).unwrap()
+    }
+
+    fn detector_pages(&self) -> u8 {
+        Page::count_for(self.loops + self.push_buttons, DETECTORS_PER_PAGE).unwrap()
+    }
+
+    /// Frames of one site in the busiest tick: its pages and its heartbeat.
+    fn frames_per_tick(&self) -> u32 {
+        u32::from(self.lamp_pages()) + u32::from(self.detector_pages()) + 1
+    }
+}
+
+/// One tick of `sites` copies of `size`: the sync, each site's detector then lamp pages, and the
+/// staggered heartbeats.
+fn site_tick_frames(rng: &mut Rng, tick: u32, sites: u8, size: &SiteSize, out: &mut Vec<CanFrame>) {
+    let c = AliveCounter::wrapping(tick as u8);
+    out.push(sync::Repr { counter: c, tick, period_ms: 100, ..Default::default() }.emit());
+    let groups = size.vehicle_groups + size.pedestrian_groups;
+    let detectors = size.loops + size.push_buttons;
+    for n in 1..=sites {
+        let node = Node::new(n).unwrap();
+        let echo = TickEcho::of(tick);
+        for index in 0..size.detector_pages() {
+            let page = Page::new(index).unwrap();
+            let on_page = detectors.saturating_sub(DETECTORS_PER_PAGE * usize::from(index)).min(16);
+            let mask = if on_page == 16 { u16::MAX } else { (1u16 << on_page) - 1 };
+            let last = index + 1 == size.detector_pages();
+            let presence = rng.next() as u16 & mask;
+            out.push(
+                site_detectors::Repr {
+                    node,
+                    counter: c,
+                    page,
+                    last,
+                    presence,
+                    tick: echo,
+                    ..Default::default()
+                }
+                .emit(),
+            );
+        }
+        for index in 0..size.lamp_pages() {
+            let page = Page::new(index).unwrap();
+            let mut aspects = [SiteAspect::Dark; GROUPS_PER_PAGE];
+            for (slot, aspect) in aspects.iter_mut().enumerate() {
+                if GROUPS_PER_PAGE * usize::from(index) + slot < groups {
+                    *aspect = SiteAspect::ALL[usize::from(rng.below(SiteAspect::ALL.len() as u64))];
+                }
+            }
+            let last = index + 1 == size.lamp_pages();
+            out.push(
+                site_lamp_state::Repr {
+                    node,
+                    counter: c,
+                    page,
+                    last,
+                    aspects,
+                    tick: echo,
+                    ..Default::default()
+                }
+                .emit(),
+            );
+        }
+        if (tick + u32::from(n)).is_multiple_of(HEARTBEAT_PERIOD_TICKS) {
+            let st = status::Repr {
+                node,
+                method: MethodCode::new(4).unwrap(),
+                mode: Mode::Normal,
+                ..Default::default()
+            };
+            out.push(st.emit());
+        }
+    }
+}
+
+/// The most sites of `size` whose busiest tick fits in `budget` bits, worst case (counting
+/// past the 127 node addresses one bus has, to show the margin).
+fn sites_within(size: &SiteSize, budget: f64) -> u32 {
+    let frame = f64::from(worst_case_bits(8, false));
+    (0..=10_000u32)
+        .take_while(|&n| {
+            let frames = 1 + n * (size.frames_per_tick() - 1) + n.div_ceil(HEARTBEAT_PERIOD_TICKS);
+            f64::from(frames) * frame <= budget
+        })
+        .last()
+        .unwrap_or(0)
+}
+
+fn site_table(paths: &[PathBuf]) -> Result<(), sotl_site_file::ReadError> {
+    const TICKS: u32 = 2000;
+    const BITRATE: f64 = 500_000.0;
+    const TICK_S: f64 = 0.1;
+    println!();
+    println!(
+        "| site | groups (vehicle + pedestrian) | detectors (loops + push buttons) | frames per tick (lamp + detector pages + heartbeat) | bits per tick, worst case | bits per tick, actual: mean (max) | one site's load at 500 kbit/s, 100 ms | sites per 500 kbit/s bus at 100 ms (100 %) | at 50 % | 100 such sites: buses at 100 ms (50 %), or tick period on one bus (50 %) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    for path in paths {
+        let size = SiteSize::read(path)?;
+        let mut rng = Rng(0x5EED_5173);
+        let mut frames = Vec::new();
+        let (mut total, mut max) = (0u64, 0u64);
+        for tick in 0..TICKS {
+            frames.clear();
+            site_tick_frames(&mut rng, tick, 1, &size, &mut frames);
+            // The sync belongs to the bus, not to the site.
+            let bits: u64 = frames.iter().skip(1).map(|f| u64::from(frame_bits(f))).sum();
+            total += bits;
+            max = max.max(bits);
+        }
+        let worst = f64::from(size.frames_per_tick() * worst_case_bits(8, false));
+        let budget = BITRATE * TICK_S;
+        let at_half = sites_within(&size, budget / 2.0);
+        let addressable = |n: u32| if n > 127 { format!("{n} (127 addressable)") } else { n.to_string() };
+        let at_full = addressable(sites_within(&size, budget));
+        // 100 intersections: the busiest tick's worst-case bits (one sync, staggered heartbeats).
+        let grid_frames = 1 + 100 * (size.frames_per_tick() - 1) + 10;
+        let grid_bits = f64::from(grid_frames * worst_case_bits(8, false));
+        println!(
+            "| {} | {} ({} + {}) | {} ({} + {}) | {} ({} + {} + 1) | {worst:.0} | {:.1} ({max}) | {:.1} % | {at_full} | {} | {} buses, or {:.0} ms |",
+            size.name,
+            size.vehicle_groups + size.pedestrian_groups,
+            size.vehicle_groups,
+            size.pedestrian_groups,
+            size.loops + size.push_buttons,
+            size.loops,
+            size.push_buttons,
+            size.frames_per_tick(),
+            size.lamp_pages(),
+            size.detector_pages(),
+            total as f64 / f64::from(TICKS),
+            100.0 * worst / budget,
+            addressable(at_half),
+            100u32.div_ceil(at_half),
+            1000.0 * grid_bits / (BITRATE / 2.0),
+        );
+    }
+    Ok(())
+}
+
+/// The site files named on the command line, or every shipped `firmware/sites/*.toml`.
+fn site_paths() -> std::io::Result<Vec<PathBuf>> {
+    let args: Vec<PathBuf> = std::env::args_os().skip(1).map(PathBuf::from).collect();
+    if !args.is_empty() {
+        return Ok(args);
+    }
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/sites");
+    let mut paths = Vec::new();
+    for entry in std::fs::read_dir(&dir)? {
+        let path = entry?.path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            paths.push(path);
+        }
+    }
+    paths.sort();
+    Ok(paths)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    two_group_table();
+    site_table(&site_paths()?)?;
+    Ok(())
+}
+
+fn two_group_table() {
     const TICKS: u32 = 2000;
     println!("Frame length, 8 data bytes, 11-bit id: worst case {} bits", worst_case_bits(8, false));
     println!();
