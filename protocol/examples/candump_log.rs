@@ -11,7 +11,7 @@
 //! Traffic per tick: a sync, then per node detector counts (bank AB, and bank CD for every
 //! fourth node), loop presence, and the lamp state; every 10 ticks a status per node, and now
 //! and then a fault report. Every fifth node is also a site of its own size (1..=32 groups,
-//! 0..=64 detectors, so every page count occurs) and sends its paged site detector sample after
+//! 0..=62 detectors, so every page count occurs) and sends its paged site detector sample after
 //! its loop presence and its paged site lamp command after its lamp state. Field values come
 //! from seeded xorshift generators, over their whole wire ranges; the site frames draw from a
 //! generator of their own, so the two-group frames are those of a log without sites.
@@ -97,9 +97,11 @@ struct Site {
 }
 
 impl Site {
-    /// Spreads the sizes over `1..=32` groups and `0..=64` detectors.
+    /// Spreads the sizes of the sites (every fifth node, `k = n / 5`) over `1..=32` groups and
+    /// `0..=64` detectors: node 5 has 8 groups and 23 detectors, node 45 all 32 groups.
     fn of_node(n: u8) -> Site {
-        Site { groups: 1 + usize::from(n) * 7 % 32, detectors: usize::from(n) * 13 % 65 }
+        let k = usize::from(n / 5);
+        Site { groups: 1 + k * 7 % 32, detectors: k * 23 % 65 }
     }
 
     /// The tick's site detector pages, `0..=last`, in order.

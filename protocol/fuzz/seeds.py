@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the seed corpus of the fuzz targets from a candump -L log of encoder output.
 
-    cargo run -p sotl-protocol --example candump_log -- --ticks 12 --nodes 4 --seed 3 --out /tmp/seed.log
+    cargo run -p sotl-protocol --example candump_log -- --ticks 12 --nodes 5 --seed 3 --out /tmp/seed.log
     python3 protocol/fuzz/seeds.py /tmp/seed.log
 
 Record format (see src/lib.rs): u32 LE header (id, bit 31 extended, bit 30 remote, bit 29 seal),
@@ -50,6 +50,12 @@ write("message_parse", "short", record(lamp[0], lamp[1][:5]))
 write("message_parse", "remote", record(lamp[0], lamp[1], remote=True))
 write("message_parse", "extended", (lamp[0] | 1 << 31).to_bytes(4, "little") + bytes([8]) + lamp[1])
 write("message_parse", "sealed_reserved_bits", record(lamp[0], lamp[1][:1] + bytes([lamp[1][1] | 0xC0]) + lamp[1][2:], seal=True))
+# The paged site frames (node 5 of the log is a site): an undefined aspect code (15) with a valid
+# CRC, and the page index and last flag of a detector page turned to page 3, last.
+site_lamp = next((i, d) for i, d in frames if i >> 7 == 6)
+write("message_parse", "site_undefined_aspect", record(site_lamp[0], site_lamp[1][:2] + bytes([site_lamp[1][2] | 0xF0]) + site_lamp[1][3:], seal=True))
+site_det = next((i, d) for i, d in frames if i >> 7 == 7)
+write("message_parse", "site_last_page", record(site_det[0], site_det[1][:1] + bytes([site_det[1][1] | 0x70]) + site_det[1][2:], seal=True))
 
 # e2e_receiver: config byte, then sequences.
 node1 = [(i, d) for i, d in frames if i & 0x7F in (0, 1)]
@@ -58,6 +64,8 @@ rep = node1[:6] + node1[5:6] + node1[6:12]
 write("e2e_receiver", "repeated", bytes([2]) + b"".join(record(i, d) for i, d in rep))
 jump = node1[:4] + node1[12:20]
 write("e2e_receiver", "jump", bytes([1]) + b"".join(record(i, d) for i, d in jump))
+site_pages = [(i, d) for i, d in frames if i in (0x000, 0x305, 0x385)]
+write("e2e_receiver", "site_pages", bytes([3]) + b"".join(record(i, d) for i, d in site_pages))
 mixed = frames[:40]
 write("e2e_receiver", "whole_bus", bytes([3]) + b"".join(record(i, d) for i, d in mixed))
 

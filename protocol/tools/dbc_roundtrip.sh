@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The encoder and python cantools (with sotl.dbc) must agree on every frame of a generated log:
-# 100 ticks x 100 intersections, about 41 000 frames (every fifth node also a paged site); every
+# 100 ticks x 100 intersections, about 44 000 frames (every fifth node also a paged site); every
 # E2E CRC is also checked in Python.
 # Then `python -m cantools decode` alone must decode every frame of that log and of two real runs.
 #

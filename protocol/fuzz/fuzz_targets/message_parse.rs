@@ -4,7 +4,9 @@
 
 use libfuzzer_sys::fuzz_target;
 use sotl_protocol::Message;
-use sotl_protocol::frames::{detector_counts, fault_report, lamp_state, loop_presence, status, sync};
+use sotl_protocol::frames::{
+    detector_counts, fault_report, lamp_state, loop_presence, site_detectors, site_lamp_state, status, sync,
+};
 use sotl_protocol_fuzz::{next_record, sealed};
 
 fuzz_target!(|input: &[u8]| {
@@ -18,6 +20,12 @@ fuzz_target!(|input: &[u8]| {
         let _ = detector_counts::Repr::parse(&frame);
         let _ = loop_presence::Repr::parse(&frame);
         let _ = status::Repr::parse(&frame);
+        if let Ok(page) = site_lamp_state::Repr::parse(&frame) {
+            assert_eq!(page.emit(), frame, "a site lamp page emits back to itself");
+        }
+        if let Ok(page) = site_detectors::Repr::parse(&frame) {
+            assert_eq!(page.emit(), frame, "a site detector page emits back to itself");
+        }
         match Message::parse(&frame) {
             Ok(m) => {
                 assert_eq!(m.emit(), frame, "a parsed frame emits back to itself");
