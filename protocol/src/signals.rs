@@ -8,6 +8,7 @@ use embedded_can::Frame;
 
 use crate::frames::detector_counts::Bank;
 use crate::frames::loop_presence::{LoopBits, LoopKind};
+use crate::frames::site_detectors::DETECTORS_PER_PAGE;
 use crate::message::Message;
 use crate::signal_group::Group;
 
@@ -300,10 +301,12 @@ impl Message {
                 f("CardFault", b(r.card_fault));
                 f("TickEcho", u64::from(r.tick.0));
                 let first = r.detector_of_slot(0);
-                for (slot, name) in SITE_DETECTOR_NAMES.iter().skip(first).take(16).enumerate() {
+                for (slot, name) in
+                    SITE_DETECTOR_NAMES.iter().skip(first).take(DETECTORS_PER_PAGE).enumerate()
+                {
                     f(name, u64::from((r.presence >> slot) & 1));
                 }
-                for (slot, name) in SITE_FAULT_NAMES.iter().skip(first).take(16).enumerate() {
+                for (slot, name) in SITE_FAULT_NAMES.iter().skip(first).take(DETECTORS_PER_PAGE).enumerate() {
                     f(name, u64::from((r.fault >> slot) & 1));
                 }
             }
@@ -474,6 +477,26 @@ mod dbc_tests {
         let get = |n: &str| sigs.iter().find(|(s, _)| s == n).unwrap().1;
         assert_eq!((get("AspectA"), get("Kappa"), get("Phase"), get("TickEcho")), (2.0, 41.0, 20.0, 4660.0));
         assert_eq!(get("Local"), 1.0);
+    }
+
+    #[test]
+    fn a_site_lamp_page_decodes_by_the_dbc_to_the_groups_of_its_page_only() {
+        use crate::SiteAspect::{Dark, FlashingDontWalk, Green, RedYellow, Walk};
+        use crate::frames::{page::Page, site_lamp_state};
+        let page = site_lamp_state::Repr {
+            node: Node::new(3).unwrap(),
+            page: Page::new(1).unwrap(),
+            last: true,
+            aspects: [Green, RedYellow, Walk, FlashingDontWalk, Dark, Dark, Dark, Dark],
+            ..Default::default()
+        };
+        let (sigs, _) = decode_by_dbc(dbc_cached(), &page.emit());
+        let get = |n: &str| sigs.iter().find(|(s, _)| s == n).map(|(_, v)| *v);
+        assert_eq!(
+            (get("Page"), get("Last"), get("Aspect8"), get("Aspect10")),
+            (Some(1.0), Some(1.0), Some(2.0), Some(7.0))
+        );
+        assert_eq!((get("Aspect7"), get("Aspect16")), (None, None), "only groups 8..=15 are on page 1");
     }
 
     proptest! {
