@@ -48,7 +48,7 @@ fn every_scenario_is_correct_on_the_native_node() {
         }
         results.push(r);
     }
-    assert!(results.len() >= 14, "{} scenarios", results.len());
+    assert!(results.len() >= 19, "{} scenarios", results.len());
     assert!(results.iter().any(|r| r.must_fail), "the suite holds a must-fail harness check");
     let list = verdicts::render(&results);
     assert!(list.contains("must-fail-wrong-switch\t*\texpected-fail\n"), "{list}");
@@ -70,6 +70,20 @@ fn two_runs_of_the_suite_give_identical_recordings() {
         assert_eq!(a, b, "{}", s.name);
         assert_eq!(evaluate(&s, &a), evaluate(&s, &b));
     }
+}
+
+#[test]
+fn the_in_process_clock_runs_on_across_the_u32_millisecond_wrap() {
+    let s = Scenario::load(&suite_files()[0]).unwrap();
+    let start = u64::from(u32::MAX) - 50;
+    let mut d = InProcess::starting_at(&s.node.config, start).unwrap();
+    let before = d.now();
+    let deadline = before + Duration::from_millis(200);
+    while d.now() < deadline {
+        let _ = d.recv(deadline - d.now()).unwrap();
+    }
+    assert!(d.now() >= deadline && d.now() < deadline + Duration::from_millis(5), "{:?}", d.now());
+    assert!(d.now() > Duration::from_millis(u64::from(u32::MAX)), "the clock wrapped: {:?}", d.now());
 }
 
 /// A device that swallows every frame and never answers.

@@ -8,6 +8,7 @@ use embedded_can::Frame;
 
 use crate::frames::detector_counts::Bank;
 use crate::frames::loop_presence::{LoopBits, LoopKind};
+use crate::frames::site_detectors::DETECTORS_PER_PAGE;
 use crate::message::Message;
 use crate::signal_group::Group;
 
@@ -50,9 +51,154 @@ const ZONE_NAMES: [(&str, &str, &str); 4] = [
 /// Aspect signal names by group.
 const ASPECT_NAMES: [&str; 4] = ["AspectA", "AspectB", "AspectC", "AspectD"];
 
+/// SiteLampState aspect signal names by site group index.
+const SITE_ASPECT_NAMES: [&str; 32] = [
+    "Aspect0", "Aspect1", "Aspect2", "Aspect3", "Aspect4", "Aspect5", "Aspect6", "Aspect7", "Aspect8",
+    "Aspect9", "Aspect10", "Aspect11", "Aspect12", "Aspect13", "Aspect14", "Aspect15", "Aspect16",
+    "Aspect17", "Aspect18", "Aspect19", "Aspect20", "Aspect21", "Aspect22", "Aspect23", "Aspect24",
+    "Aspect25", "Aspect26", "Aspect27", "Aspect28", "Aspect29", "Aspect30", "Aspect31",
+];
+
+/// SiteDetectors presence signal names by site detector index.
+const SITE_DETECTOR_NAMES: [&str; 64] = [
+    "Detector0",
+    "Detector1",
+    "Detector2",
+    "Detector3",
+    "Detector4",
+    "Detector5",
+    "Detector6",
+    "Detector7",
+    "Detector8",
+    "Detector9",
+    "Detector10",
+    "Detector11",
+    "Detector12",
+    "Detector13",
+    "Detector14",
+    "Detector15",
+    "Detector16",
+    "Detector17",
+    "Detector18",
+    "Detector19",
+    "Detector20",
+    "Detector21",
+    "Detector22",
+    "Detector23",
+    "Detector24",
+    "Detector25",
+    "Detector26",
+    "Detector27",
+    "Detector28",
+    "Detector29",
+    "Detector30",
+    "Detector31",
+    "Detector32",
+    "Detector33",
+    "Detector34",
+    "Detector35",
+    "Detector36",
+    "Detector37",
+    "Detector38",
+    "Detector39",
+    "Detector40",
+    "Detector41",
+    "Detector42",
+    "Detector43",
+    "Detector44",
+    "Detector45",
+    "Detector46",
+    "Detector47",
+    "Detector48",
+    "Detector49",
+    "Detector50",
+    "Detector51",
+    "Detector52",
+    "Detector53",
+    "Detector54",
+    "Detector55",
+    "Detector56",
+    "Detector57",
+    "Detector58",
+    "Detector59",
+    "Detector60",
+    "Detector61",
+    "Detector62",
+    "Detector63",
+];
+
+/// SiteDetectors fault signal names by site detector index.
+const SITE_FAULT_NAMES: [&str; 64] = [
+    "Detector0Fault",
+    "Detector1Fault",
+    "Detector2Fault",
+    "Detector3Fault",
+    "Detector4Fault",
+    "Detector5Fault",
+    "Detector6Fault",
+    "Detector7Fault",
+    "Detector8Fault",
+    "Detector9Fault",
+    "Detector10Fault",
+    "Detector11Fault",
+    "Detector12Fault",
+    "Detector13Fault",
+    "Detector14Fault",
+    "Detector15Fault",
+    "Detector16Fault",
+    "Detector17Fault",
+    "Detector18Fault",
+    "Detector19Fault",
+    "Detector20Fault",
+    "Detector21Fault",
+    "Detector22Fault",
+    "Detector23Fault",
+    "Detector24Fault",
+    "Detector25Fault",
+    "Detector26Fault",
+    "Detector27Fault",
+    "Detector28Fault",
+    "Detector29Fault",
+    "Detector30Fault",
+    "Detector31Fault",
+    "Detector32Fault",
+    "Detector33Fault",
+    "Detector34Fault",
+    "Detector35Fault",
+    "Detector36Fault",
+    "Detector37Fault",
+    "Detector38Fault",
+    "Detector39Fault",
+    "Detector40Fault",
+    "Detector41Fault",
+    "Detector42Fault",
+    "Detector43Fault",
+    "Detector44Fault",
+    "Detector45Fault",
+    "Detector46Fault",
+    "Detector47Fault",
+    "Detector48Fault",
+    "Detector49Fault",
+    "Detector50Fault",
+    "Detector51Fault",
+    "Detector52Fault",
+    "Detector53Fault",
+    "Detector54Fault",
+    "Detector55Fault",
+    "Detector56Fault",
+    "Detector57Fault",
+    "Detector58Fault",
+    "Detector59Fault",
+    "Detector60Fault",
+    "Detector61Fault",
+    "Detector62Fault",
+    "Detector63Fault",
+];
+
 impl Message {
     /// Calls `f(name, raw)` for every DBC signal this message's frame carries (for the
-    /// multiplexed DetectorCounts, those of its bank), in `sotl.dbc` order.
+    /// multiplexed DetectorCounts, those of its bank; for the paged site frames, those of the
+    /// page), in `sotl.dbc` order.
     pub fn for_each_signal(&self, mut f: impl FnMut(&'static str, u64)) {
         let b = |v: bool| u64::from(v);
         let counter = |f: &mut dyn FnMut(&'static str, u64), crc: u8, c: crate::AliveCounter| {
@@ -137,12 +283,40 @@ impl Message {
                 f("SequenceErrors", u64::from(r.sequence_errors));
                 f("Malformed", u64::from(r.malformed));
             }
+            Message::SiteLampState(r) => {
+                counter(&mut f, crc, r.counter);
+                f("Page", u64::from(r.page.get()));
+                f("Last", b(r.last));
+                f("FailSafe", b(r.fail_safe));
+                f("TickEcho", u64::from(r.tick.0));
+                let names = SITE_ASPECT_NAMES.iter().skip(r.group_of_slot(0));
+                for (name, aspect) in names.zip(r.aspects) {
+                    f(name, u64::from(aspect.code()));
+                }
+            }
+            Message::SiteDetectors(r) => {
+                counter(&mut f, crc, r.counter);
+                f("Page", u64::from(r.page.get()));
+                f("Last", b(r.last));
+                f("CardFault", b(r.card_fault));
+                f("TickEcho", u64::from(r.tick.0));
+                let first = r.detector_of_slot(0);
+                for (slot, name) in
+                    SITE_DETECTOR_NAMES.iter().skip(first).take(DETECTORS_PER_PAGE).enumerate()
+                {
+                    f(name, u64::from((r.presence >> slot) & 1));
+                }
+                for (slot, name) in SITE_FAULT_NAMES.iter().skip(first).take(DETECTORS_PER_PAGE).enumerate() {
+                    f(name, u64::from((r.fault >> slot) & 1));
+                }
+            }
         }
     }
 }
 
-/// `sotl.dbc` against the encoder: the DBC is parsed with `can-dbc`, emitted frames are decoded
-/// by the DBC's bit positions, factors, offsets and signedness, and must give the `Repr` values.
+/// `sotl.dbc` against the encoder: the DBC is parsed with `can-dbc`, emitted frames (of any node)
+/// are looked up by their exact id, as a stock tool does, decoded by the DBC's bit positions,
+/// factors, offsets and signedness, and must give the `Repr` values.
 #[cfg(test)]
 mod dbc_tests {
     use can_dbc::{ByteOrder, Dbc, MessageId, MultiplexIndicator, Signal, ValueType};
@@ -150,7 +324,7 @@ mod dbc_tests {
     use proptest::prelude::*;
 
     use crate::frames::strategies;
-    use crate::id::{FUNCTION_MASK, Function, Node};
+    use crate::id::{Function, Node};
     use crate::message::Message;
 
     const DBC: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/sotl.dbc"));
@@ -184,7 +358,7 @@ mod dbc_tests {
         let msg = dbc
             .messages
             .iter()
-            .find(|m| m.id == MessageId::Standard(id & FUNCTION_MASK))
+            .find(|m| m.id == MessageId::Standard(id))
             .unwrap_or_else(|| panic!("no DBC message for id {id:#x}"));
         assert_eq!(msg.size, frame.dlc() as u64);
         let data: [u8; 8] = frame.data().try_into().unwrap();
@@ -222,23 +396,46 @@ mod dbc_tests {
     }
 
     #[test]
-    fn test_messages_match_catalogue() {
-        let dbc = dbc();
-        assert_eq!(dbc.messages.len(), Function::ALL.len());
+    fn every_message_is_listed_at_every_node_it_can_come_from() {
+        let dbc = dbc_cached();
+        let at = |f: Function, node: u8| {
+            let id = f.id(Node::new(node).unwrap()).as_raw();
+            let found: std::vec::Vec<_> =
+                dbc.messages.iter().filter(|m| m.id == MessageId::Standard(id)).collect();
+            assert!(found.len() <= 1, "{id:#x} listed twice");
+            found.first().copied()
+        };
+        let mut listed = 0;
         for f in Function::ALL {
-            let msg = dbc
-                .messages
-                .iter()
-                .find(|m| m.id == MessageId::Standard(f.id(Node::MASTER).as_raw()))
-                .unwrap();
-            assert_eq!(msg.name, f.name());
-            assert_eq!(msg.size, u64::from(f.dlc()));
+            let base = at(f, 0).unwrap_or_else(|| panic!("{} at node 0", f.name()));
+            assert_eq!((base.name.as_str(), base.size), (f.name(), u64::from(f.dlc())));
+            listed += 1;
+            // The master's sync is node 0 only; every other function is node-addressed.
+            let copies = if f == Function::Sync { 0..=0 } else { 1..=Node::MAX.get() };
+            for node in copies.filter(|&n| n > 0) {
+                let m = at(f, node).unwrap_or_else(|| panic!("{} at node {node}", f.name()));
+                assert_eq!(m.name, format!("{}_{node}", f.name()));
+                assert_eq!(m.signals, base.signals, "{}: the same signals as node 0", m.name);
+                listed += 1;
+            }
         }
+        assert_eq!(dbc.messages.len(), listed, "no message outside the catalogue");
+    }
+
+    #[test]
+    fn the_shipped_dbc_is_the_catalogue_rendered_for_every_node() {
+        const CATALOGUE: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/catalogue.dbc"));
+        let mut rendered = String::new();
+        crate::dbc_every_node::write_every_node(CATALOGUE, &mut rendered).unwrap();
+        assert!(
+            rendered == DBC,
+            "protocol/sotl.dbc is stale: regenerate it with `cargo run -p sotl-protocol --example write_dbc`"
+        );
     }
 
     #[test]
     fn test_value_tables() {
-        let dbc = dbc();
+        let dbc = dbc_cached();
         let names = |id: u16, sig: &str| -> std::vec::Vec<(i64, String)> {
             let mut v: std::vec::Vec<_> = dbc
                 .value_descriptions_for_signal(MessageId::Standard(id), sig)
@@ -265,16 +462,41 @@ mod dbc_tests {
             assert_eq!(i64::from(c.code()), *id);
         }
         assert_eq!(names(0x280, "Mode").len(), 5);
+        let site_aspects: std::vec::Vec<_> =
+            crate::SiteAspect::ALL.iter().map(|a| (i64::from(a.code()), a.name().to_string())).collect();
+        for g in super::SITE_ASPECT_NAMES {
+            assert_eq!(names(0x300, g), site_aspects, "{g}");
+        }
     }
 
     #[test]
     fn test_static_vector() {
         // The lamp-state vector of frames::lamp_state's tests, decoded by the DBC alone.
         let f = crate::frames::test_util::raw(0x105, &[0x2e, 0x20, 0x02, 0x34, 0x12, 0x29, 0x40, 0x01]);
-        let (sigs, _) = decode_by_dbc(&dbc(), &f);
+        let (sigs, _) = decode_by_dbc(dbc_cached(), &f);
         let get = |n: &str| sigs.iter().find(|(s, _)| s == n).unwrap().1;
         assert_eq!((get("AspectA"), get("Kappa"), get("Phase"), get("TickEcho")), (2.0, 41.0, 20.0, 4660.0));
         assert_eq!(get("Local"), 1.0);
+    }
+
+    #[test]
+    fn a_site_lamp_page_decodes_by_the_dbc_to_the_groups_of_its_page_only() {
+        use crate::SiteAspect::{Dark, FlashingDontWalk, Green, RedYellow, Walk};
+        use crate::frames::{page::Page, site_lamp_state};
+        let page = site_lamp_state::Repr {
+            node: Node::new(3).unwrap(),
+            page: Page::new(1).unwrap(),
+            last: true,
+            aspects: [Green, RedYellow, Walk, FlashingDontWalk, Dark, Dark, Dark, Dark],
+            ..Default::default()
+        };
+        let (sigs, _) = decode_by_dbc(dbc_cached(), &page.emit());
+        let get = |n: &str| sigs.iter().find(|(s, _)| s == n).map(|(_, v)| *v);
+        assert_eq!(
+            (get("Page"), get("Last"), get("Aspect8"), get("Aspect10")),
+            (Some(1.0), Some(1.0), Some(2.0), Some(7.0))
+        );
+        assert_eq!((get("Aspect7"), get("Aspect16")), (None, None), "only groups 8..=15 are on page 1");
     }
 
     proptest! {

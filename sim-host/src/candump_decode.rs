@@ -1,8 +1,9 @@
 //! `sotl-sim candump-decode`: a candump `-L` log decoded with the DBC into readable lines.
 //!
 //! The DBC (`protocol/sotl.dbc`, built in; another with `--dbc`) is parsed with `can-dbc`, and
-//! every frame is decoded by the DBC alone: the message is looked up by `id & 0x780` (each
-//! message is listed once, at node 0; the node is `id & 0x7F`), each signal is read at its bit
+//! every frame is decoded by the DBC alone: the message is looked up by `id & 0x780` (its node-0
+//! entry, under the plain name; `sotl.dbc` also lists it at every node as `Name_N` for stock
+//! tools; the node is `id & 0x7F`), each signal is read at its bit
 //! position and width (Intel order, the only one the catalogue uses), scaled by its factor and
 //! offset, and named by its `VAL_` table; a multiplexed message shows the signals of its
 //! multiplexor's value. Lines that are no candump `-L` frame, unknown ids, remote and extended
@@ -27,6 +28,34 @@ use crate::error::SimError;
 
 /// The project's DBC, built in.
 pub const SOTL_DBC: &str = include_str!("../../protocol/sotl.dbc");
+
+/// A DBC this decoder cannot read; each variant names the message or signal at fault.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DbcError {
+    /// The text is no DBC (the `can-dbc` parser's error).
+    #[error("DBC: {0}")]
+    Parse(#[from] can_dbc::DbcError),
+    /// A message with a 29-bit id (the protocol has none).
+    #[error("DBC: message {0} has an extended id")]
+    ExtendedId(String),
+    /// A signal in Motorola byte order (the catalogue is Intel only).
+    #[error("DBC: {0} is Motorola order")]
+    Motorola(String),
+    /// A signal that is empty or does not lie within the 64 bits of a classic frame.
+    #[error("DBC: {signal} (start bit {start_bit}, {size} bits) lies outside 64 bits")]
+    OutsideFrame {
+        /// The signal.
+        signal: String,
+        /// Its start bit.
+        start_bit: u64,
+        /// Its width.
+        size: u64,
+    },
+    /// A signal that is both multiplexed and a multiplexor.
+    #[error("DBC: {0} uses extended multiplexing")]
+    ExtendedMultiplexing(String),
+}
 
 /// The id bits that select a message (function); the rest is the node.
 const FUNCTION_MASK: u16 = 0x780;
@@ -137,29 +166,34 @@ impl DbcDecoder {
     /// Parses DBC text.
     ///
     /// # Errors
-    /// [`SimError::Config`] when it does not parse, or uses what this decoder does not read
-    /// (Motorola byte order, extended multiplexing, extended ids, signals past 64 bits).
-    pub fn parse(text: &str) -> Result<DbcDecoder, SimError> {
-        let dbc = Dbc::try_from(text).map_err(|e| SimError::Config(format!("DBC: {e}")))?;
+    /// [`DbcError`] when it does not parse, or uses what this decoder does not read (Motorola
+    /// byte order, extended multiplexing, extended ids, signals past 64 bits, whatever their
+    /// start bit: `start_bit + size` is checked without wrapping).
+    pub fn parse(text: &str) -> Result<DbcDecoder, DbcError> {
+        let dbc = Dbc::try_from(text)?;
         let mut messages = Vec::new();
         for m in &dbc.messages {
             let MessageId::Standard(id) = m.id else {
-                return Err(SimError::Config(format!("DBC: message {} has an extended id", m.name)));
+                return Err(DbcError::ExtendedId(m.name.clone()));
             };
             let mut signals = Vec::new();
             for s in &m.signals {
                 if s.byte_order != ByteOrder::LittleEndian {
-                    return Err(SimError::Config(format!("DBC: {} is Motorola order", s.name)));
+                    return Err(DbcError::Motorola(s.name.clone()));
                 }
-                if s.size == 0 || s.size > 64 || s.start_bit + s.size > 64 {
-                    return Err(SimError::Config(format!("DBC: {} lies outside 64 bits", s.name)));
+                if s.size == 0 || s.start_bit.checked_add(s.size).is_none_or(|end| end > 64) {
+                    return Err(DbcError::OutsideFrame {
+                        signal: s.name.clone(),
+                        start_bit: s.start_bit,
+                        size: s.size,
+                    });
                 }
                 let mux = match s.multiplexer_indicator {
                     MultiplexIndicator::Plain => Mux::Plain,
                     MultiplexIndicator::Multiplexor => Mux::Switch,
                     MultiplexIndicator::MultiplexedSignal(v) => Mux::When(v),
                     MultiplexIndicator::MultiplexorAndMultiplexedSignal(_) => {
-                        return Err(SimError::Config(format!("DBC: {} uses extended multiplexing", s.name)));
+                        return Err(DbcError::ExtendedMultiplexing(s.name.clone()));
                     }
                 };
                 let values = dbc
@@ -193,6 +227,7 @@ impl DbcDecoder {
     /// Only if the built-in DBC were broken (a test proves it is not).
     pub fn sotl() -> Result<DbcDecoder, SimError> {
         DbcDecoder::parse(SOTL_DBC)
+            .map_err(|source| SimError::Dbc { path: PathBuf::from("protocol/sotl.dbc"), source })
     }
 
     /// Decodes `frame` by the DBC alone.
@@ -340,7 +375,8 @@ impl fmt::Display for DecodeSummary {
 /// in the `--expect` format to `expect`.
 ///
 /// # Errors
-/// [`SimError::Io`] when reading or writing fails.
+/// [`SimError::Io`] when reading or writing fails (a line that is not UTF-8 is no error: it
+/// is counted as a bad line).
 pub fn decode_log(
     dbc: &DbcDecoder,
     input: impl BufRead,
@@ -350,17 +386,32 @@ pub fn decode_log(
 ) -> Result<DecodeSummary, SimError> {
     let mut sum = DecodeSummary::default();
     let mut line_text = String::new();
-    for (n, line) in input.lines().enumerate() {
-        let line = line?;
-        let lineno = n + 1;
+    let mut input = input;
+    let mut bytes = Vec::new();
+    for lineno in 1.. {
+        bytes.clear();
+        if input.read_until(b'\n', &mut bytes)? == 0 {
+            break;
+        }
+        let Ok(line) = std::str::from_utf8(&bytes) else {
+            // One bad byte loses this line only: counted, shown escaped, and the log goes on.
+            sum.bad_lines += 1;
+            writeln!(
+                err,
+                "line {lineno}: not UTF-8: {}",
+                printable(String::from_utf8_lossy(&bytes).trim_end())
+            )?;
+            continue;
+        };
+        let line = line.trim_end_matches(['\n', '\r']);
         if line.trim().is_empty() {
             continue;
         }
-        let record = match sotl_bus::candump::parse_line::<CanFrame>(&line) {
+        let record = match sotl_bus::candump::parse_line::<CanFrame>(line) {
             Ok(r) => r,
             Err(e) => {
                 sum.bad_lines += 1;
-                writeln!(err, "line {lineno}: not a candump -L frame ({e}): {line}")?;
+                writeln!(err, "line {lineno}: not a candump -L frame ({e}): {}", printable(line))?;
                 continue;
             }
         };
@@ -414,25 +465,32 @@ pub fn decode_log(
     Ok(sum)
 }
 
+/// `s` with every control character (an escape sequence, a carriage return) written as its Rust
+/// escape, so a hostile log line cannot drive the terminal.
+fn printable(s: &str) -> String {
+    s.chars().map(|c| if c.is_control() { c.escape_debug().to_string() } else { c.to_string() }).collect()
+}
+
 /// `sotl-sim candump-decode`: returns the summary (the caller decides the exit status).
 ///
 /// # Errors
 /// [`SimError`] for an unreadable log or DBC, or a failed write.
 pub fn run_decode(args: &DecodeArgs) -> Result<DecodeSummary, SimError> {
     let dbc = match &args.dbc {
-        Some(p) => DbcDecoder::parse(&std::fs::read_to_string(p)?)?,
+        Some(p) => DbcDecoder::parse(&std::fs::read_to_string(p).map_err(SimError::file(p))?)
+            .map_err(|source| SimError::Dbc { path: p.clone(), source })?,
         None => DbcDecoder::sotl()?,
     };
     let input: Box<dyn BufRead> = if args.log.as_os_str() == "-" {
         Box::new(std::io::stdin().lock())
     } else {
-        Box::new(std::io::BufReader::new(std::fs::File::open(&args.log)?))
+        Box::new(std::io::BufReader::new(std::fs::File::open(&args.log).map_err(SimError::file(&args.log))?))
     };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut err = std::io::stderr().lock();
     let mut expect = match &args.expect_out {
-        Some(p) => Some(std::io::BufWriter::new(std::fs::File::create(p)?)),
+        Some(p) => Some((p, std::io::BufWriter::new(std::fs::File::create(p).map_err(SimError::file(p))?))),
         None => None,
     };
     let sum = decode_log(
@@ -440,113 +498,14 @@ pub fn run_decode(args: &DecodeArgs) -> Result<DecodeSummary, SimError> {
         input,
         if args.quiet { None } else { Some(&mut out) },
         &mut err,
-        expect.as_mut().map(|w| w as &mut dyn Write),
+        expect.as_mut().map(|(_, w)| w as &mut dyn Write),
     )?;
     out.flush()?;
-    if let Some(w) = expect.as_mut() {
-        w.flush()?;
+    if let Some((p, w)) = expect.as_mut() {
+        w.flush().map_err(SimError::file(p.as_path()))?;
     }
     Ok(sum)
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use sotl_protocol::frames::lamp_state;
-    use sotl_protocol::{AliveCounter, Aspect, Node, TickEcho, U12};
-
-    fn decode(text: &str) -> (DecodeSummary, String, String, String) {
-        let dbc = DbcDecoder::sotl().unwrap();
-        let (mut out, mut err, mut exp) = (Vec::new(), Vec::new(), Vec::new());
-        let sum = decode_log(&dbc, text.as_bytes(), Some(&mut out), &mut err, Some(&mut exp)).unwrap();
-        let s = |v: Vec<u8>| String::from_utf8(v).unwrap();
-        (sum, s(out), s(err), s(exp))
-    }
-
-    #[test]
-    fn a_lamp_state_reads_as_its_signals() {
-        let f = lamp_state::Repr {
-            node: Node::new(5).unwrap(),
-            counter: AliveCounter::ZERO,
-            aspects: [Aspect::Green, Aspect::Red, Aspect::Red, Aspect::Red],
-            tick: TickEcho(0x1234),
-            kappa: U12::new(41).unwrap(),
-            phase: U12::new(20).unwrap(),
-            fail_safe: false,
-            local: true,
-        }
-        .emit();
-        let line = format!("(1700000000.000001) vcan0 {}\n", sotl_bus::candump::format_frame(&f));
-        let (sum, out, err, exp) = decode(&line);
-        assert!(sum.clean(), "{sum} {err}");
-        assert_eq!(sum.frames, 1);
-        assert!(out.contains("105 LampState node=5 CRC="), "{out}");
-        assert!(out.contains("Local=1 AspectA=green AspectB=red"), "{out}");
-        assert!(out.contains("TickEcho=4660 Kappa=41 Phase=20"), "{out}");
-        assert!(
-            exp.starts_with("105#") && exp.contains(" LampState node=5 ") && exp.contains(" AspectA=2 "),
-            "{exp}"
-        );
-    }
-
-    #[test]
-    fn bad_lines_unknown_ids_lengths_and_crcs_are_reported() {
-        let log = "\
-(1.000000) vcan0 7FF#00
-(1.000001) vcan0 101#00
-garbage
-(1.000002) vcan0 12345678#00
-(1.000003) vcan0 101#R
-(1.000004) vcan0 101#0000000000000000
-";
-        let (sum, out, err, _) = decode(log);
-        assert_eq!(sum.frames, 5);
-        assert_eq!(sum.bad_lines, 1);
-        assert_eq!(sum.unknown, 3, "7FF, extended, remote: {err}");
-        assert_eq!(sum.bad_length, 1);
-        assert_eq!(sum.crc_mismatches, 1);
-        assert!(out.contains("E2E-CRC-MISMATCH"));
-        assert!(!sum.clean());
-    }
-
-    #[test]
-    fn the_multiplexed_detector_counts_show_their_bank_only() {
-        let f = sotl_protocol::frames::detector_counts::Repr {
-            node: Node::new(3).unwrap(),
-            counts: [
-                sotl_protocol::ZoneCounts::saturating(9, 2, 4),
-                sotl_protocol::ZoneCounts::saturating(1, 0, 0),
-            ],
-            ..Default::default()
-        }
-        .emit();
-        let (sum, out, err, _) =
-            decode(&format!("(2.000000) can0 {}\n", sotl_bus::candump::format_frame(&f)));
-        assert!(sum.clean(), "{err}");
-        assert!(out.contains("Bank=AB") && out.contains("A_Approaching=9 A_Near=2 A_Stopped=4"), "{out}");
-        assert!(!out.contains("C_Approaching"), "{out}");
-    }
-
-    #[test]
-    fn arbitrary_bytes_never_panic() {
-        let dbc = DbcDecoder::sotl().unwrap();
-        let mut x = 0x9E37_79B9_7F4A_7C15u64;
-        for _ in 0..20_000 {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            let id = embedded_can::StandardId::new((x & 0x7FF) as u16).unwrap();
-            let len = ((x >> 11) % 9) as usize;
-            let data = (x >> 16).to_le_bytes();
-            let f = CanFrame::new(id, &data[..len]).unwrap();
-            if let Ok(d) = dbc.decode(&f) {
-                let _ = d.to_string();
-                let _ = agrees_with_protocol(&f, &d);
-                if Message::parse(&f).is_ok() {
-                    assert_eq!(agrees_with_protocol(&f, &d), Ok(true), "{f:?}");
-                }
-            }
-        }
-        assert!(DbcDecoder::parse("not a dbc").is_err());
-    }
-}
+mod tests;

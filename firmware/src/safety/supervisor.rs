@@ -1,6 +1,7 @@
 //! The supervisor: a controller behind the start-up sequence and an independent conflict monitor.
 //!
-//! Modes: start-up flashing red → start-up all-red → running → (on a monitor trip) fail-safe,
+//! Modes: start-up flashing red → start-up all-red (after a flash at least the controller's
+//! all-red, and one tick) → running → (on a monitor trip) fail-safe,
 //! every head flashing red, latched until [`Supervisor::manual_reset`], after which the start-up
 //! sequence runs again. The monitor watches either the commanded lamps (simulation) or the lamps
 //! read back from the drivers (a board calls [`Supervisor::observe_readback`] every tick).

@@ -25,7 +25,10 @@ pub const LOCAL_TICK_MS: u32 = 100;
 #[derive(Debug)]
 pub struct InProcess {
     node: Box<Node>,
-    now_ms: u32,
+    /// Virtual time since the start, ms: a `u64` that never wraps, so that the harness's
+    /// deadlines always come; the node is handed its low 32 bits, the board's millisecond
+    /// counter, which wraps as on the board.
+    now_ms: u64,
     out: VecDeque<CanFrame>,
     /// Every lamp state the node handed to its outputs, in order.
     driven: Vec<Lamps>,
@@ -37,8 +40,13 @@ impl InProcess {
     /// # Errors
     /// [`DeviceError::Config`] when the node refuses the configuration.
     pub fn new(config: &NodeConfig) -> Result<InProcess, DeviceError> {
-        let node = Node::new(config).map_err(|e| DeviceError::Config(e.to_string()))?;
+        let node = Node::new(config)?;
         Ok(InProcess { node: Box::new(node), now_ms: 0, out: VecDeque::new(), driven: Vec::new() })
+    }
+
+    /// The node's clock: the board's `u32` millisecond counter (wrapping at 49.7 days).
+    fn node_now(&self) -> Millis {
+        Millis::new(self.now_ms as u32)
     }
 
     fn drain(&mut self) {
@@ -46,6 +54,17 @@ impl InProcess {
         while let Some(f) = self.node.poll_transmit() {
             self.out.push_back(f);
         }
+    }
+
+    /// A fresh node with `config` whose clock starts at `start_ms` of virtual time (to test
+    /// runs across the `u32` millisecond wrap).
+    ///
+    /// # Errors
+    /// [`DeviceError::Config`] when the node refuses the configuration.
+    pub fn starting_at(config: &NodeConfig, start_ms: u64) -> Result<InProcess, DeviceError> {
+        let mut d = InProcess::new(config)?;
+        d.now_ms = start_ms;
+        Ok(d)
     }
 
     /// The node (for tests).
@@ -68,13 +87,13 @@ impl Device for InProcess {
     }
 
     fn send(&mut self, frame: &CanFrame) -> Result<(), DeviceError> {
-        self.node.handle_frame(Millis::new(self.now_ms), frame);
+        self.node.handle_frame(self.node_now(), frame);
         self.drain();
         Ok(())
     }
 
     fn recv(&mut self, timeout: Duration) -> Result<Option<CanFrame>, DeviceError> {
-        let budget = u32::try_from(timeout.as_millis()).unwrap_or(u32::MAX);
+        let budget = u64::try_from(timeout.as_millis()).unwrap_or(u64::MAX);
         let mut waited = 0;
         loop {
             if let Some(f) = self.out.pop_front() {
@@ -83,10 +102,10 @@ impl Device for InProcess {
             if waited >= budget {
                 return Ok(None);
             }
-            self.now_ms = self.now_ms.wrapping_add(1);
+            self.now_ms += 1;
             waited += 1;
-            self.node.handle_timeout(Millis::new(self.now_ms));
-            if self.now_ms.is_multiple_of(LOCAL_TICK_MS) {
+            self.node.handle_timeout(self.node_now());
+            if self.now_ms.is_multiple_of(u64::from(LOCAL_TICK_MS)) {
                 self.node.handle_local_tick();
             }
             self.drain();
@@ -94,6 +113,6 @@ impl Device for InProcess {
     }
 
     fn now(&self) -> Duration {
-        Duration::from_millis(u64::from(self.now_ms))
+        Duration::from_millis(self.now_ms)
     }
 }

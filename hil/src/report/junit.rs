@@ -7,7 +7,16 @@ use std::fmt::Write as _;
 
 use super::{ScenarioResult, Verdict};
 
-/// XML text and attribute escaping.
+/// True for a character XML 1.0 allows in a document (`Char`: tab, newline, carriage return,
+/// U+0020..=U+D7FF, U+E000..=U+FFFD, U+10000 and up); U+FFFE, U+FFFF and the other controls are
+/// forbidden, even as character references.
+#[must_use]
+pub const fn xml_char(c: char) -> bool {
+    matches!(c, '\t' | '\n' | '\r' | '\u{20}'..='\u{D7FF}' | '\u{E000}'..='\u{FFFD}' | '\u{10000}'..)
+}
+
+/// XML text and attribute escaping; a character XML 1.0 forbids is written as the visible text
+/// `\u{XXXX}`, so the document stays well-formed and the report still shows it was there.
 #[must_use]
 pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
@@ -18,7 +27,9 @@ pub fn escape(s: &str) -> String {
             '>' => out.push_str("&gt;"),
             '"' => out.push_str("&quot;"),
             '\'' => out.push_str("&apos;"),
-            c if (c as u32) < 0x20 && !matches!(c, '\n' | '\t' | '\r') => {}
+            c if !xml_char(c) => {
+                let _ = write!(out, "\\u{{{:04X}}}", u32::from(c));
+            }
             c => out.push(c),
         }
     }
@@ -165,6 +176,23 @@ mod tests {
         assert!(x.contains("<failure message=\"d&lt;&amp;&gt;\""));
         assert!(x.contains("failed as intended: d&lt;&amp;&gt;"));
         assert!(x.contains("value=\"expected-fail\""));
+    }
+
+    #[test]
+    fn characters_xml_forbids_are_written_visibly_and_the_document_stays_well_formed() {
+        let e = escape("a\u{FFFE}b\u{FFFF}c\u{1}d\u{1b}e\tf\u{10000}");
+        assert_eq!(e, "a\\u{FFFE}b\\u{FFFF}c\\u{0001}d\\u{001B}e\tf\u{10000}");
+        assert!(e.chars().all(xml_char), "{e:?}");
+        let results = vec![ScenarioResult {
+            name: "n\u{FFFF}".into(),
+            description: String::new(),
+            must_fail: false,
+            outcomes: vec![o("x\u{FFFE}", false, false)],
+            error: Some("err\u{0}".into()),
+            duration: Duration::ZERO,
+        }];
+        let x = render("suite\u{FFFE}", "inproc", &results);
+        assert!(x.chars().all(xml_char), "{x:?}");
     }
 
     #[test]

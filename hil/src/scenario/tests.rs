@@ -353,3 +353,83 @@ proptest::proptest! {
         let _ = Scenario::from_toml(&text, "prop");
     }
 }
+
+/// A file with `top` before the `[node]` table (top-level keys) and `run` keys in `[run]`.
+fn parse_with(top: &str, run: &str) -> Result<Scenario, ScenarioError> {
+    let base = BASE.replace("ticks = 20", &format!("ticks = 20\n{run}"));
+    Scenario::from_toml(&format!("{top}\n{base}{EXPECT}"), "t")
+}
+
+#[test]
+fn a_tick_longer_than_a_minute_is_refused() {
+    for run in ["tick_ms = 4000000000", "tick_ms = 60001", "tick_ms = 0", "reply_timeout_ms = 4000000000"] {
+        match parse_with("", run) {
+            Err(ScenarioError::Invalid { what, why }) => {
+                assert_eq!(what, "[run]");
+                assert!(why.contains("60000") || why.contains("1..="), "{run}: {why}");
+            }
+            other => panic!("{run}: {other:?}"),
+        }
+    }
+    assert_eq!(parse_with("", "tick_ms = 60000").unwrap().run.tick_ms, MAX_TICK_MS);
+}
+
+#[test]
+fn an_empty_name_is_refused() {
+    for name in [r#"name = """#, r#"name = "   ""#] {
+        assert!(matches!(parse_with(name, ""), Err(ScenarioError::BadName { key: "name", .. })), "{name}");
+    }
+}
+
+#[test]
+fn names_with_characters_xml_forbids_or_control_characters_are_refused() {
+    for name in
+        [r#"name = "a\uFFFEb""#, r#"name = "a\uFFFF""#, r#"name = "esc\u001B[31m""#, r#"name = "bell\u0007""#]
+    {
+        assert!(matches!(parse_with(name, ""), Err(ScenarioError::BadName { key: "name", .. })), "{name}");
+    }
+    let bad_expect = format!("{BASE}[[expect]]\nkind = \"no-conflict\"\nname = \"x\\u0008\"\n");
+    assert!(matches!(
+        Scenario::from_toml(&bad_expect, "t"),
+        Err(ScenarioError::BadName { key: "expect.name", .. })
+    ));
+    assert_eq!(parse_with(r#"name = "fine name — é""#, "").unwrap().name, "fine name — é");
+}
+
+#[test]
+fn sync_orders_early_syncs_and_bank_cd_frames_reach_the_plan() {
+    let s = parse(
+        "[[fault]]\nkind = \"reset-sync\"\nat = [3]\n[[fault]]\nkind = \"flash-sync\"\nfrom = 5\nuntil = 7\n\
+         [[fault]]\nkind = \"early-sync\"\nat = [9]\n",
+    )
+    .unwrap();
+    assert!(s.plan[3].reset_sync && !s.plan[4].reset_sync);
+    assert!(s.plan[5].flash_sync && s.plan[6].flash_sync && !s.plan[7].flash_sync);
+    assert!(s.plan[9].early_sync && !s.plan[8].early_sync);
+    let counts = BASE.replace("\"presence\"", "\"counts\"");
+    let cd = format!("{counts}[[fault]]\nkind = \"bank-cd-frame\"\nfrom = 2\n{EXPECT}");
+    let s = Scenario::from_toml(&cd, "t").unwrap();
+    assert!(!s.plan[1].bank_cd_frame && s.plan[2].bank_cd_frame && s.plan[19].bank_cd_frame);
+}
+
+#[test]
+fn a_bank_cd_frame_needs_counts_and_an_early_sync_a_next_tick() {
+    let e = parse("[[fault]]\nkind = \"bank-cd-frame\"\nat = [2]\n").unwrap_err();
+    assert!(e.to_string().contains("counts"), "{e}");
+    let e = parse("[[fault]]\nkind = \"early-sync\"\nat = [19]\n").unwrap_err();
+    assert!(e.to_string().contains("before the last tick"), "{e}");
+}
+
+#[test]
+fn the_lamp_hole_scenarios_parse() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let files = ["reset-during-green", "syncs-faster-than-steps", "bank-cd-first", "leaving-flash"];
+    for path in files.map(|f| dir.join(f).with_extension("toml")) {
+        let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            s.expectations
+                .iter()
+                .any(|e| matches!(e.check, Check::LampSequence { .. } | Check::Served { .. }))
+        );
+    }
+}

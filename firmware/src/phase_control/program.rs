@@ -1,0 +1,210 @@
+//! [`PhaseProgram`]: a validated site reduced to what the phase signal timing runs, in ticks:
+//! each group's sequence times, the intergreen matrix, the forbidden pairs and the phases.
+
+use heapless::Vec;
+
+use crate::site::{
+    Capacity, Conflict, GroupId, GroupKind, GroupSet, Intersection, Millis, PhaseId, PhaseOrder, SiteError,
+    TimeItem,
+};
+use crate::time::Ticks;
+
+/// One group's sequence times in ticks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct GroupTimes {
+    /// True for a pedestrian group (walk, flashing don't-walk, don't-walk).
+    pub pedestrian: bool,
+    /// The clearance after every go: the yellow, or the flashing don't-walk (at least 1).
+    pub clearance: Ticks,
+    /// Red-yellow before every green (0: none; always 0 for a pedestrian group).
+    pub red_yellow: Ticks,
+    /// The shortest walk of a pedestrian group (0 for a vehicle group).
+    pub walk: Ticks,
+}
+
+/// One phase in ticks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct PhaseTimes {
+    /// The groups green in this phase.
+    pub groups: GroupSet,
+    /// Minimum green (at least 1 tick).
+    pub min_green: Ticks,
+    /// Maximum green once another phase has demand; `None`: the controller's
+    /// [`crate::Params::max_green`], if any.
+    pub max_green: Option<Ticks>,
+}
+
+/// The tables the phase signal timing keeps, for up to `G` groups and `P` phases.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PhaseProgram<const G: usize = 32, const P: usize = 16> {
+    groups: Vec<GroupTimes, G>,
+    /// Ticks from the end of row `i`'s go to the start of column `j`'s (0: none required).
+    intergreen: [[u16; G]; G],
+    /// The groups each group may never show a go or clearance together with.
+    forbidden: [GroupSet; G],
+    phases: Vec<PhaseTimes, P>,
+    order: PhaseOrder,
+}
+
+impl<const G: usize, const P: usize> PhaseProgram<G, P> {
+    /// Validates `site` and converts its times to ticks of its tick length.
+    ///
+    /// # Errors
+    /// The first [`SiteError`] of [`Intersection::validate`], or a phase time off the tick.
+    pub fn from_site<const L: usize>(site: &Intersection<G, P, L>) -> Result<PhaseProgram<G, P>, SiteError> {
+        site.validate()?;
+        let tick = site.tick();
+        let ticks = |time: Millis, item: TimeItem| tick.ticks(time).ok_or(SiteError::TimeNotOnTick(item));
+        let mut groups = Vec::new();
+        let mut intergreen = [[0u16; G]; G];
+        let mut forbidden = [GroupSet::EMPTY; G];
+        for (i, (g, (row, forbidden))) in
+            site.groups().iter().zip(intergreen.iter_mut().zip(forbidden.iter_mut())).enumerate()
+        {
+            let id = group(i);
+            let times = match g.kind {
+                GroupKind::Vehicle(v) => GroupTimes {
+                    pedestrian: false,
+                    clearance: ticks(v.yellow, TimeItem::Yellow(id))?,
+                    red_yellow: ticks(v.red_yellow.unwrap_or(Millis::ZERO), TimeItem::RedYellow(id))?,
+                    walk: Ticks::ZERO,
+                },
+                GroupKind::Pedestrian(p) => GroupTimes {
+                    pedestrian: true,
+                    clearance: ticks(p.flashing_dont_walk, TimeItem::FlashingDontWalk(id))?,
+                    red_yellow: Ticks::ZERO,
+                    walk: ticks(p.walk, TimeItem::Walk(id))?,
+                },
+            };
+            let times = GroupTimes { clearance: Ticks(times.clearance.get().max(1)), ..times };
+            groups.push(times).map_err(|_| SiteError::CapacityExceeded(Capacity::Groups))?;
+            for (j, cell) in row.iter_mut().enumerate().take(site.groups().len()) {
+                let to = group(j);
+                if site.conflict(id, to) == Some(Conflict::Forbidden) {
+                    *forbidden = forbidden.with(to).ok_or(SiteError::UnknownGroup(to))?;
+                }
+                if let Some(time) = site.intergreen(id, to) {
+                    let t = ticks(time, TimeItem::Intergreen(id, to))?;
+                    // At most 65 534 ms, so at most 65 534 ticks of at least 1 ms.
+                    *cell = u16::try_from(t.get())
+                        .map_err(|_| SiteError::TimeOutOfRange(TimeItem::Intergreen(id, to)))?;
+                }
+            }
+        }
+        let mut phases = Vec::new();
+        for (p, phase) in site.phases().iter().enumerate() {
+            let id = PhaseId(u8::try_from(p).unwrap_or(u8::MAX));
+            let min_green =
+                tick.ticks(phase.min_green).ok_or(SiteError::TimeNotOnTick(TimeItem::MinGreen(id)))?;
+            let max_green = match phase.max_green {
+                Some(max) => Some(tick.ticks(max).ok_or(SiteError::TimeNotOnTick(TimeItem::MaxGreen(id)))?),
+                None => None,
+            };
+            let times =
+                PhaseTimes { groups: phase.groups, min_green: Ticks(min_green.get().max(1)), max_green };
+            phases.push(times).map_err(|_| SiteError::CapacityExceeded(Capacity::Phases))?;
+        }
+        Ok(PhaseProgram { groups, intergreen, forbidden, phases, order: site.order() })
+    }
+
+    /// The groups' times, in group order.
+    #[must_use]
+    pub fn groups(&self) -> &[GroupTimes] {
+        &self.groups
+    }
+
+    /// The phases, in list order.
+    #[must_use]
+    pub fn phases(&self) -> &[PhaseTimes] {
+        &self.phases
+    }
+
+    /// One phase, `None` beyond the list.
+    #[must_use]
+    pub fn phase(&self, id: PhaseId) -> Option<&PhaseTimes> {
+        self.phases.get(id.index())
+    }
+
+    /// The number of phases (at least 1 for a validated site).
+    #[must_use]
+    pub fn phase_count(&self) -> usize {
+        self.phases.len()
+    }
+
+    /// The site's order policy (read by the sotl family and cut-off).
+    #[must_use]
+    pub const fn order(&self) -> PhaseOrder {
+        self.order
+    }
+
+    /// The intergreen from the end of `from`'s go to the start of `to`'s (0: none required).
+    #[must_use]
+    pub fn intergreen(&self, from: GroupId, to: GroupId) -> Ticks {
+        Ticks(u32::from(
+            self.intergreen.get(from.index()).and_then(|r| r.get(to.index())).copied().unwrap_or(0),
+        ))
+    }
+
+    /// The groups `group` may never show a go or clearance together with.
+    #[must_use]
+    pub fn forbidden_with(&self, group: GroupId) -> GroupSet {
+        self.forbidden.get(group.index()).copied().unwrap_or(GroupSet::EMPTY)
+    }
+
+    /// The phase after `phase` in list order, round and round.
+    #[must_use]
+    pub fn following(&self, phase: PhaseId) -> PhaseId {
+        let n = self.phases.len().max(1);
+        PhaseId(u8::try_from((phase.index() + 1) % n).unwrap_or(0))
+    }
+
+    /// The ticks from a change request out of `from` to the first tick `to` is fully green when
+    /// nothing but this change's own intergreens holds it: for each entering group, the longest
+    /// intergreen from a leaving group, a forbidden leaving group's clearance plus its own
+    /// red-yellow, or one tick plus its red-yellow, whichever is longest.
+    #[must_use]
+    pub fn transition(&self, from: PhaseId, to: PhaseId) -> Ticks {
+        let (Some(a), Some(b)) = (self.phase(from), self.phase(to)) else { return Ticks(1) };
+        let leaving = minus(a.groups, b.groups);
+        let entering = minus(b.groups, a.groups);
+        let mut longest = 1;
+        for j in entering.iter() {
+            let ry = self.groups.get(j.index()).map_or(0, |g| g.red_yellow.get());
+            let mut need = ry.saturating_add(1);
+            for i in leaving.iter() {
+                need = need.max(self.intergreen(i, j).get());
+                if self.forbidden_with(j).contains(i) {
+                    // A red-yellow waits for a forbidden group's clearance to end.
+                    let clearance = self.groups.get(i.index()).map_or(0, |g| g.clearance.get());
+                    need = need.max(clearance.saturating_add(ry));
+                }
+            }
+            longest = longest.max(need);
+        }
+        Ticks(longest)
+    }
+
+    /// The shortest time phase `phase` must rest green before a change to `next`: its minimum
+    /// green, and the walk of each pedestrian group that leaves.
+    #[must_use]
+    pub fn shortest_green(&self, phase: PhaseId, next: PhaseId) -> Ticks {
+        let (Some(a), Some(b)) = (self.phase(phase), self.phase(next)) else { return Ticks(1) };
+        let mut shortest = a.min_green.get();
+        for g in minus(a.groups, b.groups).iter() {
+            shortest = shortest.max(self.groups.get(g.index()).map_or(0, |t| t.walk.get()));
+        }
+        Ticks(shortest)
+    }
+}
+
+/// The groups of `a` that are not in `b`.
+#[must_use]
+pub const fn minus(a: GroupSet, b: GroupSet) -> GroupSet {
+    GroupSet::from_bits(a.bits() & !b.bits())
+}
+
+fn group(i: usize) -> GroupId {
+    GroupId(u8::try_from(i).unwrap_or(u8::MAX))
+}
