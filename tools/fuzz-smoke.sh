@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Fuzz smoke run: every cargo-fuzz target of sotl-protocol for SECONDS seconds each (default 30),
-# starting from the committed seed corpus. Exits non-zero when a target crashes (the input is
-# left in protocol/fuzz/artifacts/<target>/).
+# Fuzz smoke run: every cargo-fuzz target of the fuzz packages (protocol/fuzz: the decoder, the
+# E2E receiver, the SLCAN decoder; firmware/node/fuzz: the node fed frame sequences) for SECONDS
+# seconds each (default 30), starting from the committed seed corpus. Exits non-zero when a target
+# crashes (the input is left in <package>/artifacts/<target>/).
 #
-#   protocol/fuzz/smoke.sh 30
+#   tools/fuzz-smoke.sh 30
 #
 # Needs the nightly toolchain (cargo +nightly) and cargo-fuzz; installs cargo-fuzz with cargo install
 # when it is missing. New inputs found go to a scratch corpus under the fuzz target dir, so the
@@ -12,33 +13,36 @@ set -euo pipefail
 
 secs="${1:-30}"
 case "$secs" in '' | *[!0-9]*) echo "usage: $0 SECONDS" >&2; exit 2 ;; esac
-here="$(cd "$(dirname "$0")" && pwd)"
-cd "$here"
+root="$(cd "$(dirname "$0")/.." && pwd)"
 
 if ! cargo +nightly --version >/dev/null 2>&1; then
-    echo "smoke.sh: FAIL: no nightly toolchain (cargo +nightly); cargo-fuzz needs it" >&2
+    echo "fuzz-smoke.sh: FAIL: no nightly toolchain (cargo +nightly); cargo-fuzz needs it" >&2
     exit 1
 fi
 if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
-    echo "smoke.sh: installing cargo-fuzz (cargo install)" >&2
+    echo "fuzz-smoke.sh: installing cargo-fuzz (cargo install)" >&2
     cargo +nightly install cargo-fuzz --locked
 fi
 
-target_dir="${CARGO_TARGET_DIR:-$here/target}"
-scratch="$target_dir/fuzz-scratch"
 status=0
-for t in $(cargo +nightly fuzz list); do
-    mkdir -p "$scratch/$t" "$here/artifacts/$t"
-    echo "== fuzz $t for ${secs}s" >&2
-    start=$(date +%s)
-    if cargo +nightly fuzz run --target-dir "$target_dir" "$t" "$scratch/$t" "$here/corpus/$t" -- \
-        -max_total_time="$secs" -rss_limit_mb=2048 -print_final_stats=1 2>"$scratch/$t.log"; then
-        runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$scratch/$t.log" | grep -o '[0-9]*$' || echo '?')
-        echo "== fuzz $t: ok, $runs runs in $(( $(date +%s) - start ))s (build included)" >&2
-    else
-        status=1
-        echo "== fuzz $t: FAILED (log: $scratch/$t.log)" >&2
-        tail -n 40 "$scratch/$t.log" >&2
-    fi
+for package in protocol/fuzz firmware/node/fuzz; do
+    here="$root/$package"
+    cd "$here"
+    target_dir="${CARGO_TARGET_DIR:-$here/target}"
+    scratch="$target_dir/fuzz-scratch"
+    for t in $(cargo +nightly fuzz list); do
+        mkdir -p "$scratch/$t" "$here/artifacts/$t"
+        echo "== fuzz $t ($package) for ${secs}s" >&2
+        start=$(date +%s)
+        if cargo +nightly fuzz run --target-dir "$target_dir" "$t" "$scratch/$t" "$here/corpus/$t" -- \
+            -max_total_time="$secs" -rss_limit_mb=2048 -print_final_stats=1 2>"$scratch/$t.log"; then
+            runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$scratch/$t.log" | grep -o '[0-9]*$' || echo '?')
+            echo "== fuzz $t: ok, $runs runs in $(( $(date +%s) - start ))s (build included)" >&2
+        else
+            status=1
+            echo "== fuzz $t: FAILED (log: $scratch/$t.log)" >&2
+            tail -n 40 "$scratch/$t.log" >&2
+        fi
+    done
 done
 exit "$status"

@@ -90,7 +90,7 @@ vcan_vm() {
 
 fuzz_smoke() {
   # every cargo-fuzz target for a fixed time, from the committed seed corpus (nightly toolchain)
-  bash protocol/fuzz/smoke.sh "${SOTL_FUZZ_SECONDS:-15}"
+  bash tools/fuzz-smoke.sh "${SOTL_FUZZ_SECONDS:-15}"
 }
 
 tier "setup (toolchain targets, Debian packages)" setup

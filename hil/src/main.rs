@@ -112,7 +112,7 @@ fn serve(device: &DeviceSpec, args: &[String]) -> Result<bool> {
     let DeviceSpec::SocketCan(iface) = device else {
         anyhow::bail!("serve runs on socketcan:IFACE only");
     };
-    let config = sotl_board_node::args::parse(args.iter().map(String::as_str))
+    let config = sotl_firmware_node::args::parse(args.iter().map(String::as_str))
         .map_err(|(i, e)| anyhow::anyhow!("argument {:?}: {e}", args.get(i).map_or("", String::as_str)))?;
     let mut link = SocketCanLink::open(iface)?;
     if let Some(ready) = std::env::var_os("SOTL_HIL_READY") {

@@ -6,8 +6,8 @@
 
 use std::time::Duration;
 
-use sotl_board_node::node::{Node, NodeConfig};
 use sotl_firmware::PerGroup;
+use sotl_firmware_node::node::{Node, NodeConfig};
 
 use crate::device::DeviceError;
 use crate::device::inproc::LOCAL_TICK_MS;

@@ -56,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          /// The crystal's frequency, Hz.\n\
          pub const HSE_HZ: u32 = {hse_hz};\n\
          /// Where the detector data comes from.\n\
-         pub const DETECTORS: sotl_board_node::node::DetectorSource = sotl_board_node::node::DetectorSource::{detectors};\n"
+         pub const DETECTORS: sotl_firmware_node::node::DetectorSource = sotl_firmware_node::node::DetectorSource::{detectors};\n"
     );
     fs::write(out.join("config.rs"), config)?;
     Ok(())

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the seed corpus of the node_frames fuzz target (corpus/node_frames/).
 
-    python3 protocol/fuzz/node_seeds.py
+    python3 firmware/node/fuzz/node_seeds.py
 
 Each seed: 4 configuration bytes, then operations (see fuzz_targets/node_frames.rs): op byte
 0 + a frame record (u32 LE header: id, bit 29 seal = the target writes a valid CRC; DLC byte;

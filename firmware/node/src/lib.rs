@@ -1,4 +1,4 @@
-//! # sotl-board-node: what every sotl board runs
+//! # sotl-firmware-node: what every sotl board runs
 //!
 //! Board-independent, `no_std`, no heap, sans-IO: the boards own pins, timers and the bus, and
 //! hand this crate loop samples, received frames and the time.

@@ -6,7 +6,7 @@
 //!
 //! The story: open the channel like an SLCAN adapter (`S6`, `O`, each answered by the adapter's
 //! OK); one corrupted sync (must be ignored); then lock-step over the sotl-request scenario of
-//! `sotl_board_node::scenario` (sync, loop presence, wait for the node's lamp state of that tick)
+//! `sotl_firmware_node::scenario` (sync, loop presence, wait for the node's lamp state of that tick)
 //! for 30 ticks, the last sync carrying `end`. Checks: one lamp-state frame per tick, for the
 //! right node and tick, whose lamp changes are exactly the scenario's (A yellow on tick 12, B green
 //! on tick 13); a status frame every 10 ticks, reporting the corrupted frame as one CRC error.
@@ -18,8 +18,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail, ensure};
 use embedded_can::Frame;
-use sotl_board_node::node::bits_of;
-use sotl_board_node::scenario::SOTL_REQUEST;
+use sotl_firmware_node::node::bits_of;
+use sotl_firmware_node::scenario::SOTL_REQUEST;
 use sotl_protocol::frames::{loop_presence, sync};
 use sotl_protocol::slcan::{self, Command, Decoder, Item};
 use sotl_protocol::{AliveCounter, CanFrame, Group, Message, Node, TickEcho};

@@ -1,4 +1,4 @@
-//! The in-process device: the native node of `sotl-board-node` called directly with frames, no
+//! The in-process device: the native node of `sotl-firmware-node` called directly with frames, no
 //! bus, on a virtual millisecond clock.
 //!
 //! It runs the node the way the emulated board's main loop does (`firmware/boards/mps2-an386/
@@ -11,8 +11,8 @@
 use std::collections::VecDeque;
 use std::time::Duration;
 
-use sotl_board_node::node::{Node, NodeConfig};
 use sotl_firmware::PerGroup;
+use sotl_firmware_node::node::{Node, NodeConfig};
 use sotl_protocol::CanFrame;
 
 use super::{Device, DeviceError};
@@ -53,7 +53,7 @@ impl InProcess {
 
 impl Device for InProcess {
     fn describe(&self) -> String {
-        "in-process native node (sotl-board-node, virtual time)".to_owned()
+        "in-process native node (sotl-firmware-node, virtual time)".to_owned()
     }
 
     fn send(&mut self, frame: &CanFrame) -> Result<(), DeviceError> {

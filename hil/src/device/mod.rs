@@ -2,7 +2,7 @@
 //!
 //! | adapter | `--device` | what it talks to |
 //! |---|---|---|
-//! | [`inproc::InProcess`] | `inproc` | the native node (`sotl-board-node`) called directly, on virtual time |
+//! | [`inproc::InProcess`] | `inproc` | the native node (`sotl-firmware-node`) called directly, on virtual time |
 //! | [`slcan::Slcan`] | `slcan:PATH` | SLCAN over a unix socket (the emulated board under QEMU) or a serial device (a real board through a USB-SLCAN adapter) |
 //! | [`socketcan::SocketCanDevice`] | `socketcan:IFACE` | a SocketCAN interface (a real board through a USB-CAN adapter, a `sotl-node` on vcan0) |
 

@@ -115,9 +115,9 @@ pub(crate) mod tests {
     //! The node on the in-process virtual bus of `sotl-bus`, as a [`CanLink`] test double.
 
     use super::*;
-    use sotl_board_node::node::{Node, NodeConfig};
     use sotl_bus::{BusConfig, EndpointConfig, SharedBus, SharedEndpoint};
     use sotl_firmware::PerGroup;
+    use sotl_firmware_node::node::{Node, NodeConfig};
 
     /// The harness's endpoint of a virtual bus whose other endpoint is a native node, stepped
     /// whenever the harness waits; virtual time in milliseconds as in the in-process device.

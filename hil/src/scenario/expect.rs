@@ -2,8 +2,8 @@
 
 use std::ops::Range;
 
-use sotl_board_node::node::NodeConfig;
 use sotl_firmware::Method;
+use sotl_firmware_node::node::NodeConfig;
 use sotl_protocol::{Aspect, FaultCode, FaultFlags, Group, Mode};
 
 use super::error::ScenarioError;

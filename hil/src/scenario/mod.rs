@@ -14,8 +14,8 @@ pub mod span;
 
 use std::path::Path;
 
-use sotl_board_node::node::{DetectorSource, Node, NodeConfig};
 use sotl_firmware::Method;
+use sotl_firmware_node::node::{DetectorSource, Node, NodeConfig};
 use sotl_protocol::{Group, LoopBits, LoopKind, Node as NodeId, ZoneCounts};
 
 pub use error::ScenarioError;
@@ -44,7 +44,7 @@ pub struct NodeSpec {
     pub method: Method,
     /// Its detector input.
     pub input: Input,
-    /// The `key=value` arguments of `sotl_board_node::args` that configure it: what a board is
+    /// The `key=value` arguments of `sotl_firmware_node::args` that configure it: what a board is
     /// booted with, and what the in-process node is built from.
     pub args: Vec<String>,
     /// The configuration those arguments give.
@@ -171,7 +171,7 @@ fn node_spec(n: &file::NodeTable) -> Result<NodeSpec, ScenarioError> {
         why: format!("id {} is not a node address 1..=127", n.id),
     })?;
     let args = node_args(n, what)?;
-    let config = sotl_board_node::args::parse(args.iter().map(String::as_str)).map_err(|(i, e)| {
+    let config = sotl_firmware_node::args::parse(args.iter().map(String::as_str)).map_err(|(i, e)| {
         ScenarioError::Config(format!("{}: {e}", args.get(i).map_or("?", String::as_str)))
     })?;
     Node::new(&config).map_err(|e| ScenarioError::Config(e.to_string()))?;

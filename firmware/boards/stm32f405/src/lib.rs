@@ -1,4 +1,4 @@
-//! # sotl-board-stm32f4: the signal controller on an STM32F405RG board
+//! # sotl-board-stm32f405: the signal controller on an STM32F405RG board
 //!
 //! Board support for a real cabinet controller: lamp outputs and loop-detector inputs on GPIO,
 //! the sotl protocol on bxCAN1 at 500 kbit/s, a hardware-timer control tick, an independent
@@ -12,7 +12,7 @@
 //! - [`watchdog`]: the IWDG, fed only after a control tick completed on time.
 //! - [`fault`]: HardFault reports over defmt and resets; panics fault into it.
 //!
-//! The control logic itself is board-independent: `sotl_board_node`.
+//! The control logic itself is board-independent: `sotl_firmware_node`.
 #![no_std]
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs, clippy::undocumented_unsafe_blocks)]

@@ -17,8 +17,8 @@
 //! Read-back inputs have pull-ups and read active-low too (an optocoupler across the lamp
 //! conducts while the lamp is energized).
 
-use sotl_board_node::loop_inputs::{ApproachInputs, LoopInputs, Polarity};
-use sotl_board_node::signal_head::SignalHead;
+use sotl_firmware_node::loop_inputs::{ApproachInputs, LoopInputs, Polarity};
+use sotl_firmware_node::signal_head::SignalHead;
 use stm32f4xx_hal::gpio::{self, AnyPin, Input, Output, PushPull};
 use stm32f4xx_hal::pac::{GPIOA, GPIOB, GPIOC};
 use stm32f4xx_hal::prelude::*;

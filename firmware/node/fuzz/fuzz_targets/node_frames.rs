@@ -1,4 +1,4 @@
-//! The controller node (`sotl-board-node`: what every board runs) fed arbitrary frame sequences
+//! The controller node (`sotl-firmware-node`: what every board runs) fed arbitrary frame sequences
 //! interleaved with clock steps, timeouts, local ticks and lamp read-back: it never panics, the
 //! lamps it returns and the lamp frames it sends never show two conflicting groups permissive
 //! (green or yellow) at once, a node in fail-safe drives flashing red, and every frame it sends
@@ -12,8 +12,8 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use sotl_board_node::control::CoreConfig;
-use sotl_board_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
+use sotl_firmware_node::control::CoreConfig;
+use sotl_firmware_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
 use sotl_firmware::safety::supervisor::{MonitorSource, SupervisorMode};
 use sotl_firmware::safety::{LampReading, MonitorConfig, StartupSequence};

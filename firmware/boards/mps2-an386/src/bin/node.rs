@@ -1,7 +1,7 @@
 //! A sotl controller node on the emulated board: the sotl protocol in SLCAN framing over UART0.
 //!
 //! Lock-step: each tick is triggered by the master's sync frame (and stepped when this node's
-//! detector frame for that tick arrives, see `sotl_board_node::node`); SysTick serves only the
+//! detector frame for that tick arrives, see `sotl_firmware_node::node`); SysTick serves only the
 //! timeouts, the local-mode tick (100 ms) after the master is lost, and nothing else, so a
 //! lock-step run's frames depend on the received frames alone.
 //!
@@ -17,7 +17,7 @@
 
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
 use sotl_board_mps2_an386::{clock, node_args, uart};
-use sotl_board_node::node::Node;
+use sotl_firmware_node::node::Node;
 use sotl_firmware::{Lamps, PerGroup};
 use sotl_protocol::slcan::{self, Decoder, Item};
 

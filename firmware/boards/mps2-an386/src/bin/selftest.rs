@@ -1,5 +1,5 @@
 //! On-target selftest: the controller through every scripted detector timeline of
-//! `sotl_board_node::scenario`, checked tick by tick; exits 0 when all pass, 1 otherwise.
+//! `sotl_firmware_node::scenario`, checked tick by tick; exits 0 when all pass, 1 otherwise.
 //!
 //! `cargo run --release --bin selftest` (QEMU through tools/qemu-run.sh), or tools/qemu-board.sh.
 //! Two arguments test the test itself: `wrong-expectation` adds a scenario whose expected
@@ -10,7 +10,7 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use sotl_board_mps2_an386::exit::{ExitCode, exit, exit_with};
-use sotl_board_node::scenario::{self, Scenario};
+use sotl_firmware_node::scenario::{self, Scenario};
 use sotl_firmware::Aspect::{Green as G, Red as R, Yellow as Y};
 
 /// sotl-request with its switch expected one tick early: must be reported as failed.
