@@ -3,7 +3,7 @@
 //!
 //! | `--bus` | controller side |
 //! |---|---|
-//! | `virtual` (default; also `--bus` alone) | [`BusControl`] on the in-process [`VirtualLink`]: every intersection's `sotl-board-node` node in this process, behind the virtual CAN bus |
+//! | `virtual` (default; also `--bus` alone) | [`BusControl`] on the in-process [`VirtualLink`]: every intersection's `sotl-firmware-node` node in this process, behind the virtual CAN bus |
 //! | `direct` | [`crate::LocalControl`]: in-process calls, the fast path (what `sweep` uses) |
 //! | `socketcan:IFACE` | [`BusControl`] on a SocketCAN interface; the nodes are `sotl-node` processes, started with `--spawn-nodes N` or already running |
 //!
@@ -14,18 +14,19 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant as WallClock};
 
 use clap::Args;
+use sotl_grid::config::{Detectors, RunConfig};
+use sotl_grid::layout::Layout;
+use sotl_grid::paper_params::paper_params;
+use sotl_grid::seed::mix64;
+use sotl_node::bus_control::{Borrowed, BusControl, BusControlConfig, BusStats, check_counts_fit};
+use sotl_node::bus_link::{HandOverLink, SocketCanLink, VirtualLink, VirtualOptions};
+use sotl_node::node_host::{HostStats, NodeHost, NodeOptions};
+use sotl_node::node_restart::NodeRestart;
+use sotl_node::node_spec::{ControlSpec, node_of};
 use sotl_protocol::RxStats;
 
-use crate::bus_control::{Borrowed, BusControl, BusControlConfig, BusStats, check_counts_fit};
-use crate::bus_link::{HandOverLink, SocketCanLink, VirtualLink, VirtualOptions};
-use crate::config::{Detectors, RunConfig};
 use crate::error::SimError;
-use crate::layout::Layout;
-use crate::node_host::{HostStats, NodeHost, NodeOptions};
-use crate::node_restart::NodeRestart;
-use crate::node_spec::{ControlSpec, node_of};
 use crate::run::{RunOutput, run, run_with};
-use crate::seed::mix64;
 
 /// Where the controllers are.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -302,7 +303,7 @@ pub fn run_virtual(
         master,
         host: Some(link.host_stats()),
         node_rx: Some(link.hosts().fold(RxStats::default(), |mut t, h| {
-            crate::node_host::add_stats(&mut t, &h.rx_stats());
+            sotl_node::node_host::add_stats(&mut t, &h.rx_stats());
             t
         })),
         wire: Some(link.bus().stats()),
@@ -469,7 +470,7 @@ pub fn bench(args: &BenchBusArgs) -> Result<Vec<BenchLine>, SimError> {
     let experiment = args.experiment.parse()?;
     let method = args.method.parse().map_err(|e| SimError::Config(format!("{e}: {:?}", args.method)))?;
     let mut config = RunConfig::paper(experiment, method, args.cars, args.ticks, 1);
-    config.params = crate::sweep::paper_params(method, &config.grid);
+    config.params = paper_params(method, &config.grid);
     if args.loops {
         config.detectors = Detectors::Loop;
     }

@@ -1,12 +1,20 @@
 //! The simulator's typed errors.
 
+use sotl_grid::GridError;
+use sotl_node::HostError;
 use thiserror::Error;
 
 /// Why a simulation could not be set up or run.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum SimError {
-    /// A grid or run parameter is out of range; the message names it.
+    /// The grid, the run configuration or the controller parameters are unusable.
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// The node side of a bus run could not be set up or failed.
+    #[error(transparent)]
+    Host(#[from] HostError),
+    /// A simulator parameter is out of range; the message names it.
     #[error("invalid configuration: {0}")]
     Config(String),
     /// More cars were asked for than there are road patches.
@@ -17,9 +25,6 @@ pub enum SimError {
         /// Road patches of the grid.
         patches: u32,
     },
-    /// The firmware refused the controller parameters.
-    #[error("controller parameters: {0}")]
-    Params(#[from] sotl_firmware::ParamsError),
     /// The signal-control side failed (e.g. a bus backend lost its nodes).
     #[error("signal control: {0}")]
     Control(String),

@@ -4,8 +4,7 @@ use core::convert::Infallible;
 
 use sotl_firmware::detector::{ApproachSensor, LoopApproach, LoopApproachConfig};
 use sotl_firmware::{Controller, Demand, Instant, Lamps, PerGroup};
-
-use crate::control::{Readings, SignalControl};
+use sotl_grid::control::{Readings, SignalControl};
 
 /// Every controller in this process; with loop readings, also every approach's
 /// [`LoopApproach`], as the firmware would run them.
@@ -82,7 +81,7 @@ impl SignalControl for LocalControl {
 
     /// Restarts every controller (lights and `κ`). The loops keep their zone counts: the cars
     /// are still there, as in the paper's model (whose detection is exact), and as a board's
-    /// control core keeps them (`sotl_board_node::control::ControlCore::reset`), so a reset over
+    /// control core keeps them (`sotl_firmware_node::control::ControlCore::reset`), so a reset over
     /// the bus gives the same lamps.
     fn reset(&mut self, now: Instant) -> Result<(), Infallible> {
         for c in &mut self.controllers {

@@ -11,7 +11,8 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use sotl_firmware::{Method, Params};
-use sotl_sim::sweep::{CarsRange, SweepSpec, paper_params, run_sweep, write_csv};
+use sotl_grid::paper_params;
+use sotl_sim::sweep::{CarsRange, SweepSpec, run_sweep, write_csv};
 use sotl_sim::{
     Boundary, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, plot, run, write_series,
 };
@@ -38,7 +39,7 @@ enum Command {
     /// Redraws the plots of a sweep from its results.csv.
     Plot(PlotArgs),
     /// Decodes a candump -L log with the DBC (protocol/sotl.dbc) into readable lines.
-    CandumpDecode(sotl_sim::candump_decode::DecodeArgs),
+    CandumpDecode(sotl_node::candump_decode::DecodeArgs),
     /// Ticks per second with the controllers direct, over the virtual bus, and over SocketCAN.
     BenchBus(sotl_sim::bus_run::BenchBusArgs),
 }
@@ -137,7 +138,7 @@ struct ModelArgs {
     inflow: Option<bool>,
     /// Controller parameters (the paper's unless given).
     #[command(flatten)]
-    params: sotl_sim::param_flags::ParamFlags,
+    params: sotl_grid::param_flags::ParamFlags,
 }
 
 impl ModelArgs {
@@ -309,7 +310,7 @@ fn main() -> Result<()> {
         Command::Bench(a) => cmd_bench(&a),
         Command::Plot(a) => cmd_plot(&a),
         Command::CandumpDecode(a) => {
-            let summary = sotl_sim::candump_decode::run_decode(&a)?;
+            let summary = sotl_node::candump_decode::run_decode(&a)?;
             eprintln!("{summary}");
             if a.strict && !summary.clean() {
                 bail!("the log has frames the DBC or the protocol refuse");

@@ -11,7 +11,7 @@
 //! cars cross the world, it approaches the mean travel time minus free-flow travel time of a
 //! trip; on the torus it is `ticks · (1 - mean displacement)`.
 
-use crate::config::SCALE;
+use sotl_grid::config::SCALE;
 
 /// One tick's measurements.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -10,8 +10,8 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::prelude::*;
 use sotl_firmware::Method;
+use sotl_grid::config::Experiment;
 
-use crate::config::Experiment;
 use crate::error::SimError;
 use crate::sweep::{SweepRow, XAxis, mean_over_seeds};
 

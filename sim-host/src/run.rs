@@ -1,12 +1,12 @@
 //! One run from start to end: build the controllers, step the grid, average the metrics.
 
+use sotl_grid::config::RunConfig;
+use sotl_grid::control::SignalControl;
+use sotl_grid::controllers::build_controllers;
+use sotl_grid::layout::Layout;
 use std::io::Write;
 
-use crate::config::RunConfig;
-use crate::control::SignalControl;
-use crate::controllers::build_controllers;
 use crate::error::SimError;
-use crate::layout::Layout;
 use crate::local_control::LocalControl;
 use crate::metrics::{RunAccumulator, RunSummary, TickMetrics};
 use crate::sim::Sim;

@@ -36,19 +36,19 @@ use rand_core::Rng;
 
 use sotl_firmware::detector::LoopSample;
 use sotl_firmware::{ApproachDemand, Aspect, Demand, Instant, PerGroup};
+use sotl_grid::cell_info::{CellInfo, NONE};
+use sotl_grid::config::{Boundary, Detectors, RunConfig, SCALE};
+use sotl_grid::control::{Readings, SignalControl};
+use sotl_grid::layout::{EXIT, Layout};
+use sotl_grid::seed::{self, Pcg64Mcg, Stream};
 
-use crate::cell_info::{CellInfo, NONE};
-use crate::config::{Boundary, Detectors, RunConfig, SCALE};
-use crate::control::{Readings, SignalControl};
 use crate::error::SimError;
-use crate::layout::{EXIT, Layout};
 use crate::metrics::{TickMetrics, TickSums};
-use crate::seed::{self, Pcg64Mcg, Stream};
 
 /// Bits of a cell id in an occupancy entry; the speed takes the 10 bits above.
 const CELL_BITS: u32 = 22;
 const CELL_MASK: u32 = (1 << CELL_BITS) - 1;
-/// Occupancy entry of a free cell (no cell id is all ones, see [`crate::layout::MAX_CELLS`]).
+/// Occupancy entry of a free cell (no cell id is all ones, see [`sotl_grid::layout::MAX_CELLS`]).
 const FREE: u32 = CELL_MASK;
 /// `cell` of a car that left the world during this tick.
 const GONE: u32 = u32::MAX;

@@ -10,8 +10,9 @@ use std::str::FromStr;
 
 use rayon::prelude::*;
 use sotl_firmware::{Method, Params};
+use sotl_grid::config::{Detectors, Experiment, RunConfig};
+use sotl_grid::paper_params::paper_params;
 
-use crate::config::{Detectors, Experiment, GridConfig, RunConfig};
 use crate::error::SimError;
 use crate::metrics::RunSummary;
 use crate::run::run;
@@ -119,16 +120,6 @@ impl SweepSpec {
         }
         out
     }
-}
-
-/// The paper's parameters of `method` on `grid`: [`Params::PAPER`], optim with `p = r + 3`.
-#[must_use]
-pub fn paper_params(method: Method, grid: &GridConfig) -> Params {
-    let mut p = Params::PAPER;
-    if method == Method::Optim {
-        p.period = RunConfig::optim_period(grid);
-    }
-    p
 }
 
 /// One row of `results.csv`.

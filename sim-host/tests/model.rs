@@ -2,7 +2,7 @@
 //! conservation, the inflow ceiling, reproducibility, and the paper's headline comparison.
 
 use sotl_firmware::{Demand, Group, Instant, Lamps, Method};
-use sotl_sim::control::{Readings, SignalControl};
+use sotl_grid::control::{Readings, SignalControl};
 use sotl_sim::{Detectors, Experiment, LocalControl, RunConfig, SCALE, Sim, local_control, run, run_with};
 
 fn sim(experiment: Experiment, method: Method, cars: u32, seed: u64) -> Sim<LocalControl> {

@@ -1,7 +1,7 @@
 //! sotl-tests: cross-crate tests, in `tests/`.
 //!
 //! - `bus_identity`: the simulator over the in-process virtual bus (every intersection's
-//!   `sotl-board-node` node behind the protocol) gives byte-identical results to the direct
+//!   `sotl-firmware-node` node behind the protocol) gives byte-identical results to the direct
 //!   path: summaries, per-tick series and `results.csv`, for every method, several seeds, zone
 //!   counts and loop presence, faulty intersections and the reset experiment.
 //! - `bus_faults`: frame loss and node restarts on the virtual bus: the grid runs on, no

@@ -3,8 +3,8 @@
 //! decoder agree on every value.
 
 use sotl_firmware::Method;
+use sotl_node::candump_decode::{DbcDecoder, decode_log};
 use sotl_sim::bus_run::{BusArgs, run_virtual};
-use sotl_sim::candump_decode::{DbcDecoder, decode_log};
 use sotl_sim::{Detectors, Experiment, RunConfig};
 
 #[test]

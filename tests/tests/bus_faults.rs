@@ -3,8 +3,8 @@
 //! and the degradation is counted: detector timeouts, held lamps, local mode, dropped frames.
 
 use sotl_firmware::Method;
+use sotl_node::node_restart::NodeRestart;
 use sotl_sim::bus_run::{BusArgs, run_virtual};
-use sotl_sim::node_restart::NodeRestart;
 use sotl_sim::{Detectors, Experiment, RunConfig, run};
 
 fn config(method: Method, ticks: u32) -> RunConfig {

@@ -7,8 +7,9 @@
 //! the same bytes.
 
 use sotl_firmware::Method;
+use sotl_grid::paper_params;
 use sotl_sim::bus_run::{BusArgs, run_handover, run_virtual};
-use sotl_sim::sweep::{SweepRow, paper_params, write_csv};
+use sotl_sim::sweep::{SweepRow, write_csv};
 use sotl_sim::{Detectors, Experiment, RunConfig, RunOutput, run, write_series};
 
 /// Summary (every field, full precision), series CSV and the results.csv row of a run.

@@ -5,7 +5,8 @@
 
 use sotl_firmware::{Method, Params, Ticks};
 
-use crate::error::SimError;
+use crate::error::GridError;
+use crate::heading::Heading;
 
 /// Positions and speeds are integers in thousandths of a patch: `SCALE` = one patch.
 ///
@@ -49,8 +50,7 @@ impl Shares {
 
     /// The share of all traffic that travels in `heading`, e.g. 0.3 for southbound.
     #[must_use]
-    pub fn of(&self, heading: crate::layout::Heading) -> f64 {
-        use crate::layout::Heading;
+    pub fn of(&self, heading: Heading) -> f64 {
         match heading {
             Heading::South => self.vertical * self.southbound,
             Heading::North => self.vertical * (1.0 - self.southbound),
@@ -93,9 +93,9 @@ impl GridConfig {
     /// Checks ranges; returns the configuration unchanged when it is usable.
     ///
     /// # Errors
-    /// [`SimError::Config`] naming the first bad field.
-    pub fn validate(self) -> Result<GridConfig, SimError> {
-        let bad = |m: &str| Err(SimError::Config(m.to_owned()));
+    /// [`GridError::Config`] naming the first bad field.
+    pub fn validate(self) -> Result<GridConfig, GridError> {
+        let bad = |m: &str| Err(GridError::Config(m.to_owned()));
         if self.rx == 0 || self.ry == 0 || self.rx > 4000 || self.ry > 4000 {
             return bad("r_x and r_y must be in 1..=4000");
         }
@@ -179,12 +179,12 @@ impl Experiment {
 }
 
 impl core::str::FromStr for Experiment {
-    type Err = SimError;
-    fn from_str(s: &str) -> Result<Experiment, SimError> {
+    type Err = GridError;
+    fn from_str(s: &str) -> Result<Experiment, GridError> {
         match s.to_ascii_lowercase().as_str() {
             "a" => Ok(Experiment::A),
             "b" => Ok(Experiment::B),
-            other => Err(SimError::Config(format!("unknown experiment {other:?} (a or b)"))),
+            other => Err(GridError::Config(format!("unknown experiment {other:?} (a or b)"))),
         }
     }
 }
@@ -253,18 +253,18 @@ impl RunConfig {
     /// Checks ranges; returns the configuration unchanged when it is usable.
     ///
     /// # Errors
-    /// [`SimError::Config`] or [`SimError::Params`] naming the first bad field.
-    pub fn validate(self) -> Result<RunConfig, SimError> {
+    /// [`GridError::Config`] or [`GridError::Params`] naming the first bad field.
+    pub fn validate(self) -> Result<RunConfig, GridError> {
         self.grid.validate()?;
         self.params.validate()?;
         if !(0.0..=1.0).contains(&self.faulty) {
-            return Err(SimError::Config("faulty fraction must be in [0, 1]".into()));
+            return Err(GridError::Config("faulty fraction must be in [0, 1]".into()));
         }
         if self.reset_every == Some(0) {
-            return Err(SimError::Config("reset-every must be at least 1 tick".into()));
+            return Err(GridError::Config("reset-every must be at least 1 tick".into()));
         }
         if self.grid.inflow && self.cars == 0 {
-            return Err(SimError::Config("inflow needs c_max >= 1".into()));
+            return Err(GridError::Config("inflow needs c_max >= 1".into()));
         }
         Ok(self)
     }

@@ -3,7 +3,7 @@
 //! Every tick the simulator hands the controller side one [`Readings`] value (the detector
 //! readings of every intersection, in intersection order) and gets back one [`Lamps`] per
 //! intersection. Nothing else crosses: the controllers never see cars. The in-process
-//! implementation is [`crate::LocalControl`]; a bus implementation sends the readings as CAN
+//! implementation is `sotl_sim::LocalControl`; a bus implementation sends the readings as CAN
 //! frames to controller nodes and reads lamp frames back, and must return the same lamps.
 
 use sotl_firmware::detector::LoopSample;

@@ -5,7 +5,7 @@
 
 use sotl_firmware::{Controller, FixedTimePlan, Instant, Method, Params, Ticks};
 
-use crate::error::SimError;
+use crate::error::GridError;
 use crate::layout::Layout;
 use crate::seed::{self, Stream};
 
@@ -17,7 +17,7 @@ use crate::seed::{self, Stream};
 /// and their offsets, then no-corr's offsets in intersection order.
 ///
 /// # Errors
-/// [`SimError::Params`] when `params` fail validation, [`SimError::Config`] for a `faulty`
+/// [`GridError::Params`] when `params` fail validation, [`GridError::Config`] for a `faulty`
 /// outside `[0, 1]`.
 pub fn build_controllers(
     layout: &Layout,
@@ -26,9 +26,9 @@ pub fn build_controllers(
     faulty: f64,
     seed: u64,
     cars: u32,
-) -> Result<Vec<Controller>, SimError> {
+) -> Result<Vec<Controller>, GridError> {
     if !(0.0..=1.0).contains(&faulty) {
-        return Err(SimError::Config("faulty fraction must be in [0, 1]".into()));
+        return Err(GridError::Config("faulty fraction must be in [0, 1]".into()));
     }
     let n = layout.intersections.len();
     let mut rng = seed::stream(seed, cars, Stream::Control);

@@ -10,48 +10,14 @@ use sotl_firmware::{Group, Site};
 
 use crate::cell_info::{CellInfo, NONE};
 use crate::config::{Boundary, Directions, GridConfig};
-use crate::error::SimError;
+use crate::error::GridError;
+use crate::heading::Heading;
 
 /// `next` value of a road's last cell on an open boundary: the car leaves the world.
 pub const EXIT: u32 = u32::MAX;
 
 /// Most road cells a layout may have (cell ids fit 22 bits in the simulator's occupancy grid).
 pub const MAX_CELLS: usize = (1 << 22) - 4;
-
-/// Travel direction of a road.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Heading {
-    /// Towards `+x`.
-    East,
-    /// Towards `-x`.
-    West,
-    /// Towards `-y`.
-    South,
-    /// Towards `+y`.
-    North,
-}
-
-impl Heading {
-    /// The signal group serving this heading: A for horizontal roads, B for vertical ones.
-    #[must_use]
-    pub const fn group(self) -> Group {
-        match self {
-            Heading::East | Heading::West => Group::A,
-            Heading::South | Heading::North => Group::B,
-        }
-    }
-
-    /// Lower-case name (`"east"`, ...).
-    #[must_use]
-    pub const fn name(self) -> &'static str {
-        match self {
-            Heading::East => "east",
-            Heading::West => "west",
-            Heading::South => "south",
-            Heading::North => "north",
-        }
-    }
-}
 
 /// `x` of the vertical roads, ascending: NetLogo's
 /// `floor((x + r - floor(inc - 1)) mod inc) = 0` with `inc = (2r + 1) / n`.
@@ -149,9 +115,9 @@ impl Layout {
     /// Builds the network of `grid` (validated first).
     ///
     /// # Errors
-    /// [`SimError::Config`] for a bad grid, or roads so dense that two intersections touch
+    /// [`GridError::Config`] for a bad grid, or roads so dense that two intersections touch
     /// along a road (no patch left for the light between them).
-    pub fn new(grid: &GridConfig) -> Result<Layout, SimError> {
+    pub fn new(grid: &GridConfig) -> Result<Layout, GridError> {
         let grid = grid.validate()?;
         let xs = vertical_road_xs(grid.rx, grid.vertical_roads);
         let ys = horizontal_road_ys(grid.ry, grid.horizontal_roads);
@@ -191,7 +157,7 @@ impl Layout {
         }
         let n_cells = cell_xy.len();
         if n_cells > MAX_CELLS {
-            return Err(SimError::Config(format!("{n_cells} road cells; at most {MAX_CELLS}")));
+            return Err(GridError::Config(format!("{n_cells} road cells; at most {MAX_CELLS}")));
         }
 
         // Slots: one per physical road patch, in order of first appearance.
@@ -270,7 +236,7 @@ impl Layout {
                 }
                 let entry_is_intersection = cell == road.first && grid.boundary == Boundary::Open;
                 if zone.is_empty() && !entry_is_intersection {
-                    return Err(SimError::Config(format!(
+                    return Err(GridError::Config(format!(
                         "roads too dense: intersections at ({}, {}) and the one before it touch",
                         x.x, x.y
                     )));
@@ -436,6 +402,6 @@ mod tests {
     fn too_dense_roads_are_refused() {
         let grid =
             GridConfig { rx: 2, ry: 2, vertical_roads: 5, horizontal_roads: 5, ..Experiment::A.grid() };
-        assert!(matches!(Layout::new(&grid), Err(SimError::Config(_))));
+        assert!(matches!(Layout::new(&grid), Err(GridError::Config(_))));
     }
 }

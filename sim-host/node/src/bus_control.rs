@@ -33,18 +33,18 @@
 
 use std::fmt;
 
-use sotl_board_node::node::bits_of;
 use sotl_firmware::{Aspect, Instant, Lamps, PerGroup};
+use sotl_firmware_node::node::bits_of;
 use sotl_protocol::frames::{detector_counts, lamp_state, loop_presence, sync};
 use sotl_protocol::{
     AliveCounter, Aspect as WireAspect, Bank, CanFrame, E2eChecker, E2eConfig, FaultCode, Message,
     Node as NodeId, Received, RxError, RxStats, SequenceError, TickEcho, ZoneCounts,
 };
 
-use crate::control::{Readings, SignalControl};
-use crate::error::SimError;
-use crate::layout::Layout;
+use crate::error::HostError;
 use crate::node_spec::{MAX_NODES, index_of, node_of};
+use sotl_grid::control::{Readings, SignalControl};
+use sotl_grid::layout::Layout;
 
 /// How far a tick's wait for lamp frames may go.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -238,12 +238,12 @@ impl<L: Link> fmt::Debug for BusControl<L> {
 /// than 15.
 ///
 /// # Errors
-/// [`SimError::Config`] naming the limit.
-pub fn check_counts_fit(layout: &Layout, omega: u16) -> Result<(), SimError> {
+/// [`HostError::Config`] naming the limit.
+pub fn check_counts_fit(layout: &Layout, omega: u16) -> Result<(), HostError> {
     let longest = layout.approaches.iter().map(|a| a.zone.len()).max().unwrap_or(0);
     let near = longest.min(usize::from(omega));
     if longest > usize::from(ZoneCounts::MAX_APPROACHING) || near > usize::from(ZoneCounts::MAX_NEAR) {
-        return Err(SimError::Config(format!(
+        return Err(HostError::Config(format!(
             "zone counts over the bus: blocks of up to {longest} patches (near zone {near}) exceed the \
              DetectorCounts frame's {} approaching / {} near vehicles; use --detectors loop, shorter blocks, or --bus direct",
             ZoneCounts::MAX_APPROACHING,
@@ -257,10 +257,10 @@ impl<L: Link> BusControl<L> {
     /// The master for `intersections` intersections (nodes `1..=intersections`) on `link`.
     ///
     /// # Errors
-    /// [`SimError::Config`] for more intersections than one bus addresses.
-    pub fn new(link: L, intersections: usize, config: BusControlConfig) -> Result<BusControl<L>, SimError> {
+    /// [`HostError::Config`] for more intersections than one bus addresses.
+    pub fn new(link: L, intersections: usize, config: BusControlConfig) -> Result<BusControl<L>, HostError> {
         if intersections > MAX_NODES {
-            return Err(SimError::Config(format!(
+            return Err(HostError::Config(format!(
                 "{intersections} intersections: one bus addresses at most {MAX_NODES} nodes"
             )));
         }
@@ -538,7 +538,7 @@ impl<L: Link> SignalControl for BusControl<L> {
 }
 
 /// A [`SignalControl`] borrowed for one run, so that the caller keeps it (and its statistics)
-/// after [`crate::run_with`] consumed the handle.
+/// after `sotl_sim::run_with` consumed the handle.
 #[derive(Debug)]
 pub struct Borrowed<'a, C>(pub &'a mut C);
 

@@ -29,7 +29,7 @@ use sotl_bus::{
 use sotl_protocol::{CanFrame, Node as NodeId};
 
 use crate::bus_control::{Link, Wait};
-use crate::error::SimError;
+use crate::error::HostError;
 use crate::node_host::{HostStats, NodeHost};
 use crate::node_restart::NodeRestart;
 
@@ -87,26 +87,27 @@ impl VirtualLink {
     /// `late_ms` is when, after a tick's start, the nodes' timeouts are run for missing answers.
     ///
     /// # Errors
-    /// [`SimError::Config`] for a loss outside `[0, 1]`, [`SimError::Io`] when the candump file
+    /// [`HostError::Config`] for a loss outside `[0, 1]`, [`HostError::Io`] when the candump file
     /// cannot be created.
     pub fn new(
         hosts: Vec<NodeHost>,
         late_ms: u32,
         options: &VirtualOptions,
-    ) -> Result<VirtualLink, SimError> {
-        let loss = Probability::new(options.frame_loss)
-            .ok_or_else(|| SimError::Config(format!("frame loss {} is not in [0, 1]", options.frame_loss)))?;
+    ) -> Result<VirtualLink, HostError> {
+        let loss = Probability::new(options.frame_loss).ok_or_else(|| {
+            HostError::Config(format!("frame loss {} is not in [0, 1]", options.frame_loss))
+        })?;
         let mut bus = VirtualBus::new(BusConfig::DEFAULT.with_seed(options.seed).with_loss(loss));
         let many = EndpointConfig::new().with_rx_capacity(1 << 14).with_tx_capacity(1 << 12);
         let master = bus
             .add_endpoint(many.clone())
-            .ok_or_else(|| SimError::Config("virtual bus: no endpoint left".into()))?;
+            .ok_or_else(|| HostError::Config("virtual bus: no endpoint left".into()))?;
         let mut with_ep = Vec::with_capacity(hosts.len());
         let mut nodes = Vec::new();
         for h in hosts {
             let ep = bus
                 .add_endpoint(many.clone().with_filters(&h.filters()))
-                .ok_or_else(|| SimError::Config("virtual bus: no endpoint left".into()))?;
+                .ok_or_else(|| HostError::Config("virtual bus: no endpoint left".into()))?;
             nodes.extend(h.ids());
             with_ep.push((ep, h));
         }
@@ -283,8 +284,8 @@ impl VirtualLink {
     /// Flushes the candump log; its first write error, if any.
     ///
     /// # Errors
-    /// [`SimError::Io`] when writing the log failed.
-    pub fn close(&mut self) -> Result<(), SimError> {
+    /// [`HostError::Io`] when writing the log failed.
+    pub fn close(&mut self) -> Result<(), HostError> {
         Ok(self.bus.finish_tap()?)
     }
 }
@@ -407,13 +408,13 @@ impl SocketCanLink {
     /// clock).
     ///
     /// # Errors
-    /// [`SimError::Control`] when the interface cannot be opened, [`SimError::Io`] for the log.
+    /// [`HostError::Control`] when the interface cannot be opened, [`HostError::Io`] for the log.
     pub fn open(
         interface: &str,
         lamp_timeout: Duration,
         candump: Option<&Path>,
-    ) -> Result<SocketCanLink, SimError> {
-        let sock = SocketCan::open(interface).map_err(|e| SimError::Control(e.to_string()))?;
+    ) -> Result<SocketCanLink, HostError> {
+        let sock = SocketCan::open(interface).map_err(|e| HostError::Control(e.to_string()))?;
         let log = match candump {
             Some(p) => Some(CandumpWriter::new(BufWriter::new(File::create(p)?), interface)),
             None => None,
@@ -434,14 +435,14 @@ impl SocketCanLink {
     /// flags and node options); returns once every one of them is listening.
     ///
     /// # Errors
-    /// [`SimError::Control`] when a process cannot be started or exits before it is ready.
+    /// [`HostError::Control`] when a process cannot be started or exits before it is ready.
     pub fn spawn(
         &mut self,
         bin: &Path,
         procs: usize,
         nodes: &[NodeId],
         args: &[String],
-    ) -> Result<(), SimError> {
+    ) -> Result<(), HostError> {
         let procs = procs.clamp(1, nodes.len().max(1));
         let per = nodes.len().div_ceil(procs);
         let mut children = Children { procs: Vec::new() };
@@ -460,7 +461,7 @@ impl SocketCanLink {
                 .stdout(Stdio::piped())
                 .stderr(Stdio::inherit())
                 .spawn()
-                .map_err(|e| SimError::Control(format!("starting {}: {e}", bin.display())))?;
+                .map_err(|e| HostError::Control(format!("starting {}: {e}", bin.display())))?;
             children.procs.push((list, child));
         }
         self.children = Some(children);
@@ -471,7 +472,7 @@ impl SocketCanLink {
                 r.read_line(&mut line).ok().map(|_| line)
             });
             if ready.as_deref().map(str::trim) != Some("ready") {
-                return Err(SimError::Control(format!("node process for nodes {list} did not get ready")));
+                return Err(HostError::Control(format!("node process for nodes {list} did not get ready")));
             }
         }
         Ok(())

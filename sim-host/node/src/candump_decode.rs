@@ -23,10 +23,10 @@ use clap::Args;
 use embedded_can::Frame;
 use sotl_protocol::{CanFrame, Message};
 
-use crate::error::SimError;
+use crate::error::HostError;
 
 /// The project's DBC, built in.
-pub const SOTL_DBC: &str = include_str!("../../protocol/sotl.dbc");
+pub const SOTL_DBC: &str = include_str!("../../../protocol/sotl.dbc");
 
 /// The id bits that select a message (function); the rest is the node.
 const FUNCTION_MASK: u16 = 0x780;
@@ -137,29 +137,29 @@ impl DbcDecoder {
     /// Parses DBC text.
     ///
     /// # Errors
-    /// [`SimError::Config`] when it does not parse, or uses what this decoder does not read
+    /// [`HostError::Config`] when it does not parse, or uses what this decoder does not read
     /// (Motorola byte order, extended multiplexing, extended ids, signals past 64 bits).
-    pub fn parse(text: &str) -> Result<DbcDecoder, SimError> {
-        let dbc = Dbc::try_from(text).map_err(|e| SimError::Config(format!("DBC: {e}")))?;
+    pub fn parse(text: &str) -> Result<DbcDecoder, HostError> {
+        let dbc = Dbc::try_from(text).map_err(|e| HostError::Config(format!("DBC: {e}")))?;
         let mut messages = Vec::new();
         for m in &dbc.messages {
             let MessageId::Standard(id) = m.id else {
-                return Err(SimError::Config(format!("DBC: message {} has an extended id", m.name)));
+                return Err(HostError::Config(format!("DBC: message {} has an extended id", m.name)));
             };
             let mut signals = Vec::new();
             for s in &m.signals {
                 if s.byte_order != ByteOrder::LittleEndian {
-                    return Err(SimError::Config(format!("DBC: {} is Motorola order", s.name)));
+                    return Err(HostError::Config(format!("DBC: {} is Motorola order", s.name)));
                 }
                 if s.size == 0 || s.size > 64 || s.start_bit + s.size > 64 {
-                    return Err(SimError::Config(format!("DBC: {} lies outside 64 bits", s.name)));
+                    return Err(HostError::Config(format!("DBC: {} lies outside 64 bits", s.name)));
                 }
                 let mux = match s.multiplexer_indicator {
                     MultiplexIndicator::Plain => Mux::Plain,
                     MultiplexIndicator::Multiplexor => Mux::Switch,
                     MultiplexIndicator::MultiplexedSignal(v) => Mux::When(v),
                     MultiplexIndicator::MultiplexorAndMultiplexedSignal(_) => {
-                        return Err(SimError::Config(format!("DBC: {} uses extended multiplexing", s.name)));
+                        return Err(HostError::Config(format!("DBC: {} uses extended multiplexing", s.name)));
                     }
                 };
                 let values = dbc
@@ -191,7 +191,7 @@ impl DbcDecoder {
     ///
     /// # Errors
     /// Only if the built-in DBC were broken (a test proves it is not).
-    pub fn sotl() -> Result<DbcDecoder, SimError> {
+    pub fn sotl() -> Result<DbcDecoder, HostError> {
         DbcDecoder::parse(SOTL_DBC)
     }
 
@@ -340,14 +340,14 @@ impl fmt::Display for DecodeSummary {
 /// in the `--expect` format to `expect`.
 ///
 /// # Errors
-/// [`SimError::Io`] when reading or writing fails.
+/// [`HostError::Io`] when reading or writing fails.
 pub fn decode_log(
     dbc: &DbcDecoder,
     input: impl BufRead,
     mut out: Option<&mut dyn Write>,
     err: &mut dyn Write,
     mut expect: Option<&mut dyn Write>,
-) -> Result<DecodeSummary, SimError> {
+) -> Result<DecodeSummary, HostError> {
     let mut sum = DecodeSummary::default();
     let mut line_text = String::new();
     for (n, line) in input.lines().enumerate() {
@@ -417,8 +417,8 @@ pub fn decode_log(
 /// `sotl-sim candump-decode`: returns the summary (the caller decides the exit status).
 ///
 /// # Errors
-/// [`SimError`] for an unreadable log or DBC, or a failed write.
-pub fn run_decode(args: &DecodeArgs) -> Result<DecodeSummary, SimError> {
+/// [`HostError`] for an unreadable log or DBC, or a failed write.
+pub fn run_decode(args: &DecodeArgs) -> Result<DecodeSummary, HostError> {
     let dbc = match &args.dbc {
         Some(p) => DbcDecoder::parse(&std::fs::read_to_string(p)?)?,
         None => DbcDecoder::sotl()?,

@@ -1,5 +1,5 @@
 //! `sotl-node`: the controller of one or many intersections on a CAN interface, exactly as a
-//! board runs it (the `sotl-board-node` node: lock-step on the master's sync, E2E-checked
+//! board runs it (the `sotl-firmware-node` node: lock-step on the master's sync, E2E-checked
 //! detector frames, lamp-state / status / fault frames, local mode when the master is lost),
 //! talking only the sotl protocol.
 //!
@@ -8,7 +8,7 @@
 //! sotl-node frames --nodes 1 --ticks 3        # cansend arguments: syncs and detector frames
 //! ```
 //!
-//! The controllers are the simulator's own for the same run (`sotl_sim::node_spec`): give the
+//! The controllers are the simulator's own for the same run (`sotl_node::node_spec`): give the
 //! node the flags given to `sotl-sim run` (method, seed, cars, grid, parameters, faulty,
 //! detectors), or let `sotl-sim run --bus socketcan:IFACE --spawn-nodes N` start the nodes.
 //! Intersection `i` is node `i + 1`. `run` prints `ready` on standard output once it listens,
@@ -22,11 +22,11 @@ use clap::{Args, Parser, Subcommand};
 use embedded_can::blocking::Can as _;
 use sotl_bus::SocketCan;
 use sotl_bus::candump::format_frame;
+use sotl_grid::Detectors;
+use sotl_node::node_host::{NodeHost, NodeOptions};
+use sotl_node::node_spec::{NodeArgs, parse_nodes};
 use sotl_protocol::frames::{detector_counts, loop_presence, sync};
 use sotl_protocol::{AliveCounter, Bank, CanFrame, LoopBits, LoopKind, TickEcho, ZoneCounts};
-use sotl_sim::Detectors;
-use sotl_sim::node_host::{NodeHost, NodeOptions};
-use sotl_sim::node_spec::{NodeArgs, parse_nodes};
 
 #[derive(Parser, Debug)]
 #[command(name = "sotl-node", version, about = "sotl controller node(s) on a CAN interface")]
@@ -84,7 +84,7 @@ struct FramesArgs {
     ticks: u32,
     /// ideal: DetectorCounts frames; loop: LoopPresence frames.
     #[arg(long, value_enum, default_value = "ideal")]
-    detectors: sotl_sim::node_spec::DetectorsArg,
+    detectors: sotl_node::node_spec::DetectorsArg,
     /// Vehicles approaching group B's red (counts; with loops: B's entry loop occupied every
     /// other tick).
     #[arg(long, default_value_t = 5)]
@@ -171,8 +171,8 @@ fn ms_since(start: WallClock) -> u32 {
 fn frames(a: &FramesArgs) -> Result<()> {
     let ids = parse_nodes(&a.nodes)?;
     let detectors = match a.detectors {
-        sotl_sim::node_spec::DetectorsArg::Ideal => Detectors::Ideal,
-        sotl_sim::node_spec::DetectorsArg::Loop => Detectors::Loop,
+        sotl_node::node_spec::DetectorsArg::Ideal => Detectors::Ideal,
+        sotl_node::node_spec::DetectorsArg::Loop => Detectors::Loop,
     };
     let mut sync_counter = AliveCounter::ZERO;
     let mut cards = vec![AliveCounter::ZERO; ids.len()];

@@ -1,6 +1,6 @@
 //! Many intersections' controller nodes behind one CAN interface: the node side of the bus.
 //!
-//! Each intersection runs the boards' own node ([`sotl_board_node::node::Node`]: lock-step on
+//! Each intersection runs the boards' own node ([`sotl_firmware_node::node::Node`]: lock-step on
 //! sync frames, E2E-checked detector frames, lamp-state / status / fault frames out, local mode
 //! when the master is lost) around the very controller the direct path builds for it
 //! ([`ControlSpec::controllers`], [`ControlCore::with_controller`]). A [`NodeHost`] is what one
@@ -13,19 +13,19 @@
 //! changes a lamp in normal operation. A node brought up again after a restart
 //! ([`NodeHost::restart`]) goes through [`NodeOptions::restart_startup`] first, as a cabinet does.
 
-use sotl_board_node::control::{ControlCore, CoreConfig};
-use sotl_board_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_bus::Filter;
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
 use sotl_firmware::safety::supervisor::MonitorSource;
 use sotl_firmware::safety::{MonitorConfig, StartupSequence};
 use sotl_firmware::{Controller, PerGroup, Ticks};
+use sotl_firmware_node::control::{ControlCore, CoreConfig};
+use sotl_firmware_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_protocol::frames::{detector_counts, loop_presence, sync};
 use sotl_protocol::{CanFrame, Function, Message, Node as NodeId, RxStats};
 
-use crate::config::Detectors;
-use crate::error::SimError;
+use crate::error::HostError;
 use crate::node_spec::{ControlSpec, index_of};
+use sotl_grid::config::Detectors;
 
 /// How the hosted nodes are configured beyond the controller itself.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -108,9 +108,9 @@ impl NodeHost {
     /// The nodes `ids` of the run `spec` describes.
     ///
     /// # Errors
-    /// [`SimError::Config`] for an address that is no intersection of the grid, or a
+    /// [`HostError::Config`] for an address that is no intersection of the grid, or a
     /// configuration the node refuses.
-    pub fn new(spec: &ControlSpec, ids: &[NodeId], options: NodeOptions) -> Result<NodeHost, SimError> {
+    pub fn new(spec: &ControlSpec, ids: &[NodeId], options: NodeOptions) -> Result<NodeHost, HostError> {
         let layout = spec.layout()?;
         let controllers = spec.controllers()?;
         let mut host = NodeHost {
@@ -121,7 +121,7 @@ impl NodeHost {
         };
         for &id in ids {
             let index = index_of(id).filter(|&i| i < controllers.len()).ok_or_else(|| {
-                SimError::Config(format!(
+                HostError::Config(format!(
                     "node {} is no intersection of this grid ({} intersections)",
                     id.get(),
                     controllers.len()
@@ -155,7 +155,7 @@ impl NodeHost {
             };
             let controller = controllers[index];
             let core = ControlCore::with_controller(&config.core, controller)
-                .map_err(|e| SimError::Config(format!("node {}: {e}", id.get())))?;
+                .map_err(|e| HostError::Config(format!("node {}: {e}", id.get())))?;
             host.slot[usize::from(id.get())] = u8::try_from(host.nodes.len()).unwrap_or(u8::MAX);
             host.nodes.push(Hosted {
                 id,

@@ -16,7 +16,7 @@ use core::str::FromStr;
 
 use sotl_protocol::Node as NodeId;
 
-use crate::error::SimError;
+use crate::error::HostError;
 
 /// Which node restarts when, and for how long it stays down.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -63,11 +63,11 @@ impl NodeRestart {
 }
 
 impl FromStr for NodeRestart {
-    type Err = SimError;
+    type Err = HostError;
 
-    fn from_str(s: &str) -> Result<NodeRestart, SimError> {
+    fn from_str(s: &str) -> Result<NodeRestart, HostError> {
         let bad = || {
-            SimError::Config(format!(
+            HostError::Config(format!(
                 "--node-restart {s:?}: expected EVERY[:DOWN] (e.g. 500:10) or NODE@TICK[:DOWN] (e.g. 7@1000:20)"
             ))
         };

@@ -13,13 +13,13 @@
 
 use clap::Args;
 use sotl_firmware::{Controller, Method, Params, Ticks};
+use sotl_grid::config::{Detectors, Experiment, GridConfig, RunConfig};
+use sotl_grid::controllers::build_controllers;
+use sotl_grid::layout::Layout;
+use sotl_grid::paper_params::paper_params;
 use sotl_protocol::Node as NodeId;
 
-use crate::config::{Detectors, Experiment, GridConfig, RunConfig};
-use crate::controllers::build_controllers;
-use crate::error::SimError;
-use crate::layout::Layout;
-use crate::sweep::paper_params;
+use crate::error::HostError;
 
 /// Most intersections one bus serves: node addresses `1..=127` (0 is the master).
 pub const MAX_NODES: usize = 127;
@@ -94,18 +94,18 @@ impl ControlSpec {
     /// The layout of [`ControlSpec::grid`].
     ///
     /// # Errors
-    /// [`SimError::Config`] for a bad geometry.
-    pub fn layout(&self) -> Result<Layout, SimError> {
-        Layout::new(&self.grid())
+    /// [`HostError::Config`] for a bad geometry.
+    pub fn layout(&self) -> Result<Layout, HostError> {
+        Ok(Layout::new(&self.grid())?)
     }
 
     /// The controllers of every intersection, in intersection order: the direct path's own
     /// ([`build_controllers`] with this spec's inputs).
     ///
     /// # Errors
-    /// [`SimError`] for a bad geometry, parameters or faulty fraction.
-    pub fn controllers(&self) -> Result<Vec<Controller>, SimError> {
-        build_controllers(&self.layout()?, self.method, self.params, self.faulty, self.seed, self.cars)
+    /// [`HostError`] for a bad geometry, parameters or faulty fraction.
+    pub fn controllers(&self) -> Result<Vec<Controller>, HostError> {
+        Ok(build_controllers(&self.layout()?, self.method, self.params, self.faulty, self.seed, self.cars)?)
     }
 
     /// The spec as `sotl-node` flags (every field, so the node's defaults never matter).
@@ -193,17 +193,17 @@ pub struct NodeArgs {
     pub detectors: DetectorsArg,
     /// Controller parameters (the paper's unless given).
     #[command(flatten)]
-    pub params: crate::param_flags::ParamFlags,
+    pub params: sotl_grid::param_flags::ParamFlags,
 }
 
 impl NodeArgs {
     /// The spec these flags describe.
     ///
     /// # Errors
-    /// [`SimError::Config`] for an unknown method or a bad geometry.
-    pub fn spec(&self) -> Result<ControlSpec, SimError> {
+    /// [`HostError::Config`] for an unknown method or a bad geometry.
+    pub fn spec(&self) -> Result<ControlSpec, HostError> {
         let method: Method =
-            self.method.trim().parse().map_err(|e| SimError::Config(format!("{e}: {:?}", self.method)))?;
+            self.method.trim().parse().map_err(|e| HostError::Config(format!("{e}: {:?}", self.method)))?;
         let r = |axis: Option<u16>| axis.or(self.r).unwrap_or(80);
         let grid = GridConfig {
             rx: r(self.rx),
@@ -235,12 +235,12 @@ impl NodeArgs {
 /// A set of node addresses from `1-100`, `7`, `1,3,5-9` (ranges inclusive).
 ///
 /// # Errors
-/// [`SimError::Config`] for a malformed list or an address outside `1..=127`.
-pub fn parse_nodes(list: &str) -> Result<Vec<NodeId>, SimError> {
+/// [`HostError::Config`] for a malformed list or an address outside `1..=127`.
+pub fn parse_nodes(list: &str) -> Result<Vec<NodeId>, HostError> {
     let bad = || {
-        SimError::Config(format!("node list {list:?}: expected e.g. 1-100 or 1,3,5-9 (addresses 1..=127)"))
+        HostError::Config(format!("node list {list:?}: expected e.g. 1-100 or 1,3,5-9 (addresses 1..=127)"))
     };
-    let addr = |s: &str| -> Result<u8, SimError> {
+    let addr = |s: &str| -> Result<u8, HostError> {
         s.trim().parse::<u8>().ok().filter(|n| (1..=127).contains(n)).ok_or_else(bad)
     };
     let mut out = Vec::new();
