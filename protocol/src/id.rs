@@ -5,9 +5,7 @@
 //! tells the sender (or, for the lamp command, the intersection it is for) and makes every id
 //! unique to one transmitter, as CAN requires.
 
-use embedded_can::{Id, StandardId};
-
-use crate::error::DecodeError;
+use embedded_can::StandardId;
 
 /// Number of id bits that carry the [`Node`].
 pub const NODE_BITS: u16 = 7;
@@ -146,24 +144,4 @@ impl core::fmt::Display for Function {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str(self.name())
     }
-}
-
-/// The function and node of a catalogue id; a typed error for an extended id, a reserved
-/// function code, or a sync frame not from node 0.
-pub fn classify(id: Id) -> Result<(Function, Node), DecodeError> {
-    let Id::Standard(std) = id else {
-        let raw = match id {
-            Id::Extended(e) => e.as_raw(),
-            Id::Standard(s) => u32::from(s.as_raw()),
-        };
-        return Err(DecodeError::UnknownId { raw, extended: true });
-    };
-    let raw = std.as_raw();
-    let unknown = DecodeError::UnknownId { raw: u32::from(raw), extended: false };
-    let function = u8::try_from(raw >> NODE_BITS).ok().and_then(Function::from_code).ok_or(unknown)?;
-    let node = Node(u8::try_from(raw & NODE_MASK).map_err(|_| unknown)?);
-    if function == Function::Sync && !node.is_master() {
-        return Err(unknown);
-    }
-    Ok((function, node))
 }

@@ -61,6 +61,7 @@
 )]
 
 pub mod bit_timing;
+pub mod classify;
 pub mod e2e;
 pub mod error;
 pub mod frame;

@@ -6,7 +6,8 @@ use crate::e2e::AliveCounter;
 use crate::error::DecodeError;
 use crate::frame::CanFrame;
 use crate::frames::{detector_counts, fault_report, lamp_state, loop_presence, status, sync};
-use crate::id::{self, Function, Node};
+use crate::classify::classify;
+use crate::id::{Function, Node};
 
 /// One decoded catalogue message.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -31,7 +32,7 @@ impl Message {
     /// Decodes any catalogue frame: the id picks the message, then that message's checks run
     /// (see [`DecodeError`] for the order). Never panics.
     pub fn parse(frame: &impl Frame) -> Result<Message, DecodeError> {
-        let (function, _) = id::classify(frame.id())?;
+        let (function, _) = classify(frame.id())?;
         Ok(match function {
             Function::Sync => Message::Sync(sync::Repr::parse(frame)?),
             Function::FaultReport => Message::FaultReport(fault_report::Repr::parse(frame)?),

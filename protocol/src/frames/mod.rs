@@ -26,12 +26,13 @@ use embedded_can::{Frame, StandardId};
 use crate::e2e::{self, AliveCounter};
 use crate::error::DecodeError;
 use crate::frame::CanFrame;
-use crate::id::{self, Function, Node};
+use crate::classify::classify;
+use crate::id::{Function, Node};
 
 /// Checks id, kind and length of a frame expected to carry `expected`; returns its node, id and
 /// payload.
 fn open(frame: &impl Frame, expected: Function) -> Result<(Node, StandardId, [u8; 8]), DecodeError> {
-    let (function, node) = id::classify(frame.id())?;
+    let (function, node) = classify(frame.id())?;
     if function != expected {
         return Err(DecodeError::WrongFunction { expected, got: function });
     }
