@@ -7,7 +7,7 @@
 #                                   expectation must exit 1, a deliberate panic must exit 3
 #   tools/qemu-board.sh step-cost   instructions per control step, under -icount shift=0
 #   tools/qemu-board.sh smoke       boots `node` with UART0 on a unix socket and runs the host
-#                                   smoke client (firmware/boards/smoke-host) against it
+#                                   smoke client (hil/board-smoke) against it
 #   tools/qemu-board.sh node [ARG...]  boots `node` on SOTL_SLCAN_SOCK (default /tmp/sotl-node.sock)
 #                                   and waits for a client (ARGs: see the board README)
 #   tools/qemu-board.sh all         selftest, step-cost, smoke (what CI runs)
@@ -49,11 +49,11 @@ smoke() {
   local dir sock node=7 qpid rc=0 qrc=0
   dir=$(mktemp -d)
   sock=$dir/slcan.sock
-  (cd "$ROOT/firmware/boards/smoke-host" && cargo build --release --locked --quiet)
+  (cd "$ROOT/hil/board-smoke" && cargo build --release --locked --quiet)
   SOTL_QEMU_TIMEOUT=60 SOTL_SLCAN_SOCK=$sock "$RUN" "$ELF_DIR/node" node=$node method=sotl-request \
     >"$dir/node.log" 2>&1 &
   qpid=$!
-  timeout 60 "$ROOT/firmware/boards/smoke-host/target/release/sotl-board-smoke" "$sock" "$node" || rc=$?
+  timeout 60 "$ROOT/hil/board-smoke/target/release/sotl-board-smoke" "$sock" "$node" || rc=$?
   wait "$qpid" || qrc=$?
   sed 's/^/  node: /' "$dir/node.log"
   rm -rf "$dir"
