@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Communication faults in the simulator (issue 6 item 4): the paper's experiment B over the
+# Communication faults in the simulator: the paper's experiment B over the
 # in-process virtual bus with seeded frame loss and node restarts; prints the degradation table
 # of sim-host/node/README.md (means over the seeds) and exits non-zero if any run saw
 # conflicting greens (the run itself fails on the first one) or failed.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Software in the loop on real SocketCAN (issue 4 items 7 and 8). This machine's kernel has no
+# Software in the loop on real SocketCAN. This machine's kernel has no
 # CAN, so the runs happen in the vcan VM (tools/vcan-vm.sh: Debian kernel under TCG, busybox,
 # can-utils); the binaries are static musl builds of sotl-sim and sotl-node.
 #

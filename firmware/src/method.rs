@@ -3,7 +3,7 @@
 use core::fmt;
 use core::str::FromStr;
 
-/// A control method of Gershenson (2005), section 3 of DESIGN.md.
+/// A control method of Gershenson (2005).
 ///
 /// The names (`marching`, `optim`, `sotl-request`, `sotl-phase`, `sotl-platoon`, `cut-off`,
 /// `no-corr`) are the only spelling used in the CLI, CSV files and plots.

@@ -8,7 +8,7 @@ use core::fmt;
 
 use crate::time::Ticks;
 
-/// Parameters of every method (DESIGN.md section 3); each method reads the ones it needs.
+/// Parameters of every method; each method reads the ones it needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Params {

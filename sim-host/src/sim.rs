@@ -1,4 +1,4 @@
-//! The grid model of DESIGN.md section 2: cars, lights, detection zones, one tick at a time.
+//! The paper's grid model: cars, lights, detection zones, one tick at a time.
 //!
 //! Each tick, in this order:
 //! 1. every `reset_every` ticks, the controller side is reset (the paper's reset experiment);

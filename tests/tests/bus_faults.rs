@@ -1,4 +1,4 @@
-//! Communication faults on the virtual bus (issue 6 item 4): lost frames and restarting nodes.
+//! Communication faults on the virtual bus: lost frames and restarting nodes.
 //! The grid keeps running, the lamps handed to the cars never conflict (the run would fail),
 //! and the degradation is counted: detector timeouts, held lamps, local mode, dropped frames.
 
