@@ -2,11 +2,11 @@
 
 use embedded_can::{Frame, StandardId};
 
+use crate::classify::classify;
 use crate::e2e::AliveCounter;
 use crate::error::DecodeError;
 use crate::frame::CanFrame;
 use crate::frames::{detector_counts, fault_report, lamp_state, loop_presence, status, sync};
-use crate::classify::classify;
 use crate::id::{Function, Node};
 
 /// One decoded catalogue message.

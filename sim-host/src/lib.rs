@@ -14,7 +14,7 @@
 //!   deterministic), their CSV and figures.
 //! - [`bus_run`]: `--bus` and friends (the same run with the controllers on CAN nodes, through
 //!   `sotl-node`'s master and links), the throughput bench.
-//! - [`error`]: [`SimError`].
+//! - [`SimError`], in [`error`].
 //!
 //! ## Example
 //! ```

@@ -23,10 +23,10 @@ pub mod sync;
 
 use embedded_can::{Frame, StandardId};
 
+use crate::classify::classify;
 use crate::e2e::{self, AliveCounter};
 use crate::error::DecodeError;
 use crate::frame::CanFrame;
-use crate::classify::classify;
 use crate::id::{Function, Node};
 
 /// Checks id, kind and length of a frame expected to carry `expected`; returns its node, id and

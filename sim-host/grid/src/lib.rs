@@ -15,7 +15,7 @@
 //!   [`param_flags`]: the command-line overrides of them.
 //! - [`control`]: [`SignalControl`], the pluggable controller side, and [`Readings`], the only
 //!   thing it sees.
-//! - [`error`]: [`GridError`].
+//! - [`GridError`], in [`error`].
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 

@@ -16,7 +16,7 @@
 //!   (spawning `sotl-node` processes), frames handed over with no bus.
 //! - [`node_restart`]: scheduled node outages (`--node-restart`).
 //! - [`candump_decode`]: candump logs decoded with the DBC.
-//! - [`error`]: [`HostError`].
+//! - [`HostError`], in [`error`].
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
