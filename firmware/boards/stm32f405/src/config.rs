@@ -6,12 +6,12 @@
 //! minimum yellow are converted from seconds here, while `θ`, `ω`, `μ`, `λ` keep the paper's
 //! values and `φ_min` stays 20 ticks (10 s at the default 500 ms tick).
 
-use sotl_firmware_node::control::CoreConfig;
-use sotl_firmware_node::node::{LocalStart, NodeConfig};
 use sotl_firmware::detector::{LoopApproachConfig, LoopConfig};
 use sotl_firmware::safety::supervisor::MonitorSource;
 use sotl_firmware::safety::{MonitorConfig, StartupSequence};
 use sotl_firmware::{Params, Site, Ticks};
+use sotl_firmware_node::control::CoreConfig;
+use sotl_firmware_node::node::{LocalStart, NodeConfig};
 use sotl_protocol::Node;
 
 include!(concat!(env!("OUT_DIR"), "/config.rs"));

@@ -12,12 +12,12 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use sotl_firmware_node::control::CoreConfig;
-use sotl_firmware_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
 use sotl_firmware::safety::supervisor::{MonitorSource, SupervisorMode};
 use sotl_firmware::safety::{LampReading, MonitorConfig, StartupSequence};
 use sotl_firmware::{Aspect, Lamps, Method, Params, PerGroup, Site, Ticks};
+use sotl_firmware_node::control::CoreConfig;
+use sotl_firmware_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_protocol::{Message, Node as NodeId};
 use sotl_protocol_fuzz::{next_record, sealed};
 

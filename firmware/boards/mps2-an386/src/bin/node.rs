@@ -17,8 +17,8 @@
 
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
 use sotl_board_mps2_an386::{clock, node_args, uart};
-use sotl_firmware_node::node::Node;
 use sotl_firmware::{Lamps, PerGroup};
+use sotl_firmware_node::node::Node;
 use sotl_protocol::slcan::{self, Decoder, Item};
 
 /// The local-mode control period, ms.

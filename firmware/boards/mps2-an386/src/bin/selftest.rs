@@ -10,8 +10,8 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use sotl_board_mps2_an386::exit::{ExitCode, exit, exit_with};
-use sotl_firmware_node::scenario::{self, Scenario};
 use sotl_firmware::Aspect::{Green as G, Red as R, Yellow as Y};
+use sotl_firmware_node::scenario::{self, Scenario};
 
 /// sotl-request with its switch expected one tick early: must be reported as failed.
 const WRONG: Scenario = Scenario {

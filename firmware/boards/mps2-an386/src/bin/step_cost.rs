@@ -24,11 +24,11 @@ use core::hint::black_box;
 use cortex_m::peripheral::Peripherals;
 use sotl_board_mps2_an386::clock::{CORE_HZ, CounterWrapped, CycleCounter};
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
+use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
+use sotl_firmware::{Demand, Instant, Method, Params, PerGroup, Site};
 use sotl_firmware_node::loops::IntersectionLoops;
 use sotl_firmware_node::node::{Node, bits_of};
 use sotl_firmware_node::rng::SplitMix64;
-use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
-use sotl_firmware::{Demand, Instant, Method, Params, PerGroup, Site};
 use sotl_protocol::frames::{loop_presence, sync};
 use sotl_protocol::{AliveCounter, CanFrame, TickEcho};
 

@@ -10,14 +10,14 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 use embedded_can::Frame as _;
-use sotl_firmware_node::loop_inputs::LoopInputs;
-use sotl_firmware_node::node::Node;
 use sotl_board_stm32f405::config::{self, NODE, SYNC_TIMEOUT_MS, TICK_MS};
 use sotl_board_stm32f405::pins::{Board, SensePin};
 use sotl_board_stm32f405::watchdog::HealthWatchdog;
 use sotl_board_stm32f405::{can_bus, tick};
 use sotl_firmware::detector::LoopSample;
 use sotl_firmware::{Lamps, PerGroup};
+use sotl_firmware_node::loop_inputs::LoopInputs;
+use sotl_firmware_node::node::Node;
 use sotl_protocol::{Function, Node as NodeId};
 use stm32f4xx_hal::pac;
 use stm32f4xx_hal::prelude::*;
