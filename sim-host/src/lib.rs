@@ -12,6 +12,7 @@
 //! - [`metrics`]: per-tick [`TickMetrics`] and per-run [`RunSummary`].
 //! - [`run`](mod@run), [`sweep`], [`plot`]: one run, the paper's sweeps (parallel,
 //!   deterministic), their CSV and figures.
+//! - [`output`]: output paths checked before a run starts.
 //! - [`bus_run`]: `--bus` and friends (the same run with the controllers on CAN nodes, through
 //!   `sotl-node`'s master and links), the throughput bench.
 //! - [`SimError`], in [`error`].
@@ -33,18 +34,20 @@ pub mod bus_run;
 pub mod error;
 pub mod local_control;
 pub mod metrics;
+pub mod output;
 pub mod plot;
 pub mod run;
 pub mod sim;
 pub mod sweep;
 
-pub use error::SimError;
+pub use error::{ResultsError, SimError, ThreadPoolError};
 pub use local_control::LocalControl;
 // The grid types of this crate's own API (a run's configuration, the controller side it drives).
 pub use metrics::{RunSummary, TickMetrics};
 pub use run::{RunOutput, local_control, run, run_with, write_series};
 pub use sim::{Car, Sim};
 pub use sotl_grid::{
-    Boundary, Detectors, Directions, Experiment, GridConfig, Heading, Layout, Readings, RunConfig, SCALE,
-    Shares, SignalControl, build_controllers,
+    Boundary, ConfigError, Detectors, Directions, Experiment, GridConfig, Heading, Layout, Readings,
+    RunConfig, SCALE, Shares, SignalControl, build_controllers,
 };
+pub use sotl_node::ControlError;

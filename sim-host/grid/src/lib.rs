@@ -33,7 +33,7 @@ pub mod seed;
 pub use config::{Boundary, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, Shares};
 pub use control::{Readings, SignalControl};
 pub use controllers::build_controllers;
-pub use error::GridError;
+pub use error::{ConfigError, GridError};
 pub use heading::Heading;
 pub use layout::Layout;
 pub use paper_params::paper_params;

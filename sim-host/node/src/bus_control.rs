@@ -41,9 +41,11 @@ use sotl_protocol::{
     Node as NodeId, Received, RxError, RxStats, SequenceError, TickEcho, ZoneCounts,
 };
 
+use sotl_grid::ConfigError;
+use sotl_grid::control::{Readings, SignalControl};
+
 use crate::error::HostError;
 use crate::node_spec::{MAX_NODES, index_of, node_of};
-use sotl_grid::control::{Readings, SignalControl};
 use sotl_grid::layout::Layout;
 
 /// How far a tick's wait for lamp frames may go.
@@ -159,9 +161,9 @@ pub struct BusStats {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum BusControlError {
-    /// The interface failed.
+    /// The interface failed ([`Link::Error`], generic over the link, hence boxed).
     #[error("CAN link: {0}")]
-    Link(String),
+    Link(#[source] Box<dyn std::error::Error + Send + Sync>),
     /// In a strict run, a controller did not answer a tick.
     #[error("node {node} sent no lamp state for tick {tick}")]
     Silent {
@@ -243,12 +245,13 @@ pub fn check_counts_fit(layout: &Layout, omega: u16) -> Result<(), HostError> {
     let longest = layout.approaches.iter().map(|a| a.zone.len()).max().unwrap_or(0);
     let near = longest.min(usize::from(omega));
     if longest > usize::from(ZoneCounts::MAX_APPROACHING) || near > usize::from(ZoneCounts::MAX_NEAR) {
-        return Err(HostError::Config(format!(
-            "zone counts over the bus: blocks of up to {longest} patches (near zone {near}) exceed the \
-             DetectorCounts frame's {} approaching / {} near vehicles; use --detectors loop, shorter blocks, or --bus direct",
-            ZoneCounts::MAX_APPROACHING,
-            ZoneCounts::MAX_NEAR
-        )));
+        return Err(ConfigError::CountsDoNotFit {
+            longest,
+            near,
+            max_approaching: ZoneCounts::MAX_APPROACHING,
+            max_near: ZoneCounts::MAX_NEAR,
+        }
+        .into());
     }
     Ok(())
 }
@@ -260,9 +263,7 @@ impl<L: Link> BusControl<L> {
     /// [`HostError::Config`] for more intersections than one bus addresses.
     pub fn new(link: L, intersections: usize, config: BusControlConfig) -> Result<BusControl<L>, HostError> {
         if intersections > MAX_NODES {
-            return Err(HostError::Config(format!(
-                "{intersections} intersections: one bus addresses at most {MAX_NODES} nodes"
-            )));
+            return Err(ConfigError::TooManyNodes { intersections, max: MAX_NODES }.into());
         }
         let nodes: Vec<NodeId> = (0..intersections).filter_map(node_of).collect();
         let idle = Driver {
@@ -309,12 +310,12 @@ impl<L: Link> BusControl<L> {
     /// # Errors
     /// When the link fails.
     pub fn finish(&mut self) -> Result<(), BusControlError> {
-        self.link.finish().map_err(|e| BusControlError::Link(e.to_string()))
+        self.link.finish().map_err(|e| BusControlError::Link(Box::new(e)))
     }
 
     fn send(&mut self, frame: &CanFrame) -> Result<(), BusControlError> {
         self.stats.sent += 1;
-        self.link.send(frame).map_err(|e| BusControlError::Link(e.to_string()))
+        self.link.send(frame).map_err(|e| BusControlError::Link(Box::new(e)))
     }
 
     fn detector_frames(&mut self, now: u32, readings: Readings<'_>) -> Result<(), BusControlError> {
@@ -498,7 +499,7 @@ impl<L: Link> SignalControl for BusControl<L> {
         let t = now.ticks();
         self.tick = t;
         self.stats.ticks += 1;
-        self.link.begin(t).map_err(|e| BusControlError::Link(e.to_string()))?;
+        self.link.begin(t).map_err(|e| BusControlError::Link(Box::new(e)))?;
         self.sync_counter = self.sync_counter.next();
         let s = sync::Repr {
             counter: self.sync_counter,
@@ -516,7 +517,7 @@ impl<L: Link> SignalControl for BusControl<L> {
                 break;
             }
             while let Some(f) =
-                self.link.recv(wait, self.missing > 0).map_err(|e| BusControlError::Link(e.to_string()))?
+                self.link.recv(wait, self.missing > 0).map_err(|e| BusControlError::Link(Box::new(e)))?
             {
                 self.on_frame(&f);
             }

@@ -1,6 +1,8 @@
 //! The node-side host code's typed errors.
 
-use sotl_grid::GridError;
+use std::path::PathBuf;
+
+use sotl_grid::{ConfigError, GridError};
 use thiserror::Error;
 
 /// Why the node host, the master or a link could not be set up or run.
@@ -10,14 +12,111 @@ pub enum HostError {
     /// The run's grid, configuration or controller parameters are unusable.
     #[error(transparent)]
     Grid(#[from] GridError),
-    /// A node, bus or log option is out of range; the message names it.
+    /// A node, bus or log option is out of range; the variant names it.
     #[error("invalid configuration: {0}")]
-    Config(String),
-    /// The bus side failed (an interface that cannot be opened, a node process that never got
-    /// ready).
+    Config(#[from] ConfigError),
+    /// A node refused its configuration.
+    #[error("invalid configuration: {0}")]
+    NodeConfig(#[from] NodeRefused),
+    /// The bus side failed.
     #[error("signal control: {0}")]
-    Control(String),
-    /// Reading or writing a log file failed.
+    Control(#[from] ControlError),
+    /// Reading or writing a named file failed.
+    #[error("{}: {source}", path.display())]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What the OS said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Writing to a stream handed in by the caller failed (the caller knows its name).
     #[error("i/o: {0}")]
     Io(#[from] std::io::Error),
+    /// The DBC handed to the candump decoder is refused.
+    #[error("{}: {source}", path.display())]
+    Dbc {
+        /// The DBC file (`protocol/sotl.dbc` for the built-in one).
+        path: PathBuf,
+        /// What is wrong with it.
+        #[source]
+        source: crate::candump_decode::DbcError,
+    },
+}
+
+impl HostError {
+    /// A closure for `map_err` that names `path` in an I/O error.
+    pub fn file(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> HostError {
+        let path = path.into();
+        move |source| HostError::File { path, source }
+    }
+}
+
+/// A node (`sotl-firmware-node`) that refused the configuration it was given.
+#[derive(Debug, Error)]
+#[error("node {node}: {source}")]
+pub struct NodeRefused {
+    /// The node address.
+    pub node: u8,
+    /// The node's refusal.
+    #[source]
+    pub source: sotl_firmware_node::control::CoreError,
+}
+
+/// Why the controller side failed.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ControlError {
+    /// The controller side serves a different number of intersections than the grid has.
+    #[error("controller side serves {served} intersections, the grid has {grid}")]
+    Intersections {
+        /// Intersections served.
+        served: usize,
+        /// Intersections of the grid.
+        grid: usize,
+    },
+    /// A step returned lamps for a different number of intersections.
+    #[error("{returned} lamps returned for {intersections} intersections")]
+    LampCount {
+        /// Lamps returned.
+        returned: usize,
+        /// Intersections of the grid.
+        intersections: usize,
+    },
+    /// The implementation's own error ([`sotl_grid::SignalControl::Error`], generic, hence boxed).
+    #[error(transparent)]
+    Backend(Box<dyn std::error::Error + Send + Sync>),
+    /// The bus master failed.
+    #[error(transparent)]
+    Bus(#[from] crate::bus_control::BusControlError),
+    /// A SocketCAN interface could not be opened.
+    #[error("socketcan {interface}: {source}")]
+    Open {
+        /// The interface.
+        interface: String,
+        /// Why.
+        #[source]
+        source: sotl_bus::SocketCanError,
+    },
+    /// A node process could not be started.
+    #[error("starting {}: {source}", bin.display())]
+    Spawn {
+        /// The binary.
+        bin: PathBuf,
+        /// What the OS said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A node process exited or stayed silent before it was ready.
+    #[error("node process for nodes {nodes} did not get ready")]
+    NotReady {
+        /// Its node list.
+        nodes: String,
+    },
+    /// A bus run whose results differ from the direct path's.
+    #[error("{path}: results differ from the direct path")]
+    Differs {
+        /// The controller path (`virtual`, `socketcan`).
+        path: String,
+    },
 }

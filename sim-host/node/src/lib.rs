@@ -28,4 +28,4 @@ pub mod node_host;
 pub mod node_restart;
 pub mod node_spec;
 
-pub use error::HostError;
+pub use error::{ControlError, HostError, NodeRefused};

@@ -23,9 +23,11 @@ use sotl_firmware_node::node::{DetectorSource, LocalStart, Node, NodeConfig};
 use sotl_protocol::frames::{detector_counts, loop_presence, sync};
 use sotl_protocol::{CanFrame, Function, Message, Node as NodeId, RxStats};
 
-use crate::error::HostError;
-use crate::node_spec::{ControlSpec, index_of};
+use sotl_grid::ConfigError;
 use sotl_grid::config::Detectors;
+
+use crate::error::{HostError, NodeRefused};
+use crate::node_spec::{ControlSpec, index_of};
 
 /// How the hosted nodes are configured beyond the controller itself.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -120,13 +122,9 @@ impl NodeHost {
             options,
         };
         for &id in ids {
-            let index = index_of(id).filter(|&i| i < controllers.len()).ok_or_else(|| {
-                HostError::Config(format!(
-                    "node {} is no intersection of this grid ({} intersections)",
-                    id.get(),
-                    controllers.len()
-                ))
-            })?;
+            let index = index_of(id)
+                .filter(|&i| i < controllers.len())
+                .ok_or(ConfigError::NoSuchNode { node: id.get(), intersections: controllers.len() })?;
             if host.slot[usize::from(id.get())] != u8::MAX {
                 continue;
             }
@@ -155,7 +153,7 @@ impl NodeHost {
             };
             let controller = controllers[index];
             let core = ControlCore::with_controller(&config.core, controller)
-                .map_err(|e| HostError::Config(format!("node {}: {e}", id.get())))?;
+                .map_err(|source| NodeRefused { node: id.get(), source })?;
             host.slot[usize::from(id.get())] = u8::try_from(host.nodes.len()).unwrap_or(u8::MAX);
             host.nodes.push(Hosted {
                 id,

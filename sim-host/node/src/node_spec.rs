@@ -13,11 +13,13 @@
 
 use clap::Args;
 use sotl_firmware::{Controller, Method, Params, Ticks};
+use sotl_protocol::Node as NodeId;
+
+use sotl_grid::ConfigError;
 use sotl_grid::config::{Detectors, Experiment, GridConfig, RunConfig};
 use sotl_grid::controllers::build_controllers;
 use sotl_grid::layout::Layout;
 use sotl_grid::paper_params::paper_params;
-use sotl_protocol::Node as NodeId;
 
 use crate::error::HostError;
 
@@ -202,8 +204,11 @@ impl NodeArgs {
     /// # Errors
     /// [`HostError::Config`] for an unknown method or a bad geometry.
     pub fn spec(&self) -> Result<ControlSpec, HostError> {
-        let method: Method =
-            self.method.trim().parse().map_err(|e| HostError::Config(format!("{e}: {:?}", self.method)))?;
+        let method: Method = self
+            .method
+            .trim()
+            .parse()
+            .map_err(|source| ConfigError::UnknownMethod { name: self.method.clone(), source })?;
         let r = |axis: Option<u16>| axis.or(self.r).unwrap_or(80);
         let grid = GridConfig {
             rx: r(self.rx),
@@ -238,7 +243,11 @@ impl NodeArgs {
 /// [`HostError::Config`] for a malformed list or an address outside `1..=127`.
 pub fn parse_nodes(list: &str) -> Result<Vec<NodeId>, HostError> {
     let bad = || {
-        HostError::Config(format!("node list {list:?}: expected e.g. 1-100 or 1,3,5-9 (addresses 1..=127)"))
+        HostError::from(ConfigError::Syntax {
+            flag: "--nodes",
+            text: list.to_owned(),
+            form: "e.g. 1-100 or 1,3,5-9 (addresses 1..=127)",
+        })
     };
     let addr = |s: &str| -> Result<u8, HostError> {
         s.trim().parse::<u8>().ok().filter(|n| (1..=127).contains(n)).ok_or_else(bad)
