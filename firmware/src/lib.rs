@@ -16,9 +16,26 @@
 //!   all-red → other green, never two groups permissive.
 //! - [`Controller`]: one intersection, a method and its timing.
 //! - [`site`]: a real intersection ([`site::Intersection`]): signal groups, conflict and
-//!   intergreen matrices, phases and detectors, validated; not yet run by the controller.
+//!   intergreen matrices, phases and detectors, validated.
+//! - [`phase_control`]: [`PhaseController`], every method over the phases of any validated
+//!   site. Its [`phase_control::PhaseTiming`] is the only code that changes a site's lamps: a
+//!   method names the next phase, the timing holds every intergreen, minimum green, walk and
+//!   clearance. On the paper's two-phase site it shows the [`Controller`]'s lamps tick for tick.
+//! - [`lamp_sequence`]: the lamp-sequence rule set every test, the on-target selftest, the
+//!   node fuzz target and the HIL evaluator check lamps against (a test oracle, data-driven).
 //! - [`safety`]: an independent conflict monitor, the start-up sequence, and the
 //!   [`safety::Supervisor`] that puts a controller behind both (fail-safe: flashing red, latched).
+//!
+//! ## Reset and flash
+//! [`Controller::reset`] (the paper's reset experiment) restarts the rule at once but never jumps
+//! the lamps: whatever is green or yellow runs its configured yellow, every head is red for the
+//! configured all-red (at least one tick, [`SignalTiming::clear`]), then the controller takes over
+//! as after start-up. The simulator's direct path and a node's reset sync both call it, so their
+//! results stay identical. [`safety::Supervisor::reset`] resets only the controller, never the
+//! monitor (a latched fault stays until [`safety::Supervisor::manual_reset`]); leaving flashing
+//! red, after start-up or a flash order ([`safety::Supervisor::order_flash`]), always goes
+//! through all-red. A latched fault lives in RAM and does not survive a power cycle unless the
+//! board stores it and calls [`safety::Supervisor::restore_fault`].
 //!
 //! ## Cargo features
 //! | feature | default | what it does |
@@ -53,9 +70,11 @@ pub mod demand;
 pub mod detector;
 pub mod field_timing;
 pub mod group;
+pub mod lamp_sequence;
 pub mod method;
 pub mod methods;
 pub mod params;
+pub mod phase_control;
 pub mod safety;
 pub mod signal;
 pub mod site;
@@ -69,5 +88,6 @@ pub use method::{Method, UnknownMethod};
 pub use methods::fixed_time::FixedTimePlan;
 pub use methods::optim::Site;
 pub use params::{Params, ParamsError};
+pub use phase_control::{PhaseController, PhaseControllerError, SiteDemand};
 pub use signal::{Aspect, Lamps, SignalState, SignalTiming};
 pub use time::{Instant, Ticks};
