@@ -56,7 +56,7 @@ long_properties() {
   test "${PIPESTATUS[0]}" = 0 || return 1
   # 10 million node steps driven by random frame scripts (resets, flash, banks, late and early
   # syncs, clock steps), the lamp-sequence rules checked on every lamp state handed out
-  SOTL_LONG_STEPS=10000000 cargo test --release --locked -q -p sotl-board-node --test long_random_frames -- --nocapture 2>&1 \
+  SOTL_LONG_STEPS=10000000 cargo test --release --locked -q -p sotl-firmware-node --test long_random_frames -- --nocapture 2>&1 \
     | grep -E 'long random frames|test result|panicked|FAILED'
   test "${PIPESTATUS[0]}" = 0
 }
@@ -102,7 +102,7 @@ vcan_vm() {
 
 fuzz_smoke() {
   # every cargo-fuzz target for a fixed time, from the committed seed corpus (nightly toolchain)
-  bash protocol/fuzz/smoke.sh "${SOTL_FUZZ_SECONDS:-15}"
+  bash tools/fuzz-smoke.sh "${SOTL_FUZZ_SECONDS:-15}"
 }
 
 tier "setup (toolchain targets, Debian packages)" setup

@@ -63,6 +63,7 @@
 )]
 
 pub mod bit_timing;
+pub mod classify;
 pub mod dbc_every_node;
 pub mod e2e;
 pub mod error;

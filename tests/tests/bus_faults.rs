@@ -1,10 +1,10 @@
-//! Communication faults on the virtual bus (issue 6 item 4): lost frames and restarting nodes.
+//! Communication faults on the virtual bus: lost frames and restarting nodes.
 //! The grid keeps running, the lamps handed to the cars never conflict (the run would fail),
 //! and the degradation is counted: detector timeouts, held lamps, local mode, dropped frames.
 
 use sotl_firmware::Method;
+use sotl_node::node_restart::NodeRestart;
 use sotl_sim::bus_run::{BusArgs, run_virtual};
-use sotl_sim::node_restart::NodeRestart;
 use sotl_sim::{Detectors, Experiment, RunConfig, run};
 
 fn config(method: Method, ticks: u32) -> RunConfig {

@@ -9,7 +9,7 @@
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;
 use cortex_m_rt::exception;
-use sotl_board_node::clock::{Millis, MillisCounter};
+use sotl_firmware_node::clock::{Millis, MillisCounter};
 
 /// Core clock of the MPS2-AN386 FPGA image, Hz.
 pub const CORE_HZ: u32 = 25_000_000;

@@ -7,7 +7,7 @@
 
 use core::sync::atomic::{AtomicU32, Ordering};
 
-use sotl_board_node::clock::{Millis, MillisCounter};
+use sotl_firmware_node::clock::{Millis, MillisCounter};
 
 use cortex_m::peripheral::SYST;
 use cortex_m::peripheral::syst::SystClkSource;

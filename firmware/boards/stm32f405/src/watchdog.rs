@@ -7,7 +7,7 @@
 //! IWDG resets the chip after [`HealthWatchdog::timeout_ms`]; after the reset the start-up
 //! sequence (flashing red, all-red) runs again. The IWDG is frozen while a debugger halts the core.
 
-use sotl_board_node::clock::Millis;
+use sotl_firmware_node::clock::Millis;
 use stm32f4xx_hal::pac::{DBGMCU, IWDG};
 use stm32f4xx_hal::prelude::*;
 use stm32f4xx_hal::watchdog::IndependentWatchdog;
