@@ -10,6 +10,8 @@
 //! - [`control`]: [`SignalControl`], the pluggable controller side, and [`Readings`], the only
 //!   thing it sees; [`LocalControl`] runs the firmware in-process; [`build_controllers`]
 //!   draws the controllers every implementation must start from.
+//! - [`site_sim`]: one intersection of any site file, without a grid (`run --site`): lanes as
+//!   cell queues, Poisson arrivals, the firmware's phase controller, the lamp-sequence rules.
 //! - [`metrics`]: per-tick [`TickMetrics`] and per-run [`RunSummary`].
 //! - [`run`](mod@run), [`sweep`], [`plot`]: one run, the paper's sweeps (parallel,
 //!   deterministic), their CSV and figures.
@@ -53,6 +55,7 @@ pub mod plot;
 pub mod run;
 pub mod seed;
 pub mod sim;
+pub mod site_sim;
 pub mod sweep;
 
 pub use config::{Boundary, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, Shares};

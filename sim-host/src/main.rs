@@ -12,6 +12,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use sotl_firmware::{Method, Params};
 use sotl_sim::output::{check_dir, check_file};
+use sotl_sim::site_sim::{SiteRun, SiteRunRequest};
 use sotl_sim::sweep::{CarsRange, SweepSpec, fraction_range, paper_params, run_sweep, seed_range, write_csv};
 use sotl_sim::{
     Boundary, ConfigError, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, plot, run,
@@ -236,6 +237,20 @@ struct RunArgs {
     /// The controllers over CAN (`--bus`, `--candump`, `--frame-loss`, `--node-restart`, ...).
     #[command(flatten)]
     bus: sotl_sim::bus_run::BusArgs,
+    /// One intersection from a site file (firmware/sites/*.toml) instead of the grid; --ticks
+    /// counts the site's ticks.
+    #[arg(long)]
+    site: Option<PathBuf>,
+    /// With --site: vehicles per hour per lane: RATE, one rate per vehicle group, or
+    /// NAME=RATE,... (default 300).
+    #[arg(long, requires = "site")]
+    arrivals: Option<String>,
+    /// With --site: pedestrians per hour per crosswalk, in the same forms (default 60).
+    #[arg(long, requires = "site")]
+    ped_arrivals: Option<String>,
+    /// With --site: write groups.csv and lanes.csv to this directory.
+    #[arg(long, requires = "site")]
+    out: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -329,6 +344,9 @@ fn parse_method(s: &str) -> Result<Method> {
 }
 
 fn cmd_run(a: &RunArgs) -> Result<()> {
+    if let Some(site) = &a.site {
+        return cmd_run_site(a, site);
+    }
     let method = parse_method(&a.method)?;
     let cfg = a.model.config(method, a.cars, a.seed)?;
     if let Some(path) = &a.series {
@@ -376,6 +394,32 @@ fn cmd_run(a: &RunArgs) -> Result<()> {
     if let Some(report) = bus {
         // On stderr: the summary above is the direct path's, byte for byte.
         eprintln!("{report}");
+    }
+    Ok(())
+}
+
+/// `run --site`: one intersection of a site file, every input checked before the run.
+fn cmd_run_site(a: &RunArgs, site: &std::path::Path) -> Result<()> {
+    let request = SiteRunRequest {
+        site: site.to_owned(),
+        method: a.method.clone(),
+        arrivals: a.arrivals.clone().unwrap_or_else(|| "300".to_owned()),
+        ped_arrivals: a.ped_arrivals.clone().unwrap_or_else(|| "60".to_owned()),
+        seed: a.seed,
+        ticks: a.model.ticks,
+    };
+    let run = SiteRun::prepare(&request)?;
+    if let Some(dir) = &a.out {
+        for file in ["groups.csv", "lanes.csv"] {
+            check_dir("--out", dir, file)?;
+        }
+    }
+    let report = run.run()?;
+    print!("{report}");
+    if let Some(dir) = &a.out {
+        for file in report.write_csv(dir)? {
+            println!("wrote {}", file.display());
+        }
     }
     Ok(())
 }

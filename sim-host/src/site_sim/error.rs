@@ -1,0 +1,71 @@
+//! Why a single-intersection run was refused or stopped.
+
+use std::path::PathBuf;
+
+use sotl_firmware::lamp_sequence::Violation;
+use sotl_firmware::{ParamsError, PhaseControllerError};
+
+/// A single-intersection run that cannot start, or whose lamps broke the rule set.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SiteSimError {
+    /// The site file cannot be read or does not validate (the message names the file and line).
+    #[error(transparent)]
+    SiteFile(#[from] sotl_site_file::ReadError),
+    /// `--method` names no method.
+    #[error("--method {name:?}: {source}")]
+    UnknownMethod {
+        /// The name given.
+        name: String,
+        /// The firmware's refusal.
+        #[source]
+        source: sotl_firmware::UnknownMethod,
+    },
+    /// A rate flag that does not parse, is negative or not finite, or names no group of the
+    /// right kind.
+    #[error("{flag} {text:?}: {reason}")]
+    BadRate {
+        /// `--arrivals` or `--ped-arrivals`.
+        flag: &'static str,
+        /// The offending text (the whole flag or one entry).
+        text: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// `--ticks 0`.
+    #[error("--ticks 0: a run needs at least one tick")]
+    NoTicks,
+    /// A site tick that does not divide one second, so the car model's one-second step falls
+    /// between controller ticks.
+    #[error("{}: a tick of {tick_ms} ms does not divide the car model's 1000 ms step", path.display())]
+    TickNotDividingSecond {
+        /// The site file.
+        path: PathBuf,
+        /// Its tick length.
+        tick_ms: u32,
+    },
+    /// The parameters scaled to the site's tick are refused.
+    #[error("controller parameters at the site's tick: {0}")]
+    Params(#[source] ParamsError),
+    /// The phase controller refuses the site or the parameters.
+    #[error("phase controller: {0}")]
+    Controller(#[source] PhaseControllerError),
+    /// A tick's lamps broke the lamp-sequence rule set: a hard error, the run stops.
+    #[error("tick {tick}: lamps broke the lamp-sequence rules: {violation}")]
+    Violation {
+        /// The controller tick.
+        tick: u64,
+        /// The first rule broken.
+        #[source]
+        violation: Violation,
+    },
+    /// The CSV output could not be written.
+    #[error("{}: {source}", path.display())]
+    Output {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: csv::Error,
+    },
+}

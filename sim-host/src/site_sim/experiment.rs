@@ -1,0 +1,366 @@
+//! One single-intersection run: a site's lanes and crosswalks, Poisson demand, the phase
+//! controller for the lamps and the lamp-sequence rule set judging every tick.
+//!
+//! Time: the controller steps every site tick; the car model steps once per second of
+//! simulated time (its cell is one car length with its gap, about 7.5 m, so one cell a step is
+//! 27 km/h), i.e. every `1000 / tick_ms` controller ticks (10 on a 100 ms field site, every tick
+//! on the paper's site, whose abstract tick is written as one second). The controller's
+//! parameters are the paper's, in car steps, scaled to site ticks: `p`, `θ`, `φ_min`, the
+//! cut-off minimum green, the yellow and all-red times `× 1000 / tick_ms`; `ω`, `μ`, `λ` stay
+//! in cells and vehicles. A phase without a maximum green gets 60 s.
+//!
+//! Each controller tick, in this order:
+//! 1. on a car step: this second's arrivals join their lanes' entries, pedestrians their
+//!    crosswalks (a pedestrian presses the button on arriving);
+//! 2. the ideal zone counts of every group's lanes and the presses go to the controller as a
+//!    `SiteDemand`; it returns the lamps, which the rule set checks (a violation stops the run
+//!    with an error);
+//! 3. on a car step: every lane runs the car procedure under its group's lamp, pedestrians
+//!    waiting at a crosswalk that shows walk are served, queues are recorded.
+//!
+//! Detection is ideal: the site's loops are not simulated yet, so loop faults and the loop
+//! front end's counting are not part of this experiment.
+
+use std::path::{Path, PathBuf};
+
+use sotl_firmware::site::{GroupId, GroupKind, Indication};
+use sotl_firmware::{Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks};
+use sotl_site_file::SiteFile;
+
+use crate::seed::{self, Stream};
+use crate::site_sim::approach_lane::{ApproachLane, free_flow_steps};
+use crate::site_sim::error::SiteSimError;
+use crate::site_sim::lanes::{Lane, site_lanes};
+use crate::site_sim::movement_stats::{MovementSummary, MovementTally};
+use crate::site_sim::poisson::PoissonArrivals;
+use crate::site_sim::rates::{RateKind, parse_rates};
+use crate::site_sim::site_rules::{shown, site_rules};
+
+/// The car model's step in milliseconds.
+pub const CAR_STEP_MS: u32 = 1000;
+/// The maximum green of phases without one, in seconds.
+pub const DEFAULT_MAX_GREEN_S: u32 = 60;
+
+/// What the command line asks for, before any checking.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SiteRunRequest {
+    /// The site file.
+    pub site: PathBuf,
+    /// The method's name.
+    pub method: String,
+    /// `--arrivals`: vehicles per hour per lane.
+    pub arrivals: String,
+    /// `--ped-arrivals`: pedestrians per hour per crosswalk.
+    pub ped_arrivals: String,
+    /// Seed of the arrival streams (and no-corr's offset).
+    pub seed: u64,
+    /// Controller ticks.
+    pub ticks: u32,
+}
+
+/// A checked single-intersection run, ready to go.
+#[derive(Clone, Debug)]
+pub struct SiteRun {
+    site: SiteFile,
+    method: Method,
+    params: Params,
+    lanes: Vec<Lane>,
+    /// Vehicles per hour per lane, by group.
+    vehicle_rates: Vec<f64>,
+    /// Pedestrians per hour, by group.
+    ped_rates: Vec<f64>,
+    seed: u64,
+    ticks: u32,
+    /// Controller ticks per car step.
+    ticks_per_step: u32,
+}
+
+impl SiteRun {
+    /// Reads the site and checks every input, before any work.
+    ///
+    /// # Errors
+    /// [`SiteSimError`] naming the file and line, the flag or the parameter at fault.
+    pub fn prepare(request: &SiteRunRequest) -> Result<SiteRun, SiteSimError> {
+        let method: Method = request
+            .method
+            .trim()
+            .parse()
+            .map_err(|source| SiteSimError::UnknownMethod { name: request.method.clone(), source })?;
+        if request.ticks == 0 {
+            return Err(SiteSimError::NoTicks);
+        }
+        let site = sotl_site_file::read_path(&request.site)?;
+        let tick_ms = site.intersection.tick().millis();
+        if tick_ms == 0 || !CAR_STEP_MS.is_multiple_of(tick_ms) {
+            return Err(SiteSimError::TickNotDividingSecond { path: request.site.clone(), tick_ms });
+        }
+        let k = CAR_STEP_MS / tick_ms;
+        let vehicle_rates =
+            parse_rates(&request.arrivals, RateKind::Vehicle, &site.intersection, &site.group_names)?;
+        let ped_rates =
+            parse_rates(&request.ped_arrivals, RateKind::Pedestrian, &site.intersection, &site.group_names)?;
+        let params = site_params(Params::PAPER, k).validate().map_err(SiteSimError::Params)?;
+        let run = SiteRun {
+            lanes: site_lanes(&site.intersection),
+            site,
+            method,
+            params,
+            vehicle_rates,
+            ped_rates,
+            seed: request.seed,
+            ticks: request.ticks,
+            ticks_per_step: k,
+        };
+        run.controller()?;
+        Ok(run)
+    }
+
+    fn controller(&self) -> Result<PhaseController, SiteSimError> {
+        let mut rng = seed::stream(self.seed, 0, Stream::Control);
+        PhaseController::new(
+            self.method,
+            self.params,
+            &self.site.intersection,
+            Site::default(),
+            Instant(0),
+            &mut rng,
+        )
+        .map_err(SiteSimError::Controller)
+    }
+
+    /// The method.
+    #[must_use]
+    pub const fn method(&self) -> Method {
+        self.method
+    }
+
+    /// The site.
+    #[must_use]
+    pub const fn site(&self) -> &SiteFile {
+        &self.site
+    }
+
+    /// Runs the experiment.
+    ///
+    /// # Errors
+    /// [`SiteSimError::Violation`] when a tick's lamps break the rule set.
+    pub fn run(&self) -> Result<SiteReport, SiteSimError> {
+        let site = &self.site.intersection;
+        let groups = site.groups().len();
+        let mut controller = self.controller()?;
+        let mut rules = site_rules(site);
+        let mut lanes: Vec<ApproachLane> = vec![ApproachLane::default(); self.lanes.len()];
+        let mut lane_arrivals: Vec<PoissonArrivals> = self
+            .lanes
+            .iter()
+            .enumerate()
+            .map(|(i, l)| PoissonArrivals::new(self.rate(&self.vehicle_rates, l.group), self.seed, i as u64))
+            .collect();
+        let mut ped_arrivals: Vec<PoissonArrivals> = (0..groups)
+            .map(|g| {
+                PoissonArrivals::new(
+                    self.ped_rates.get(g).copied().unwrap_or(0.0),
+                    self.seed,
+                    1000 + g as u64,
+                )
+            })
+            .collect();
+        let mut ped_waiting: Vec<Vec<u64>> = vec![Vec::new(); groups];
+        let mut lane_tally = vec![MovementTally::default(); self.lanes.len()];
+        let mut group_tally = vec![MovementTally::default(); groups];
+        let mut total = MovementTally::default();
+        let free = free_flow_steps();
+        let omega = self.params.omega;
+        for t in 0..self.ticks {
+            let car_step = t.is_multiple_of(self.ticks_per_step);
+            let step = u64::from(t / self.ticks_per_step);
+            let mut demand = SiteDemand::<32>::NONE;
+            if car_step {
+                for ((lane, arrivals), tally) in lanes.iter_mut().zip(&mut lane_arrivals).zip(&mut lane_tally)
+                {
+                    for _ in 0..arrivals.count_in_second(step) {
+                        lane.arrive(step);
+                        tally.arrived += 1;
+                    }
+                }
+                for (g, arrivals) in ped_arrivals.iter_mut().enumerate() {
+                    let n = arrivals.count_in_second(step);
+                    if n > 0 {
+                        ped_waiting[g].extend(std::iter::repeat_n(step, n as usize));
+                        group_tally[g].arrived += u64::from(n);
+                        demand = demand.with_call(group_id(g));
+                    }
+                }
+            }
+            for (lane, info) in lanes.iter().zip(&self.lanes) {
+                let zones = lane.zones(omega);
+                let mut counts = demand.group(info.group);
+                counts.approaching = counts.approaching.saturating_add(zones.approaching);
+                counts.near = counts.near.saturating_add(zones.near);
+                counts.stopped = counts.stopped.saturating_add(zones.stopped);
+                demand = demand.with_group(info.group, counts);
+            }
+            let lamps = controller.step(Instant(t), &demand);
+            rules
+                .observe(shown(lamps.as_slice()))
+                .map_err(|violation| SiteSimError::Violation { tick: u64::from(t), violation })?;
+            if !car_step {
+                continue;
+            }
+            let mut group_queue = vec![0u32; groups];
+            for (i, (lane, info)) in lanes.iter_mut().zip(&self.lanes).enumerate() {
+                let go =
+                    matches!(lamps.get(info.group), Some(Indication::Green | Indication::FlashingYellow));
+                let moved = lane.step(go);
+                let delays: Vec<u64> =
+                    moved.left.iter().map(|&arrived| (step + 1).saturating_sub(arrived + free)).collect();
+                let queue = lane.queue();
+                for tally in [&mut lane_tally[i], &mut group_tally[info.group.index()], &mut total] {
+                    tally.crossed += u64::from(moved.crossed);
+                    tally.delays.extend(&delays);
+                }
+                lane_tally[i].record_queue(queue);
+                group_queue[info.group.index()] += queue;
+            }
+            total.record_queue(group_queue.iter().sum());
+            for (g, waiting) in ped_waiting.iter_mut().enumerate() {
+                if lamps.get(group_id(g)) == Some(Indication::Walk) {
+                    let served: Vec<u64> = waiting.drain(..).map(|arrived| step - arrived).collect();
+                    group_tally[g].crossed += served.len() as u64;
+                    group_tally[g].delays.extend(served);
+                }
+                group_queue[g] += u32::try_from(waiting.len()).unwrap_or(u32::MAX);
+            }
+            for (tally, &queue) in group_tally.iter_mut().zip(&group_queue) {
+                tally.record_queue(queue);
+            }
+        }
+        total.arrived = lane_tally.iter().map(|t| t.arrived).sum();
+        for (tally, info) in lane_tally.iter().zip(&self.lanes) {
+            group_tally[info.group.index()].arrived += tally.arrived;
+        }
+        Ok(self.report(&lane_tally, &group_tally, &total))
+    }
+
+    fn rate(&self, rates: &[f64], group: GroupId) -> f64 {
+        rates.get(group.index()).copied().unwrap_or(0.0)
+    }
+
+    fn report(
+        &self,
+        lane_tally: &[MovementTally],
+        group_tally: &[MovementTally],
+        total: &MovementTally,
+    ) -> SiteReport {
+        let steps = u64::from(self.ticks.div_ceil(self.ticks_per_step));
+        let name = |g: GroupId| self.site.group_name(g).unwrap_or("?").to_owned();
+        let lanes = self
+            .lanes
+            .iter()
+            .zip(lane_tally)
+            .map(|(l, t)| LaneReport { group: name(l.group), lane: l.number, summary: t.summary(steps) })
+            .collect();
+        let lane_count = |g: GroupId| self.lanes.iter().filter(|l| l.group == g).count();
+        let groups = self
+            .site
+            .intersection
+            .groups()
+            .iter()
+            .zip(group_tally)
+            .enumerate()
+            .map(|(i, (group, t))| {
+                let id = group_id(i);
+                GroupReport {
+                    group: name(id),
+                    pedestrian: matches!(group.kind, GroupKind::Pedestrian(_)),
+                    lanes: lane_count(id),
+                    summary: t.summary(steps),
+                }
+            })
+            .collect();
+        SiteReport {
+            site: self.site.name.clone(),
+            method: self.method,
+            seed: self.seed,
+            ticks: self.ticks,
+            tick_ms: self.site.intersection.tick().millis(),
+            seconds: steps,
+            lanes,
+            groups,
+            total: total.summary(steps),
+        }
+    }
+}
+
+fn group_id(index: usize) -> GroupId {
+    GroupId(u8::try_from(index).unwrap_or(u8::MAX))
+}
+
+/// The paper's parameters `base`, whose times are in car steps, in site ticks: `k` ticks a step.
+#[must_use]
+pub fn site_params(base: Params, k: u32) -> Params {
+    let scale = |t: Ticks| Ticks(t.get().saturating_mul(k));
+    Params {
+        period: scale(base.period),
+        theta: base.theta.saturating_mul(k),
+        phi_min: scale(base.phi_min),
+        cutoff_min_green: scale(base.cutoff_min_green),
+        yellow: scale(base.yellow),
+        all_red: scale(base.all_red),
+        max_green: Some(base.max_green.map_or(Ticks(DEFAULT_MAX_GREEN_S * k), scale)),
+        ..base
+    }
+}
+
+/// One lane's measures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LaneReport {
+    /// Its group's name.
+    pub group: String,
+    /// Its number.
+    pub lane: u8,
+    /// The measures.
+    pub summary: MovementSummary,
+}
+
+/// One group's measures (vehicles over all its lanes, or one crosswalk's pedestrians).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroupReport {
+    /// The group's name.
+    pub group: String,
+    /// A pedestrian group: the measures are of pedestrians (delay from arrival to walk).
+    pub pedestrian: bool,
+    /// Its approach lanes (0 for a pedestrian group).
+    pub lanes: usize,
+    /// The measures.
+    pub summary: MovementSummary,
+}
+
+/// The result of a single-intersection run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SiteReport {
+    /// `[site] name`.
+    pub site: String,
+    /// The method.
+    pub method: Method,
+    /// The seed.
+    pub seed: u64,
+    /// Controller ticks run.
+    pub ticks: u32,
+    /// The site's tick.
+    pub tick_ms: u32,
+    /// Simulated seconds (car steps).
+    pub seconds: u64,
+    /// Per lane.
+    pub lanes: Vec<LaneReport>,
+    /// Per group, in the site file's order.
+    pub groups: Vec<GroupReport>,
+    /// Every vehicle of the site.
+    pub total: MovementSummary,
+}
+
+/// The shipped sites' folder, `firmware/sites`.
+#[must_use]
+pub fn shipped_sites_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/sites")
+}

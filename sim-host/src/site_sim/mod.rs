@@ -1,0 +1,31 @@
+//! A single intersection of any site, without a grid: `sotl-sim run --site FILE`.
+//!
+//! One crossing as the site file describes it (`firmware/sites/*.toml`): each vehicle group's
+//! approach lanes ([`lanes`]: the lanes its loops name) are cell queues run by the grid's car
+//! procedure ([`approach_lane`]), fed by Poisson arrivals per lane ([`poisson`], rates from
+//! [`rates`]); pedestrians arrive at each crosswalk's push buttons. The lamps come only from the
+//! firmware's `PhaseController` for the site, every tick judged by the lamp-sequence rule set
+//! configured from the site ([`site_rules`]); [`experiment`] runs it and [`movement_stats`]
+//! measures delay per vehicle, queues and throughput per lane and group, which [`report`]
+//! prints and writes as CSV.
+//!
+//! What the model leaves out: vehicles leave through the box on their own lane's path, whatever
+//! their movement (through, right or left), so a permissive movement does not yield to the
+//! opposing flow or to pedestrians, and turning paths all take [`approach_lane::BOX_CELLS`]
+//! cells; detection is ideal zone counts (the site's loops are not simulated yet).
+
+pub mod approach_lane;
+pub mod error;
+pub mod experiment;
+pub mod lanes;
+pub mod movement_stats;
+pub mod poisson;
+pub mod rates;
+pub mod report;
+pub mod site_rules;
+
+#[cfg(test)]
+mod tests;
+
+pub use error::SiteSimError;
+pub use experiment::{GroupReport, LaneReport, SiteReport, SiteRun, SiteRunRequest};
