@@ -243,10 +243,10 @@ struct RunArgs {
     site: Option<PathBuf>,
     /// With --site: vehicles per hour per lane: RATE, one rate per vehicle group, or
     /// NAME=RATE,... (default 300).
-    #[arg(long, requires = "site")]
+    #[arg(long, requires = "site", allow_hyphen_values = true)]
     arrivals: Option<String>,
     /// With --site: pedestrians per hour per crosswalk, in the same forms (default 60).
-    #[arg(long, requires = "site")]
+    #[arg(long, requires = "site", allow_hyphen_values = true)]
     ped_arrivals: Option<String>,
     /// With --site: write groups.csv and lanes.csv to this directory.
     #[arg(long, requires = "site")]
