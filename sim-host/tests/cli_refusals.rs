@@ -191,3 +191,54 @@ fn plot_refuses_nan_inf_unknown_detectors_and_out_of_range_faulty_naming_the_row
 fn a_missing_csv_is_named() {
     refused(&["plot", "--csv", "/nonexistent-sotl/results.csv"], &["/nonexistent-sotl/results.csv"]);
 }
+
+/// A shipped site file, by name.
+fn site(name: &str) -> String {
+    format!("{}/../firmware/sites/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn a_site_run_with_bad_input_is_refused_naming_the_flag_or_the_file_and_line() {
+    let four = site("four-phase");
+    let out = scratch("site-refused");
+    let o = out.to_str().unwrap();
+    refused(&["run", "--site", &four, "--method", "sotl-fast", "--out", o], &["--method \"sotl-fast\""]);
+    refused(&["run", "--site", &four, "--arrivals", "-5", "--out", o], &["--arrivals \"-5\"", "≥ 0"]);
+    refused(&["run", "--site", &four, "--arrivals", "NaN", "--out", o], &["--arrivals \"NaN\""]);
+    refused(
+        &["run", "--site", &four, "--ped-arrivals", "N_T=5", "--out", o],
+        &["no pedestrian group \"N_T\""],
+    );
+    let text = std::fs::read_to_string(site("two-way-two-phase")).unwrap();
+    let broken = scratch("site-broken.toml");
+    std::fs::write(&broken, text.replacen("permissive = [\"S\"]", "permissive = [\"S\", \"E\"]", 1)).unwrap();
+    refused(&["run", "--site", broken.to_str().unwrap(), "--out", o], &["site-broken.toml", "line 23"]);
+    std::fs::remove_file(&broken).unwrap();
+    assert!(!out.exists(), "nothing written for a refused run");
+    refused(&["run", "--arrivals", "300"], &["--site"]);
+}
+
+#[test]
+fn a_site_run_prints_its_table_and_writes_the_csvs() {
+    let out = scratch("site-run");
+    let run = sotl_sim(&[
+        "run",
+        "--site",
+        &site("four-phase"),
+        "--method",
+        "cut-off",
+        "--arrivals",
+        "150",
+        "--ticks",
+        "6000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(stdout.contains("method            cut-off") && stdout.contains("\nall "), "{stdout}");
+    let groups = std::fs::read_to_string(out.join("groups.csv")).unwrap();
+    assert!(groups.lines().any(|l| l.starts_with("four-phase,cut-off,1,N_L,1,")), "{groups}");
+    assert!(out.join("lanes.csv").exists());
+    std::fs::remove_dir_all(&out).unwrap();
+}
