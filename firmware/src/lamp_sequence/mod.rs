@@ -18,8 +18,9 @@
 //! - the after-flash clearance: ticks of red after a start-up or fail-safe flash before any
 //!   group turns permissive.
 //!
-//! [`LampRules`] holds `N` groups (a const generic: fixed memory, any `N`); today's two-group
-//! intersection is [`LampRules::two_groups`] with a [`SequenceTiming`] from the controller's
+//! [`LampRules`] holds `N` groups (a const generic: fixed memory, any `N`); a site's rule set is
+//! [`LampRules::for_site`], configured from its groups, phases, conflicts and intergreens; today's
+//! two-group intersection is [`LampRules::two_groups`] with a [`SequenceTiming`] from the controller's
 //! [`crate::Params`], the monitor's [`crate::safety::MonitorConfig`] or a
 //! [`crate::FieldTiming`].
 //!
@@ -36,6 +37,7 @@
 pub mod aspect_table;
 pub mod conflicts;
 pub mod rules;
+pub mod site_rules;
 pub mod two_groups;
 pub mod violation;
 
@@ -45,5 +47,6 @@ mod tests;
 pub use aspect_table::{AspectId, AspectRule, AspectSet, AspectTable, MAX_ASPECTS, Role};
 pub use conflicts::Conflicts;
 pub use rules::LampRules;
+pub use site_rules::{site_aspect, site_shown};
 pub use two_groups::SequenceTiming;
 pub use violation::{Shown, Violation};

@@ -23,6 +23,7 @@
 
 use std::path::{Path, PathBuf};
 
+use sotl_firmware::lamp_sequence::{LampRules, site_shown};
 use sotl_firmware::site::{GroupId, GroupKind, Indication};
 use sotl_firmware::{Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks};
 use sotl_site_file::SiteFile;
@@ -34,7 +35,6 @@ use crate::site_sim::lanes::{Lane, site_lanes};
 use crate::site_sim::movement_stats::{MovementSummary, MovementTally};
 use crate::site_sim::poisson::PoissonArrivals;
 use crate::site_sim::rates::{RateKind, parse_rates};
-use crate::site_sim::site_rules::{shown, site_rules};
 
 /// The car model's step in milliseconds.
 pub const CAR_STEP_MS: u32 = 1000;
@@ -148,7 +148,7 @@ impl SiteRun {
         let site = &self.site.intersection;
         let groups = site.groups().len();
         let mut controller = self.controller()?;
-        let mut rules = site_rules(site);
+        let mut rules = LampRules::<32>::for_site(site);
         let mut lanes: Vec<ApproachLane> = vec![ApproachLane::default(); self.lanes.len()];
         let mut lane_arrivals: Vec<PoissonArrivals> = self
             .lanes
@@ -202,7 +202,7 @@ impl SiteRun {
             }
             let lamps = controller.step(Instant(t), &demand);
             rules
-                .observe(shown(lamps.as_slice()))
+                .observe(site_shown(lamps.as_slice()))
                 .map_err(|violation| SiteSimError::Violation { tick: u64::from(t), violation })?;
             if !car_step {
                 continue;

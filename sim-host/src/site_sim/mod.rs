@@ -5,7 +5,7 @@
 //! procedure ([`approach_lane`]), fed by Poisson arrivals per lane ([`poisson`], rates from
 //! [`rates`]); pedestrians arrive at each crosswalk's push buttons. The lamps come only from the
 //! firmware's `PhaseController` for the site, every tick judged by the lamp-sequence rule set
-//! configured from the site ([`site_rules`]); [`experiment`] runs it and [`movement_stats`]
+//! configured from the site (`LampRules::for_site`); [`experiment`] runs it and [`movement_stats`]
 //! measures delay per vehicle, queues and throughput per lane and group, which [`report`]
 //! prints and writes as CSV.
 //!
@@ -22,7 +22,6 @@ pub mod movement_stats;
 pub mod poisson;
 pub mod rates;
 pub mod report;
-pub mod site_rules;
 
 #[cfg(test)]
 mod tests;

@@ -3,11 +3,8 @@
 use std::path::PathBuf;
 
 use sotl_firmware::Method;
-use sotl_firmware::lamp_sequence::Violation;
-use sotl_firmware::site::Indication;
 
 use super::experiment::shipped_sites_dir;
-use super::site_rules::{shown, site_rules};
 use super::*;
 
 fn shipped_sites() -> Vec<PathBuf> {
@@ -124,21 +121,4 @@ fn a_site_that_does_not_validate_is_refused_naming_the_file_and_line() {
     assert!(matches!(e, SiteSimError::SiteFile(_)), "{e}");
     let message = e.to_string();
     assert!(message.contains("sotl-broken-site") && message.contains("line"), "{message}");
-}
-
-#[test]
-fn the_rule_set_refuses_two_forbidden_groups_green_together() {
-    let site = sotl_site_file::read_path(&shipped_sites_dir().join("four-phase.toml")).unwrap();
-    let (n_t, e_t) = (site.group("N_T").unwrap(), site.group("E_T").unwrap());
-    let mut rules = site_rules(&site.intersection);
-    let mut lamps: Vec<Indication> = site
-        .intersection
-        .groups()
-        .iter()
-        .map(|g| if g.is_pedestrian() { Indication::DontWalk } else { Indication::Red })
-        .collect();
-    rules.observe(shown(&lamps)).unwrap();
-    lamps[n_t.index()] = Indication::Green;
-    lamps[e_t.index()] = Indication::Green;
-    assert!(matches!(rules.observe(shown(&lamps)), Err(Violation::Conflict { .. })));
 }
