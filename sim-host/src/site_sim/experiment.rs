@@ -24,17 +24,16 @@
 use std::path::{Path, PathBuf};
 
 use sotl_firmware::lamp_sequence::{LampRules, site_shown};
-use sotl_firmware::site::{GroupId, GroupKind, Indication};
+use sotl_firmware::site::{GroupId, GroupKind};
 use sotl_firmware::{Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks};
 use sotl_site_file::SiteFile;
 
 use crate::seed::{self, Stream};
-use crate::site_sim::approach_lane::{ApproachLane, free_flow_steps};
+use crate::site_sim::crossing_state::CrossingState;
 use crate::site_sim::error::SiteSimError;
 use crate::site_sim::lanes::{Lane, site_lanes};
-use crate::site_sim::movement_stats::{MovementSummary, MovementTally};
-use crate::site_sim::poisson::PoissonArrivals;
 use crate::site_sim::rates::{RateKind, parse_rates};
+use crate::site_sim::report::{GroupReport, LaneReport, SiteReport};
 
 /// The car model's step in milliseconds.
 pub const CAR_STEP_MS: u32 = 1000;
@@ -146,112 +145,33 @@ impl SiteRun {
     /// [`SiteSimError::Violation`] when a tick's lamps break the rule set.
     pub fn run(&self) -> Result<SiteReport, SiteSimError> {
         let site = &self.site.intersection;
-        let groups = site.groups().len();
         let mut controller = self.controller()?;
         let mut rules = LampRules::<32>::for_site(site);
-        let mut lanes: Vec<ApproachLane> = vec![ApproachLane::default(); self.lanes.len()];
-        let mut lane_arrivals: Vec<PoissonArrivals> = self
-            .lanes
-            .iter()
-            .enumerate()
-            .map(|(i, l)| PoissonArrivals::new(self.rate(&self.vehicle_rates, l.group), self.seed, i as u64))
-            .collect();
-        let mut ped_arrivals: Vec<PoissonArrivals> = (0..groups)
-            .map(|g| {
-                PoissonArrivals::new(
-                    self.ped_rates.get(g).copied().unwrap_or(0.0),
-                    self.seed,
-                    1000 + g as u64,
-                )
-            })
-            .collect();
-        let mut ped_waiting: Vec<Vec<u64>> = vec![Vec::new(); groups];
-        let mut lane_tally = vec![MovementTally::default(); self.lanes.len()];
-        let mut group_tally = vec![MovementTally::default(); groups];
-        let mut total = MovementTally::default();
-        let free = free_flow_steps();
-        let omega = self.params.omega;
+        let mut crossing = CrossingState::new(
+            &self.lanes,
+            site.groups().len(),
+            &self.vehicle_rates,
+            &self.ped_rates,
+            self.seed,
+        );
         for t in 0..self.ticks {
             let car_step = t.is_multiple_of(self.ticks_per_step);
             let step = u64::from(t / self.ticks_per_step);
-            let mut demand = SiteDemand::<32>::NONE;
-            if car_step {
-                for ((lane, arrivals), tally) in lanes.iter_mut().zip(&mut lane_arrivals).zip(&mut lane_tally)
-                {
-                    for _ in 0..arrivals.count_in_second(step) {
-                        lane.arrive(step);
-                        tally.arrived += 1;
-                    }
-                }
-                for (g, arrivals) in ped_arrivals.iter_mut().enumerate() {
-                    let n = arrivals.count_in_second(step);
-                    if n > 0 {
-                        ped_waiting[g].extend(std::iter::repeat_n(step, n as usize));
-                        group_tally[g].arrived += u64::from(n);
-                        demand = demand.with_call(group_id(g));
-                    }
-                }
-            }
-            for (lane, info) in lanes.iter().zip(&self.lanes) {
-                let zones = lane.zones(omega);
-                let mut counts = demand.group(info.group);
-                counts.approaching = counts.approaching.saturating_add(zones.approaching);
-                counts.near = counts.near.saturating_add(zones.near);
-                counts.stopped = counts.stopped.saturating_add(zones.stopped);
-                demand = demand.with_group(info.group, counts);
-            }
+            let presses = if car_step { crossing.arrive(step, SiteDemand::NONE) } else { SiteDemand::NONE };
+            let demand = crossing.zone_counts(presses, self.params.omega);
             let lamps = controller.step(Instant(t), &demand);
             rules
                 .observe(site_shown(lamps.as_slice()))
                 .map_err(|violation| SiteSimError::Violation { tick: u64::from(t), violation })?;
-            if !car_step {
-                continue;
-            }
-            let mut group_queue = vec![0u32; groups];
-            for (i, (lane, info)) in lanes.iter_mut().zip(&self.lanes).enumerate() {
-                let go =
-                    matches!(lamps.get(info.group), Some(Indication::Green | Indication::FlashingYellow));
-                let moved = lane.step(go);
-                let delays: Vec<u64> =
-                    moved.left.iter().map(|&arrived| (step + 1).saturating_sub(arrived + free)).collect();
-                let queue = lane.queue();
-                for tally in [&mut lane_tally[i], &mut group_tally[info.group.index()], &mut total] {
-                    tally.crossed += u64::from(moved.crossed);
-                    tally.delays.extend(&delays);
-                }
-                lane_tally[i].record_queue(queue);
-                group_queue[info.group.index()] += queue;
-            }
-            total.record_queue(group_queue.iter().sum());
-            for (g, waiting) in ped_waiting.iter_mut().enumerate() {
-                if lamps.get(group_id(g)) == Some(Indication::Walk) {
-                    let served: Vec<u64> = waiting.drain(..).map(|arrived| step - arrived).collect();
-                    group_tally[g].crossed += served.len() as u64;
-                    group_tally[g].delays.extend(served);
-                }
-                group_queue[g] += u32::try_from(waiting.len()).unwrap_or(u32::MAX);
-            }
-            for (tally, &queue) in group_tally.iter_mut().zip(&group_queue) {
-                tally.record_queue(queue);
+            if car_step {
+                crossing.car_step(step, &lamps);
             }
         }
-        total.arrived = lane_tally.iter().map(|t| t.arrived).sum();
-        for (tally, info) in lane_tally.iter().zip(&self.lanes) {
-            group_tally[info.group.index()].arrived += tally.arrived;
-        }
-        Ok(self.report(&lane_tally, &group_tally, &total))
+        Ok(self.report(&crossing))
     }
 
-    fn rate(&self, rates: &[f64], group: GroupId) -> f64 {
-        rates.get(group.index()).copied().unwrap_or(0.0)
-    }
-
-    fn report(
-        &self,
-        lane_tally: &[MovementTally],
-        group_tally: &[MovementTally],
-        total: &MovementTally,
-    ) -> SiteReport {
+    fn report(&self, crossing: &CrossingState) -> SiteReport {
+        let (lane_tally, group_tally, total) = (&crossing.lane_tally, &crossing.group_tally, &crossing.total);
         let steps = u64::from(self.ticks.div_ceil(self.ticks_per_step));
         let name = |g: GroupId| self.site.group_name(g).unwrap_or("?").to_owned();
         let lanes = self
@@ -310,53 +230,6 @@ pub fn site_params(base: Params, k: u32) -> Params {
         max_green: Some(base.max_green.map_or(Ticks(DEFAULT_MAX_GREEN_S * k), scale)),
         ..base
     }
-}
-
-/// One lane's measures.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LaneReport {
-    /// Its group's name.
-    pub group: String,
-    /// Its number.
-    pub lane: u8,
-    /// The measures.
-    pub summary: MovementSummary,
-}
-
-/// One group's measures (vehicles over all its lanes, or one crosswalk's pedestrians).
-#[derive(Clone, Debug, PartialEq)]
-pub struct GroupReport {
-    /// The group's name.
-    pub group: String,
-    /// A pedestrian group: the measures are of pedestrians (delay from arrival to walk).
-    pub pedestrian: bool,
-    /// Its approach lanes (0 for a pedestrian group).
-    pub lanes: usize,
-    /// The measures.
-    pub summary: MovementSummary,
-}
-
-/// The result of a single-intersection run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SiteReport {
-    /// `[site] name`.
-    pub site: String,
-    /// The method.
-    pub method: Method,
-    /// The seed.
-    pub seed: u64,
-    /// Controller ticks run.
-    pub ticks: u32,
-    /// The site's tick.
-    pub tick_ms: u32,
-    /// Simulated seconds (car steps).
-    pub seconds: u64,
-    /// Per lane.
-    pub lanes: Vec<LaneReport>,
-    /// Per group, in the site file's order.
-    pub groups: Vec<GroupReport>,
-    /// Every vehicle of the site.
-    pub total: MovementSummary,
 }
 
 /// The shipped sites' folder, `firmware/sites`.

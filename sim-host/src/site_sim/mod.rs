@@ -5,7 +5,8 @@
 //! procedure ([`approach_lane`]), fed by Poisson arrivals per lane ([`poisson`], rates from
 //! [`rates`]); pedestrians arrive at each crosswalk's push buttons. The lamps come only from the
 //! firmware's `PhaseController` for the site, every tick judged by the lamp-sequence rule set
-//! configured from the site (`LampRules::for_site`); [`experiment`] runs it and [`movement_stats`]
+//! configured from the site (`LampRules::for_site`); [`experiment`] checks the input and runs
+//! the ticks over a [`crossing_state`], [`movement_stats`]
 //! measures delay per vehicle, queues and throughput per lane and group, which [`report`]
 //! prints and writes as CSV.
 //!
@@ -15,6 +16,7 @@
 //! cells; detection is ideal zone counts (the site's loops are not simulated yet).
 
 pub mod approach_lane;
+pub mod crossing_state;
 pub mod error;
 pub mod experiment;
 pub mod lanes;
@@ -27,4 +29,5 @@ pub mod report;
 mod tests;
 
 pub use error::SiteSimError;
-pub use experiment::{GroupReport, LaneReport, SiteReport, SiteRun, SiteRunRequest};
+pub use experiment::{SiteRun, SiteRunRequest};
+pub use report::{GroupReport, LaneReport, SiteReport};

@@ -1,11 +1,60 @@
-//! A single-intersection run's summary as text and as CSV (`groups.csv`, `lanes.csv`).
+//! A single-intersection run's measures per lane, per group and for every vehicle, as text and
+//! as CSV (`groups.csv`, `lanes.csv`).
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use sotl_firmware::Method;
+
 use crate::site_sim::error::SiteSimError;
-use crate::site_sim::experiment::SiteReport;
 use crate::site_sim::movement_stats::MovementSummary;
+
+/// One lane's measures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LaneReport {
+    /// Its group's name.
+    pub group: String,
+    /// Its number.
+    pub lane: u8,
+    /// The measures.
+    pub summary: MovementSummary,
+}
+
+/// One group's measures (vehicles over all its lanes, or one crosswalk's pedestrians).
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroupReport {
+    /// The group's name.
+    pub group: String,
+    /// A pedestrian group: the measures are of pedestrians (delay from arrival to walk).
+    pub pedestrian: bool,
+    /// Its approach lanes (0 for a pedestrian group).
+    pub lanes: usize,
+    /// The measures.
+    pub summary: MovementSummary,
+}
+
+/// The result of a single-intersection run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SiteReport {
+    /// `[site] name`.
+    pub site: String,
+    /// The method.
+    pub method: Method,
+    /// The seed.
+    pub seed: u64,
+    /// Controller ticks run.
+    pub ticks: u32,
+    /// The site's tick.
+    pub tick_ms: u32,
+    /// Simulated seconds (car steps).
+    pub seconds: u64,
+    /// Per lane.
+    pub lanes: Vec<LaneReport>,
+    /// Per group, in the site file's order.
+    pub groups: Vec<GroupReport>,
+    /// Every vehicle of the site.
+    pub total: MovementSummary,
+}
 
 /// The CSV columns of a movement's measures.
 const MEASURES: [&str; 8] = [
