@@ -237,3 +237,19 @@ pub fn site_params(base: Params, k: u32) -> Params {
 pub fn shipped_sites_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../firmware/sites")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_papers_parameters_are_scaled_to_a_field_tick_and_get_a_maximum_green() {
+        let field = site_params(Params::PAPER, 10);
+        assert_eq!((field.period, field.theta, field.phi_min), (Ticks(830), 410, Ticks(200)));
+        assert_eq!((field.omega, field.mu, field.lambda), (4, 3, 3), "cells and vehicles stay");
+        assert_eq!(field.max_green, Some(Ticks(600)));
+        assert_eq!(field.validate(), Ok(field));
+        let paper = site_params(Params::PAPER, 1);
+        assert_eq!(paper, Params { max_green: Some(Ticks(60)), ..Params::PAPER });
+    }
+}
