@@ -56,7 +56,7 @@ long_properties() {
   test "${PIPESTATUS[0]}" = 0 || return 1
   # 10 million node steps driven by random frame scripts (resets, flash, banks, late and early
   # syncs, clock steps), the lamp-sequence rules checked on every lamp state handed out
-  SOTL_LONG_STEPS=10000000 cargo test --release --locked -q -p sotl-board-node --test long_random_frames -- --nocapture 2>&1 \
+  SOTL_LONG_STEPS=10000000 cargo test --release --locked -q -p sotl-firmware-node --test long_random_frames -- --nocapture 2>&1 \
     | grep -E 'long random frames|test result|panicked|FAILED'
   test "${PIPESTATUS[0]}" = 0
 }
@@ -70,6 +70,11 @@ thumb_builds() {
 dbc_interop() {
   # the encoder and python cantools (reading protocol/sotl.dbc) agree on ~34 000 frames
   bash protocol/tools/dbc_roundtrip.sh
+}
+
+sumo_cosim() {
+  # the one-way 3x3 grid driven by the project's controllers through TraCI against real SUMO
+  bash tools/sumo-ci.sh
 }
 
 boards() {
@@ -97,7 +102,7 @@ vcan_vm() {
 
 fuzz_smoke() {
   # every cargo-fuzz target for a fixed time, from the committed seed corpus (nightly toolchain)
-  bash protocol/fuzz/smoke.sh "${SOTL_FUZZ_SECONDS:-15}"
+  bash tools/fuzz-smoke.sh "${SOTL_FUZZ_SECONDS:-15}"
 }
 
 tier "setup (toolchain targets, Debian packages)" setup
@@ -106,6 +111,7 @@ tier "host tests (workspace)" host_tests
 tier "long property tests with random faults" long_properties
 tier "thumbv7em-none-eabihf builds and sizes" thumb_builds
 tier "DBC interop with python cantools" dbc_interop
+tier "SUMO co-simulation (short)" sumo_cosim
 tier "boards: builds, sizes, emulated board under QEMU" boards
 tier "HIL suite: native node and emulated board" hil_suite
 tier "SocketCAN on vcan0 in a VM" vcan_vm

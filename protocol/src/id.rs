@@ -5,9 +5,7 @@
 //! tells the sender (or, for the lamp command, the intersection it is for) and makes every id
 //! unique to one transmitter, as CAN requires.
 
-use embedded_can::{Id, StandardId};
-
-use crate::error::DecodeError;
+use embedded_can::StandardId;
 
 /// Number of id bits that carry the [`Node`].
 pub const NODE_BITS: u16 = 7;
@@ -55,7 +53,7 @@ impl Node {
 }
 
 /// The message functions of the catalogue; the code is the id's top four bits (lower = higher
-/// bus priority). Codes `6..=15` are reserved.
+/// bus priority). Codes `8..=15` are reserved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 #[non_exhaustive]
@@ -72,17 +70,25 @@ pub enum Function {
     LoopPresence = 4,
     /// Controller status and heartbeat (not E2E protected: monitoring only).
     Status = 5,
+    /// Site controller → lamp driver: the aspects of up to 32 groups for a tick, eight per page
+    /// (E2E protected).
+    SiteLampState = 6,
+    /// Site detector card → controller: presence and faults of up to 64 loops and push
+    /// buttons, sixteen per page (E2E protected).
+    SiteDetectors = 7,
 }
 
 impl Function {
     /// Every function, in code (priority) order.
-    pub const ALL: [Function; 6] = [
+    pub const ALL: [Function; 8] = [
         Function::Sync,
         Function::FaultReport,
         Function::LampState,
         Function::DetectorCounts,
         Function::LoopPresence,
         Function::Status,
+        Function::SiteLampState,
+        Function::SiteDetectors,
     ];
 
     /// The function code, `0..=15`, the id's top four bits.
@@ -101,6 +107,8 @@ impl Function {
             3 => Some(Function::DetectorCounts),
             4 => Some(Function::LoopPresence),
             5 => Some(Function::Status),
+            6 => Some(Function::SiteLampState),
+            7 => Some(Function::SiteDetectors),
             _ => None,
         }
     }
@@ -115,6 +123,8 @@ impl Function {
             Function::DetectorCounts => "DetectorCounts",
             Function::LoopPresence => "LoopPresence",
             Function::Status => "Status",
+            Function::SiteLampState => "SiteLampState",
+            Function::SiteDetectors => "SiteDetectors",
         }
     }
 
@@ -136,7 +146,7 @@ impl Function {
         let raw = ((self as u16) << NODE_BITS) | node.0 as u16;
         match StandardId::new(raw) {
             Some(id) => id,
-            // Unreachable: the code is at most 5 and the node at most 127, so raw <= 0x2FF.
+            // Unreachable: the code is at most 7 and the node at most 127, so raw <= 0x3FF.
             None => StandardId::MAX,
         }
     }
@@ -146,24 +156,4 @@ impl core::fmt::Display for Function {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str(self.name())
     }
-}
-
-/// The function and node of a catalogue id; a typed error for an extended id, a reserved
-/// function code, or a sync frame not from node 0.
-pub fn classify(id: Id) -> Result<(Function, Node), DecodeError> {
-    let Id::Standard(std) = id else {
-        let raw = match id {
-            Id::Extended(e) => e.as_raw(),
-            Id::Standard(s) => u32::from(s.as_raw()),
-        };
-        return Err(DecodeError::UnknownId { raw, extended: true });
-    };
-    let raw = std.as_raw();
-    let unknown = DecodeError::UnknownId { raw: u32::from(raw), extended: false };
-    let function = u8::try_from(raw >> NODE_BITS).ok().and_then(Function::from_code).ok_or(unknown)?;
-    let node = Node(u8::try_from(raw & NODE_MASK).map_err(|_| unknown)?);
-    if function == Function::Sync && !node.is_master() {
-        return Err(unknown);
-    }
-    Ok((function, node))
 }

@@ -4,7 +4,7 @@
 use std::fs::OpenOptions;
 use std::path::Path;
 
-use crate::error::ConfigError;
+use sotl_grid::ConfigError;
 
 /// Checks that the file `path` can be created or written, without changing it: it is opened for
 /// appending (an existing file keeps its bytes) and removed again when it did not exist.

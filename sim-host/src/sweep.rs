@@ -11,8 +11,11 @@ use std::str::FromStr;
 use rayon::prelude::*;
 use sotl_firmware::{Method, Params};
 
-use crate::config::{Detectors, Experiment, GridConfig, RunConfig};
-use crate::error::{ConfigError, ResultsError, SimError};
+use sotl_grid::ConfigError;
+use sotl_grid::config::{Detectors, Experiment, RunConfig};
+use sotl_grid::paper_params::paper_params;
+
+use crate::error::{ResultsError, SimError, ThreadPoolError};
 use crate::metrics::RunSummary;
 use crate::run::run;
 
@@ -203,16 +206,6 @@ impl SweepSpec {
     }
 }
 
-/// The paper's parameters of `method` on `grid`: [`Params::PAPER`], optim with `p = r + 3`.
-#[must_use]
-pub fn paper_params(method: Method, grid: &GridConfig) -> Params {
-    let mut p = Params::PAPER;
-    if method == Method::Optim {
-        p.period = RunConfig::optim_period(grid);
-    }
-    p
-}
-
 /// One row of `results.csv`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SweepRow {
@@ -250,11 +243,9 @@ pub fn run_sweep(
             .collect()
     };
     let mut rows = match threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(ConfigError::ThreadPool)?
-            .install(work)?,
+        Some(n) => {
+            rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(ThreadPoolError)?.install(work)?
+        }
         None => work()?,
     };
     rows.sort_by_key(|(i, _)| *i);

@@ -114,9 +114,9 @@ pub(crate) mod tests {
     //! The node on the in-process virtual bus of `sotl-bus`, as a [`CanLink`] test double.
 
     use super::*;
-    use sotl_board_node::node::{Node, NodeConfig};
     use sotl_bus::{BusConfig, EndpointConfig, SharedBus, SharedEndpoint};
     use sotl_firmware::PerGroup;
+    use sotl_firmware_node::node::{Node, NodeConfig};
 
     /// The harness's endpoint of a virtual bus whose other endpoint is a native node, stepped
     /// whenever the harness waits; virtual time in milliseconds as in the in-process device.
@@ -141,9 +141,11 @@ pub(crate) mod tests {
             use embedded_can::nb::Can;
             self.bus.deliver().unwrap();
             while let Ok(f) = self.node_port.receive() {
-                let _ = self.node.receive(self.now_ms, &f, PerGroup::default);
+                self.node.receive(self.now_ms, &f, PerGroup::default);
+                while self.node.poll_lamps().is_some() {}
             }
-            let _ = self.node.poll(self.now_ms);
+            self.node.poll(self.now_ms);
+            while self.node.poll_lamps().is_some() {}
             // One round per frame: the node's frames keep their transmit order (a board sends
             // them one at a time from its queue), rather than contending in one round, where
             // arbitration would put the lamp state (0x100 + node) before the status (0x280 +

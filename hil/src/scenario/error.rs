@@ -87,18 +87,18 @@ pub enum ScenarioError {
         /// What is wrong.
         why: String,
     },
-    /// A node argument the node's own parser refuses (`sotl_board_node::args`).
+    /// A node argument the node's own parser refuses (`sotl_firmware_node::args`).
     #[error("node configuration refused: {arg}: {source}")]
     NodeArgument {
         /// The `key=value` argument.
         arg: String,
         /// The parser's reason.
         #[source]
-        source: sotl_board_node::args::ArgError,
+        source: sotl_firmware_node::args::ArgError,
     },
     /// The node refuses the configuration (the firmware's own validation).
     #[error("node configuration refused: {0}")]
-    Config(#[from] sotl_board_node::control::CoreError),
+    Config(#[from] sotl_firmware_node::control::CoreError),
     /// A scenario or expectation name that reports could not show as written.
     #[error("{key} {name:?}: {why}")]
     BadName {

@@ -2,9 +2,9 @@
 
 use std::ops::Range;
 
-use sotl_board_node::node::NodeConfig;
 use sotl_firmware::lamp_sequence::SequenceTiming;
 use sotl_firmware::{Method, Ticks};
+use sotl_firmware_node::node::NodeConfig;
 use sotl_protocol::{Aspect, FaultCode, FaultFlags, Group, Mode};
 
 use super::error::ScenarioError;

@@ -18,7 +18,7 @@ use std::collections::VecDeque;
 
 use sotl_firmware::ApproachDemand;
 
-use crate::config::SCALE;
+use sotl_grid::SCALE;
 
 /// Cells from the lane's entry to its stop line (the stop-line cell included).
 pub const APPROACH_CELLS: u32 = 40;

@@ -28,12 +28,12 @@ use sotl_firmware::site::{GroupId, GroupKind};
 use sotl_firmware::{Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks};
 use sotl_site_file::SiteFile;
 
-use crate::seed::{self, Stream};
 use crate::site_sim::crossing_state::CrossingState;
 use crate::site_sim::error::SiteSimError;
 use crate::site_sim::lanes::{Lane, site_lanes};
 use crate::site_sim::rates::{RateKind, parse_rates};
 use crate::site_sim::report::{GroupReport, LaneReport, SiteReport};
+use sotl_grid::seed::{self, Stream};
 
 /// The car model's step in milliseconds.
 pub const CAR_STEP_MS: u32 = 1000;

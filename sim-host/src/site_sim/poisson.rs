@@ -2,7 +2,7 @@
 
 use rand_core::Rng;
 
-use crate::seed::{Pcg64Mcg, mix64};
+use sotl_grid::seed::{Pcg64Mcg, mix64};
 
 /// A Poisson process of `rate_per_h` events per hour on its own generator.
 #[derive(Clone, Debug, PartialEq, Eq)]

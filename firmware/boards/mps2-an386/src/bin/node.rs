@@ -1,7 +1,7 @@
 //! A sotl controller node on the emulated board: the sotl protocol in SLCAN framing over UART0.
 //!
 //! Lock-step: each tick is triggered by the master's sync frame (and stepped when this node's
-//! detector frame for that tick arrives, see `sotl_board_node::node`); SysTick serves only the
+//! detector frame for that tick arrives, see `sotl_firmware_node::node`); SysTick serves only the
 //! timeouts, the local-mode tick (100 ms) after the master is lost, and nothing else, so a
 //! lock-step run's frames depend on the received frames alone.
 //!
@@ -17,8 +17,8 @@
 
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
 use sotl_board_mps2_an386::{clock, node_args, uart};
-use sotl_board_node::node::Node;
 use sotl_firmware::{Lamps, PerGroup};
+use sotl_firmware_node::node::Node;
 use sotl_protocol::slcan::{self, Decoder, Item};
 
 /// The local-mode control period, ms.
@@ -30,10 +30,14 @@ fn send_pending(node: &mut Node) {
     }
 }
 
-fn log_lamps(lamps: Lamps, last: &mut Option<Lamps>, tick: u32) {
-    if *last != Some(lamps) {
-        defmt::info!("tick {=u32}: A {} B {}", tick, lamps.a, lamps.b);
-        *last = Some(lamps);
+/// Drives (logs, on change) every lamp state the node queued, in order.
+fn log_lamps(node: &mut Node, last: &mut Option<Lamps>) {
+    while let Some(lamps) = node.poll_lamps() {
+        if *last != Some(lamps) {
+            let tick = node.core().next_tick().ticks().wrapping_sub(1);
+            defmt::info!("tick {=u32}: A {} B {}", tick, lamps.a, lamps.b);
+            *last = Some(lamps);
+        }
     }
 }
 
@@ -74,9 +78,8 @@ fn main() -> ! {
             match decoder.push(byte) {
                 None => {}
                 Some(Ok(Item::Frame { frame, .. })) => {
-                    if let Some(lamps) = node.receive(clock::millis(), &frame, no_pins) {
-                        log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
-                    }
+                    node.receive(clock::millis(), &frame, no_pins);
+                    log_lamps(&mut node, &mut last_lamps);
                 }
                 Some(Ok(Item::Command(c))) => {
                     defmt::debug!("SLCAN command {}", c);
@@ -88,14 +91,12 @@ fn main() -> ! {
             send_pending(&mut node);
         }
         let now = clock::millis();
-        if let Some(lamps) = node.poll(now) {
-            log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
-        }
+        node.poll(now);
+        log_lamps(&mut node, &mut last_lamps);
         if now.wrapping_sub(next_local) < u32::MAX / 2 {
             next_local = next_local.wrapping_add(LOCAL_TICK_MS);
-            if let Some(lamps) = node.local_tick(no_pins) {
-                log_lamps(lamps, &mut last_lamps, node.core().next_tick().ticks().wrapping_sub(1));
-            }
+            node.local_tick(no_pins);
+            log_lamps(&mut node, &mut last_lamps);
         }
         send_pending(&mut node);
         if node.ended() {

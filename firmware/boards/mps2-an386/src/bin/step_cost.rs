@@ -24,11 +24,11 @@ use core::hint::black_box;
 use cortex_m::peripheral::Peripherals;
 use sotl_board_mps2_an386::clock::{CORE_HZ, CounterWrapped, CycleCounter};
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
-use sotl_board_node::loops::IntersectionLoops;
-use sotl_board_node::node::{Node, bits_of};
-use sotl_board_node::rng::SplitMix64;
 use sotl_firmware::detector::{LoopApproachConfig, LoopSample};
 use sotl_firmware::{Demand, Instant, Method, Params, PerGroup, Site};
+use sotl_firmware_node::loops::IntersectionLoops;
+use sotl_firmware_node::node::{Node, bits_of};
+use sotl_firmware_node::rng::SplitMix64;
 use sotl_protocol::frames::{loop_presence, sync};
 use sotl_protocol::{AliveCounter, CanFrame, TickEcho};
 
@@ -208,8 +208,11 @@ fn run() -> Result<bool, CounterWrapped> {
         let (node_counts, bytes) = cc.measure(|| {
             let mut bytes = 0usize;
             for [s, p] in frames {
-                black_box(node.receive(0, black_box(s), PerGroup::default));
-                black_box(node.receive(0, black_box(p), PerGroup::default));
+                node.receive(0, black_box(s), PerGroup::default);
+                node.receive(0, black_box(p), PerGroup::default);
+                while let Some(lamps) = node.poll_lamps() {
+                    black_box(lamps);
+                }
                 while let Some(out) = node.poll_transmit() {
                     bytes += black_box(sotl_protocol::slcan::encode(&out)).as_bytes().len();
                 }
