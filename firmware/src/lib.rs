@@ -30,8 +30,9 @@
 //! [`Controller::reset`] (the paper's reset experiment) restarts the rule at once but never jumps
 //! the lamps: whatever is green or yellow runs its configured yellow, every head is red for the
 //! configured all-red (at least one tick, [`SignalTiming::clear`]), then the controller takes over
-//! as after start-up. The simulator's direct path and a node's reset sync both call it, so their
-//! results stay identical. [`safety::Supervisor::reset`] resets only the controller, never the
+//! as after start-up; [`PhaseController::reset`] does the same on any site, each group through its
+//! own clearance and every intergreen held. The simulator's direct path and a node's reset sync
+//! both call it, so their results stay identical. [`safety::Supervisor::reset`] resets only the controller, never the
 //! monitor (a latched fault stays until [`safety::Supervisor::manual_reset`]); leaving flashing
 //! red, after start-up or a flash order ([`safety::Supervisor::order_flash`]), always goes
 //! through all-red. A latched fault lives in RAM and does not survive a power cycle unless the

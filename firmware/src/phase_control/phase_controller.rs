@@ -92,8 +92,11 @@ pub struct PhaseController<const G: usize = 32, const P: usize = 16> {
     timing: PhaseTiming<G, P>,
     /// Pedestrian groups with a call whose walk has not begun.
     calls: GroupSet,
-    /// True until the first step: that tick counts as a change.
+    /// True until the first step after construction or after taking over: that tick counts as
+    /// a change.
     fresh: bool,
+    /// A reset was ordered while lamps were lit: the clearance runs before the rule takes over.
+    clearing: bool,
 }
 
 impl<const G: usize, const P: usize> PhaseController<G, P> {
@@ -160,7 +163,15 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         start: Instant,
     ) -> PhaseController<G, P> {
         let timing = PhaseTiming::all_stop(program, PhaseId(0), Ticks(1));
-        let mut c = PhaseController { method, params, rule, timing, calls: GroupSet::EMPTY, fresh: true };
+        let mut c = PhaseController {
+            method,
+            params,
+            rule,
+            timing,
+            calls: GroupSet::EMPTY,
+            fresh: true,
+            clearing: false,
+        };
         c.take_over(start);
         c
     }
@@ -184,13 +195,21 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             PhaseRule::Sotl(_) | PhaseRule::CutOff => self.timing.jump_to_green(PhaseId(0), Ticks::ZERO),
         }
         self.fresh = true;
+        self.clearing = false;
     }
 
-    /// Restarts lights and counters as at power-on, at `now` (the paper's reset experiment):
-    /// demand methods return to phase 0 green with every `κ = 0` and no call, fixed-time
-    /// cycles restart at `now` with their own offset. Lamps jump, as the two-group
-    /// [`crate::Controller::reset`]'s do; a field cabinet goes through its start-up sequence
-    /// instead.
+    /// The paper's reset experiment at `now`, safe on a running cabinet, as the two-group
+    /// [`crate::Controller::reset`]: the rule restarts as at power-on (demand methods every
+    /// `κ = 0` and no call, fixed-time cycles restart at `now` with their own offset), but the
+    /// lamps first finish their clearance ([`PhaseTiming::clear`]). Every group at its go begins
+    /// its own clearance (yellow, flashing don't-walk) on the step of `now`, a change under way
+    /// runs out, then every group is stopped until each has been out of its go for its longest
+    /// intergreen, at least one tick past its clearance (on the paper site: the configured
+    /// all-red, at least one tick). On that step the controller takes over as after start-up
+    /// ([`rejoin`](Self::rejoin)): demand methods with phase 0 green, fixed-time cycles where
+    /// their restarted cycle stands. A reset during that clearance restarts the rule again and
+    /// never restarts the clearance. A reset before the first step (nothing shown yet) restarts
+    /// at once.
     pub fn reset(&mut self, now: Instant) {
         match &mut self.rule {
             PhaseRule::FixedTime(cycle) => *cycle = cycle.restarted(now),
@@ -198,12 +217,23 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             PhaseRule::CutOff => {}
         }
         self.calls = GroupSet::EMPTY;
-        self.take_over(now);
+        if self.fresh {
+            self.take_over(now);
+        } else {
+            self.clearing = true;
+        }
+    }
+
+    /// True while a reset's clearance runs (the rule has not taken over yet).
+    #[must_use]
+    pub const fn is_clearing(&self) -> bool {
+        self.clearing
     }
 
     /// Takes over at `now` after the lamps were dark or red (start-up, a fail-safe reset): the
     /// next step must be at `now`. Demand methods start with phase 0 green and every `κ = 0`;
-    /// fixed-time cycles keep their epoch and join where they stand. Pending calls are kept.
+    /// fixed-time cycles keep their epoch and join where they stand. Pending calls are kept; a
+    /// reset's clearance under way is abandoned (the lamps must be dark or red).
     pub fn rejoin(&mut self, now: Instant) {
         if let PhaseRule::Sotl(sotl) = &mut self.rule {
             sotl.reset();
@@ -213,6 +243,13 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
 
     /// One control tick at `now` with this tick's detector `demand`; returns the lamps to show.
     pub fn step(&mut self, now: Instant, demand: &SiteDemand<G>) -> PhaseLamps<G> {
+        if self.clearing {
+            if !self.timing.clear() {
+                self.serve_calls(demand.calls);
+                return self.timing.lamps();
+            }
+            self.rejoin(now);
+        }
         let began = if self.fresh {
             self.fresh = false;
             true

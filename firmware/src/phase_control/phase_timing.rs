@@ -100,7 +100,8 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
     }
 
     /// Takes over as [`PhaseTiming::green`] does, whatever the lamps showed: only for a
-    /// controller taking over after the lamps were dark or red (start-up, a reset, a fail-safe).
+    /// controller taking over after the lamps were dark or red (start-up, the end of a reset's
+    /// [`clear`](Self::clear), a fail-safe).
     pub(crate) fn jump_to_green(&mut self, phase: PhaseId, elapsed: Ticks) {
         let phase = if self.program.phase(phase).is_some() { phase } else { PhaseId(0) };
         let groups = self.program.phase(phase).map_or(GroupSet::EMPTY, |p| p.groups);
@@ -215,6 +216,47 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
             }
             PhaseState::Changing { to, .. } => self.bring_in(to),
         }
+    }
+
+    /// Moves time on by one tick through a clearance that ends with every group stopped (a
+    /// reset on a running controller): each group at its go begins its own clearance (yellow,
+    /// flashing don't-walk) on this tick, a clearance or red-yellow under way runs out (a
+    /// red-yellow into its green, which then clears on the next tick: a head never leaves its
+    /// sequence), and a joining hold runs out. Then every group stays stopped until each has
+    /// been out of its go for its longest intergreen and at least one tick past its clearance:
+    /// on a site whose intergreens are the clearances, its red clearance, at least one tick (on
+    /// the paper site the configured all-red, as [`crate::SignalTiming::clear`]). Returns
+    /// `true` once that is over, on the tick the caller takes over ([`PhaseTiming::jump_to_green`]
+    /// or [`PhaseTiming::jump_to_all_stop`]): every intergreen from this tick on holds. Never
+    /// restarts a clearance.
+    pub fn clear(&mut self) -> bool {
+        let (to, hold) = match self.state {
+            PhaseState::Green { phase, .. } => (self.program.following(phase), Ticks::ZERO),
+            PhaseState::Changing { to, hold } => (to, hold),
+        };
+        for (signal, times) in self.signals.iter_mut().zip(self.program.groups()) {
+            if signal.stage() == Stage::Go {
+                signal.end_go(times);
+            } else {
+                signal.advance(times);
+            }
+        }
+        let held = hold.get() > 1;
+        self.state = PhaseState::Changing { to, hold: Ticks(hold.get().saturating_sub(1)) };
+        !held && (0..self.signals.len()).all(|i| self.cleared(group(i)))
+    }
+
+    /// True when group `i` is stopped and has been out of its go for its longest intergreen
+    /// and at least one tick past its clearance.
+    fn cleared(&self, i: GroupId) -> bool {
+        let (Some(signal), Some(times)) = (self.signals.get(i.index()), self.program.groups().get(i.index()))
+        else {
+            return true;
+        };
+        let longest =
+            (0..self.signals.len()).map(|j| self.program.intergreen(i, group(j)).get()).max().unwrap_or(0);
+        let stopped_from = times.clearance.get().saturating_add(1);
+        signal.stage() == Stage::Stop && signal.since_go().get() >= stopped_from.max(longest)
     }
 
     /// Starts every entering group of `to` whose conflicts allow it; rests `to` green once all

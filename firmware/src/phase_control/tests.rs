@@ -245,3 +245,128 @@ impl rand_core::TryRng for ZeroRng {
         Ok(())
     }
 }
+
+/// A main street (group 0), its parallel crosswalk (group 2, walk 7 s,
+/// flashing don't-walk 6 s, red clearance 2 s) and a side street (group 1) that conflicts
+/// with both; tick 1 s, yellow 3 s, red clearance 2 s. Phases {0, 2} and {1}.
+fn crossing() -> Intersection<3, 2, 2> {
+    let mut s = Intersection::<3, 2, 2>::new(TickLength::PAPER);
+    let main = s.add_group(SignalGroup::vehicle(Millis(3000), Millis(2000))).unwrap();
+    let side = s.add_group(SignalGroup::vehicle(Millis(3000), Millis(2000))).unwrap();
+    let walk = s
+        .add_group(SignalGroup::pedestrian(crate::site::PedestrianTiming {
+            walk: Millis(7000),
+            flashing_dont_walk: Millis(6000),
+            red_clearance: Millis(2000),
+            crossing_length: crate::site::Centimetres(600),
+        }))
+        .unwrap();
+    s.set_conflict_pair(main, side, Conflict::Forbidden).unwrap();
+    s.set_conflict_pair(side, walk, Conflict::Forbidden).unwrap();
+    s.fill_intergreens_from_clearances().unwrap();
+    s.add_phase(Phase { groups: set(&[0, 2]), min_green: Millis(4000), max_green: None }).unwrap();
+    s.add_phase(Phase { groups: set(&[1]), min_green: Millis(4000), max_green: None }).unwrap();
+    s
+}
+
+#[test]
+fn a_reset_clears_every_group_through_its_own_clearance_and_holds_every_intergreen() {
+    use crate::method::Method;
+    use crate::time::Instant;
+    use crate::{ApproachDemand, Params};
+    use Indication::*;
+    let site = crossing();
+    let program: PhaseProgram<3, 2> = PhaseProgram::from_site(&site).unwrap();
+    let cars = ApproachDemand { approaching: 12, near: 2, stopped: 3 };
+    let demand = (0..3).fold(SiteDemand::NONE, |d, g| d.with_group(GroupId(g), cars)).with_call(GroupId(2));
+    let clearance = |shown: Indication| match shown {
+        Yellow => Some(3),
+        FlashingDontWalk => Some(6),
+        _ => None,
+    };
+    for method in Method::ALL {
+        // Resets on every tick of two cycles, in every state, and a second reset during the
+        // clearance of every other one.
+        for reset_at in 1..60u32 {
+            let mut c = PhaseController::<3, 2>::new(
+                method,
+                Params::PAPER,
+                &site,
+                Default::default(),
+                Instant(0),
+                &mut ZeroRng,
+            )
+            .unwrap();
+            let mut before = c.lamps();
+            let mut go_ended: [Option<u32>; 3] = [None; 3];
+            let mut clearing_since: [u32; 3] = [0; 3];
+            let mut took_over = None;
+            for t in 0..reset_at + 60 {
+                if t == reset_at || (reset_at % 2 == 0 && t == reset_at + 2) {
+                    c.reset(Instant(t));
+                }
+                let lamps = c.step(Instant(t), &demand);
+                if t > reset_at && took_over.is_none() && !c.is_clearing() {
+                    took_over = Some(t);
+                }
+                for g in 0..3u8 {
+                    let id = GroupId(g);
+                    let (was, now) = (before.get(id).unwrap(), lamps.get(id).unwrap());
+                    let context =
+                        format!("{method}, reset at {reset_at}, tick {t}, group {g}: {was:?} -> {now:?}");
+                    assert!(site.group(id).unwrap().may_follow(was, now), "{context}");
+                    if was != now && clearance(now).is_some() {
+                        clearing_since[usize::from(g)] = t;
+                    }
+                    if let Some(ticks) = clearance(was)
+                        && was != now
+                    {
+                        assert_eq!(t - clearing_since[usize::from(g)], ticks, "{context}: a whole clearance");
+                    }
+                    let go = |i: Indication| matches!(i, Green | Walk);
+                    if go(was) && !go(now) {
+                        go_ended[usize::from(g)] = Some(t);
+                    }
+                    if go(now) && !go(was) {
+                        for (i, ended) in go_ended.iter().enumerate() {
+                            let intergreen = program.intergreen(GroupId(i as u8), id).get();
+                            if let Some(ended) = ended {
+                                assert!(
+                                    t - ended >= intergreen,
+                                    "{context}: intergreen {intergreen} from {i}"
+                                );
+                            }
+                        }
+                    }
+                }
+                before = lamps;
+            }
+            assert!(took_over.is_some(), "{method}, reset at {reset_at}: the rule takes over again");
+        }
+    }
+}
+
+#[test]
+fn a_clearance_lets_a_red_yellow_run_into_its_green_and_then_clears_it() {
+    use Indication::*;
+    let mut t = timing(Some(2000));
+    for _ in 0..4 {
+        t.advance();
+    }
+    assert!(t.change_to(PhaseId(1)));
+    for _ in 0..3 {
+        t.advance();
+    }
+    assert_eq!(shown(&t)[2], RedYellow, "the change under way has started group 2");
+    let mut group_2 = Vec::new();
+    let mut ticks = 0;
+    while !t.clear() {
+        group_2.push(shown(&t)[2]);
+        ticks += 1;
+        assert!(ticks < 20, "the clearance ends");
+    }
+    // Red-yellow runs out (1 more tick), green for one tick, yellow 3, then red until its
+    // intergreen of 5 has passed since its green ended.
+    assert_eq!(group_2, [RedYellow, Green, Yellow, Yellow, Yellow, Red, Red]);
+    assert!(t.signals().iter().all(|s| s.stage() == crate::phase_control::Stage::Stop));
+}
