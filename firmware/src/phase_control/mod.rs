@@ -5,7 +5,9 @@
 //!   intergreens, forbidden pairs, phases);
 //! - [`PhaseTiming`]: the only code that changes a site's lamps. A method names the next phase,
 //!   nothing else; the timing drives each group through its sequence and holds every
-//!   intergreen, minimum green, walk and clearance (see its module docs);
+//!   intergreen, minimum green, walk and clearance (see its module docs); a reset's
+//!   [`PhaseTiming::clear`] cuts a green or walk short but still holds every clearance and
+//!   intergreen;
 //! - [`SiteDemand`]: one tick of detector input, zone counts per group and push buttons;
 //! - [`WaitingDemand`]: what the demand methods read of it, per waiting phase;
 //! - [`PhaseCycle`]: the fixed-time methods' cycle over the phases, with splits and an offset;

@@ -12,6 +12,8 @@
 //!
 //! The new phase rests green (and its `φ` counts from 0) once all its groups show their go. A
 //! change under way is never redirected, and no other request is taken until it is over.
+//! [`PhaseTiming::clear`] (a reset on a running controller) ends every go at once, minimum
+//! green and walk or not, but runs every clearance and intergreen.
 //!
 //! Every vehicle group's go is a steady green: a flashing-yellow-arrow group shows its protected
 //! green arrow in every phase that holds it (no shipped site has one; showing the flashing
@@ -226,8 +228,8 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
     /// been out of its go for its longest intergreen and at least one tick past its clearance:
     /// on a site whose intergreens are the clearances, its red clearance, at least one tick (on
     /// the paper site the configured all-red, as [`crate::SignalTiming::clear`]). Returns
-    /// `true` once that is over, on the tick the caller takes over ([`PhaseTiming::jump_to_green`]
-    /// or [`PhaseTiming::jump_to_all_stop`]): every intergreen from this tick on holds. Never
+    /// `true` once that is over, on the tick the caller takes over (as after start-up): every
+    /// intergreen from this tick on holds. Never
     /// restarts a clearance.
     pub fn clear(&mut self) -> bool {
         let (to, hold) = match self.state {
