@@ -9,6 +9,8 @@
 //! bus run is `sotl-node`. This crate is the simulator itself:
 //! - [`sim`]: [`Sim`], the car procedure and incremental zone counts, one tick at a time.
 //! - [`local_control`](mod@local_control): [`LocalControl`], the firmware run in-process.
+//! - [`site_sim`]: one intersection of any site file, without a grid (`run --site`): lanes as
+//!   cell queues, Poisson arrivals, the firmware's phase controller, the lamp-sequence rules.
 //! - [`metrics`]: per-tick [`TickMetrics`] and per-run [`RunSummary`].
 //! - [`run`](mod@run), [`sweep`], [`plot`]: one run, the paper's sweeps (parallel,
 //!   deterministic), their CSV and figures.
@@ -38,6 +40,7 @@ pub mod output;
 pub mod plot;
 pub mod run;
 pub mod sim;
+pub mod site_sim;
 pub mod sweep;
 
 pub use error::{ResultsError, SimError, ThreadPoolError};
