@@ -57,11 +57,20 @@ proptest! {
         if let Err(e) = check(&lamps, &params, 1) {
             prop_assert!(false, "{method} reset on tick {reset_at}: {e}");
         }
-        let rejoined = rejoined_at.unwrap_or(usize::MAX);
         let clearance = (params.yellow.get() + params.all_red.get().max(1)) as usize;
-        prop_assert!(rejoined <= reset_at + clearance, "{method}: rejoined on {rejoined}");
-        if !method.is_fixed_time() {
-            prop_assert_eq!(lamps[rejoined], Lamps::new(Aspect::Green, Aspect::Red));
+        match rejoined_at {
+            Some(rejoined) => {
+                prop_assert!(rejoined <= reset_at + clearance, "{method}: rejoined on {rejoined}");
+                if !method.is_fixed_time() {
+                    prop_assert_eq!(lamps[rejoined], Lamps::new(Aspect::Green, Aspect::Red));
+                }
+            }
+            // A reset near the script's end: its clearance may outlast the run.
+            None => prop_assert!(
+                reset_at + clearance >= script.len(),
+                "{method}: reset on tick {reset_at}, never rejoined in {} ticks",
+                script.len()
+            ),
         }
     }
 
