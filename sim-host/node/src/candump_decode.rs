@@ -144,16 +144,18 @@ impl DbcDecoder {
         let dbc = Dbc::try_from(text)?;
         let mut messages = Vec::new();
         for m in &dbc.messages {
-            let MessageId::Standard(id) = m.id else {
-                return Err(DbcError::ExtendedId(m.name.clone()));
+            let id = match m.id {
+                MessageId::Standard(id) => id,
+                MessageId::Extended(id) => return Err(DbcError::ExtendedId { message: m.name.clone(), id }),
             };
             let mut signals = Vec::new();
             for s in &m.signals {
                 if s.byte_order != ByteOrder::LittleEndian {
-                    return Err(DbcError::Motorola(s.name.clone()));
+                    return Err(DbcError::Motorola { message: m.name.clone(), signal: s.name.clone() });
                 }
                 if s.size == 0 || s.start_bit.checked_add(s.size).is_none_or(|end| end > 64) {
                     return Err(DbcError::OutsideFrame {
+                        message: m.name.clone(),
                         signal: s.name.clone(),
                         start_bit: s.start_bit,
                         size: s.size,
@@ -164,7 +166,10 @@ impl DbcDecoder {
                     MultiplexIndicator::Multiplexor => Mux::Switch,
                     MultiplexIndicator::MultiplexedSignal(v) => Mux::When(v),
                     MultiplexIndicator::MultiplexorAndMultiplexedSignal(_) => {
-                        return Err(DbcError::ExtendedMultiplexing(s.name.clone()));
+                        return Err(DbcError::ExtendedMultiplexing {
+                            message: m.name.clone(),
+                            signal: s.name.clone(),
+                        });
                     }
                 };
                 let values = dbc

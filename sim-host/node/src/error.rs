@@ -155,14 +155,28 @@ pub enum DbcError {
     #[error("DBC: {0}")]
     Parse(#[from] can_dbc::DbcError),
     /// A message with a 29-bit id (the protocol has none).
-    #[error("DBC: message {0} has an extended id")]
-    ExtendedId(String),
+    #[error("DBC: message {message} has the extended id {id:#x}")]
+    ExtendedId {
+        /// The message.
+        message: String,
+        /// Its 29-bit id.
+        id: u32,
+    },
     /// A signal in Motorola byte order (the catalogue is Intel only).
-    #[error("DBC: {0} is Motorola order")]
-    Motorola(String),
+    #[error("DBC: signal {signal} of message {message} is Motorola order")]
+    Motorola {
+        /// The message.
+        message: String,
+        /// The signal.
+        signal: String,
+    },
     /// A signal that is empty or does not lie within the 64 bits of a classic frame.
-    #[error("DBC: {signal} (start bit {start_bit}, {size} bits) lies outside 64 bits")]
+    #[error(
+        "DBC: signal {signal} of message {message} (start bit {start_bit}, {size} bits) lies outside 64 bits"
+    )]
     OutsideFrame {
+        /// The message.
+        message: String,
         /// The signal.
         signal: String,
         /// Its start bit.
@@ -171,6 +185,11 @@ pub enum DbcError {
         size: u64,
     },
     /// A signal that is both multiplexed and a multiplexor.
-    #[error("DBC: {0} uses extended multiplexing")]
-    ExtendedMultiplexing(String),
+    #[error("DBC: signal {signal} of message {message} uses extended multiplexing")]
+    ExtendedMultiplexing {
+        /// The message.
+        message: String,
+        /// The signal.
+        signal: String,
+    },
 }

@@ -105,8 +105,33 @@ fn a_start_bit_near_u64_max_is_refused_not_wrapped() {
     let text = SOTL_DBC.replacen(" SG_ CRC : 0|8@1+", &format!(" SG_ CRC : {start}|8@1+"), 1);
     assert_ne!(text, SOTL_DBC);
     match DbcDecoder::parse(&text) {
-        Err(DbcError::OutsideFrame { signal, start_bit, size }) => {
-            assert_eq!((signal.as_str(), start_bit, size), ("CRC", start, 8));
+        Err(DbcError::OutsideFrame { message, signal, start_bit, size }) => {
+            assert_eq!((message.as_str(), signal.as_str(), start_bit, size), ("Sync", "CRC", start, 8));
+        }
+        other => panic!("accepted or refused for another reason: {other:?}"),
+    }
+}
+
+#[test]
+fn a_motorola_signal_is_refused_naming_its_message_and_signal() {
+    let text = SOTL_DBC.replacen(" SG_ CRC : 0|8@1+", " SG_ CRC : 0|8@0+", 1);
+    assert_ne!(text, SOTL_DBC);
+    match DbcDecoder::parse(&text) {
+        Err(e @ DbcError::Motorola { .. }) => {
+            assert_eq!(e.to_string(), "DBC: signal CRC of message Sync is Motorola order");
+        }
+        other => panic!("accepted or refused for another reason: {other:?}"),
+    }
+}
+
+#[test]
+fn an_extended_id_is_refused_naming_its_message_and_id() {
+    // Bit 31 of a DBC message id marks a 29-bit id: 0x8000_0000 | 0x1234 is extended id 0x1234.
+    let text = SOTL_DBC.replacen("BO_ 0 Sync:", "BO_ 2147488308 Sync:", 1);
+    assert_ne!(text, SOTL_DBC);
+    match DbcDecoder::parse(&text) {
+        Err(e @ DbcError::ExtendedId { .. }) => {
+            assert_eq!(e.to_string(), "DBC: message Sync has the extended id 0x1234");
         }
         other => panic!("accepted or refused for another reason: {other:?}"),
     }
