@@ -103,6 +103,19 @@ pub enum PageError {
     },
 }
 
+impl core::fmt::Display for PageError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            PageError::Duplicate { page } => write!(f, "page {} twice for one tick", page.get()),
+            PageError::BeyondLast { page, last } => {
+                write!(f, "page {} after page {} was flagged last", page.get(), last.get())
+            }
+        }
+    }
+}
+
+impl core::error::Error for PageError {}
+
 /// The pages of one tick a receiver holds so far.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]

@@ -23,6 +23,7 @@ use sotl_protocol::{
 };
 
 use crate::error::SumoError;
+use crate::link_error::{LinkError, Stream};
 use crate::site_node::SiteNode;
 
 /// Where the controllers run.
@@ -129,7 +130,7 @@ impl ControllerLink {
                 }
                 Ok(())
             }
-            ControllerLink::Virtual(link) => link.step(now, slots, presence, shown),
+            ControllerLink::Virtual(link) => Ok(link.step(now, slots, presence, shown)?),
         }
     }
 }
@@ -166,12 +167,15 @@ pub struct VirtualLink {
     step_ns: u64,
 }
 
-fn bus_error(detail: String) -> SumoError {
-    SumoError::Bus(detail)
-}
+/// Each stream's E2E check: a frame lost on the lossless bus is already an error, so the alive
+/// counter may step by one only.
+const E2E_IN_STEP: E2eConfig = match E2eConfig::new(1) {
+    Some(config) => config,
+    None => panic!("a max_delta of 1 is in range"),
+};
 
 impl VirtualLink {
-    fn new(nodes: Vec<SiteNode>, lights: &[String], step_ms: u32) -> Result<VirtualLink, SumoError> {
+    fn new(nodes: Vec<SiteNode>, lights: &[String], step_ms: u32) -> Result<VirtualLink, LinkError> {
         let mut bus = VirtualBus::new(BusConfig::DEFAULT);
         let frames_per_step = nodes.len().saturating_mul(8).max(64);
         let lamp_ids = Filter::masked(Function::SiteLampState.id(NodeId::MASTER), 0x780);
@@ -182,27 +186,27 @@ impl VirtualLink {
                     .with_rx_capacity(frames_per_step)
                     .with_tx_capacity(frames_per_step),
             )
-            .ok_or_else(|| bus_error("no endpoint for the co-simulation".into()))?;
-        let e2e = E2eChecker::new(E2eConfig::new(1).ok_or_else(|| bus_error("E2E configuration".into()))?);
+            .ok_or_else(|| LinkError::NoEndpoint { owner: "the co-simulation".to_owned() })?;
+        let e2e = E2eChecker::new(E2E_IN_STEP);
         let mut on_bus = Vec::with_capacity(nodes.len());
         for (i, (n, light)) in nodes.iter().zip(lights).enumerate() {
-            let node = u8::try_from(i + 1).ok().and_then(NodeId::new).ok_or_else(|| {
-                bus_error(format!(
-                    "light `{light}`: a CAN bus addresses at most 127 nodes, this network has {}",
-                    nodes.len()
-                ))
-            })?;
+            let node = u8::try_from(i + 1)
+                .ok()
+                .and_then(NodeId::new)
+                .ok_or_else(|| LinkError::TooManyLights { light: light.clone(), count: nodes.len() })?;
             if n.detectors().len() > MAX_DETECTORS {
-                return Err(bus_error(format!(
-                    "light `{light}` has {} loops; a SiteDetectors sample carries at most {MAX_DETECTORS}",
-                    n.detectors().len()
-                )));
+                return Err(LinkError::TooManyLoops {
+                    light: light.clone(),
+                    loops: n.detectors().len(),
+                    max: MAX_DETECTORS,
+                });
             }
             if n.groups() > MAX_GROUPS {
-                return Err(bus_error(format!(
-                    "light `{light}` has {} signal groups; a SiteLampState command carries at most {MAX_GROUPS}",
-                    n.groups()
-                )));
+                return Err(LinkError::TooManyGroups {
+                    light: light.clone(),
+                    groups: n.groups(),
+                    max: MAX_GROUPS,
+                });
             }
             let endpoint = bus
                 .add_endpoint(
@@ -211,7 +215,7 @@ impl VirtualLink {
                         .with_rx_capacity(8)
                         .with_tx_capacity(8),
                 )
-                .ok_or_else(|| bus_error(format!("no endpoint for light `{light}`")))?;
+                .ok_or_else(|| LinkError::NoEndpoint { owner: format!("light `{light}`") })?;
             on_bus.push(BusNode {
                 node,
                 endpoint,
@@ -240,7 +244,7 @@ impl VirtualLink {
         slots: &[Slots],
         presence: &[bool],
         shown: &mut [Indication],
-    ) -> Result<(), SumoError> {
+    ) -> Result<(), LinkError> {
         let tick = TickEcho::of(now.0);
         // The detector card's samples.
         for ((bus_node, counter), s) in self.on_bus.iter().zip(&mut self.detector_counters).zip(slots) {
@@ -274,16 +278,19 @@ impl VirtualLink {
             bus_node.pages = PageSet::new();
             bus_node.presence = [false; MAX_DETECTORS];
             while let Ok(frame) = self.bus.receive(bus_node.endpoint) {
+                let node = bus_node.node.get();
                 let page = site_detectors::Repr::parse(&frame)
-                    .map_err(|e| bus_error(format!("node {}: detector frame: {e}", bus_node.node.get())))?;
-                bus_node
-                    .e2e
-                    .check(page.counter)
-                    .map_err(|e| bus_error(format!("node {}: detector frame: {e}", bus_node.node.get())))?;
-                bus_node
-                    .pages
-                    .insert(page.tick, page.page, page.last)
-                    .map_err(|e| bus_error(format!("node {}: detector page: {e:?}", bus_node.node.get())))?;
+                    .map_err(|source| LinkError::DetectorFrame { node, source })?;
+                bus_node.e2e.check(page.counter).map_err(|source| LinkError::Sequence {
+                    node,
+                    stream: Stream::Detector,
+                    source,
+                })?;
+                bus_node.pages.insert(page.tick, page.page, page.last).map_err(|source| LinkError::Page {
+                    node,
+                    stream: Stream::Detector,
+                    source,
+                })?;
                 for k in 0..DETECTORS_PER_PAGE {
                     let d = page.detector_of_slot(k);
                     if let (Some(cell), Some(on)) = (bus_node.presence.get_mut(d), page.present(d)) {
@@ -292,11 +299,11 @@ impl VirtualLink {
                 }
             }
             if !bus_node.pages.is_complete() || bus_node.pages.tick() != Some(tick) {
-                return Err(bus_error(format!(
-                    "node {}: no complete detector sample for tick {}",
-                    bus_node.node.get(),
-                    now.0
-                )));
+                return Err(LinkError::Incomplete {
+                    node: usize::from(bus_node.node.get()),
+                    stream: Stream::Detector,
+                    tick: now.0,
+                });
             }
             let lamps = site.step(now, bus_node.presence.get(..s.detector_count).unwrap_or_default());
             let lamps = lamps.as_slice();
@@ -327,18 +334,24 @@ impl VirtualLink {
         }
         while let Ok(frame) = self.bus.receive(self.master) {
             let page =
-                site_lamp_state::Repr::parse(&frame).map_err(|e| bus_error(format!("lamp frame: {e}")))?;
+                site_lamp_state::Repr::parse(&frame).map_err(|source| LinkError::LampFrame { source })?;
+            let node = page.node.get();
             let i = usize::from(page.node.get()).wrapping_sub(1);
             let (Some(s), Some(pages), Some(e2e)) =
                 (slots.get(i), self.lamp_pages.get_mut(i), self.lamp_e2e.get_mut(i))
             else {
-                return Err(bus_error(format!("lamp frame from unknown node {}", page.node.get())));
+                return Err(LinkError::UnknownNode { node });
             };
-            e2e.check(page.counter)
-                .map_err(|e| bus_error(format!("node {}: lamp frame: {e}", page.node.get())))?;
-            pages
-                .insert(page.tick, page.page, page.last)
-                .map_err(|e| bus_error(format!("node {}: lamp page: {e:?}", page.node.get())))?;
+            e2e.check(page.counter).map_err(|source| LinkError::Sequence {
+                node,
+                stream: Stream::Lamp,
+                source,
+            })?;
+            pages.insert(page.tick, page.page, page.last).map_err(|source| LinkError::Page {
+                node,
+                stream: Stream::Lamp,
+                source,
+            })?;
             for (k, aspect) in page.aspects.iter().enumerate() {
                 let g = page.group_of_slot(k);
                 if g < s.group_count
@@ -349,15 +362,18 @@ impl VirtualLink {
             }
         }
         if let Some(i) = self.lamp_pages.iter().position(|p| !p.is_complete() || p.tick() != Some(tick)) {
-            return Err(bus_error(format!("node {}: no complete lamp command for tick {}", i + 1, now.0)));
+            return Err(LinkError::Incomplete { node: i + 1, stream: Stream::Lamp, tick: now.0 });
         }
         self.bus.advance_by(self.step_ns);
         Ok(())
     }
 }
 
-fn transmit(bus: &mut VirtualBus<CanFrame>, endpoint: EndpointId, frame: &CanFrame) -> Result<(), SumoError> {
-    bus.transmit(endpoint, frame).map_err(|e| bus_error(format!("transmit on endpoint {endpoint}: {e:?}")))
+fn transmit(bus: &mut VirtualBus<CanFrame>, endpoint: EndpointId, frame: &CanFrame) -> Result<(), LinkError> {
+    bus.transmit(endpoint, frame).map_err(|e| match e {
+        nb::Error::WouldBlock => LinkError::QueueFull { endpoint },
+        nb::Error::Other(source) => LinkError::Transmit { endpoint, source },
+    })
 }
 
 #[cfg(test)]

@@ -17,6 +17,15 @@ pub enum SumoError {
         /// What failed.
         detail: String,
     },
+    /// The project's virtual environment's interpreter could not be started.
+    #[error("no SUMO in the project's virtual environment ({python}): run tools/python-env.sh ({source})")]
+    NoPython {
+        /// The interpreter asked.
+        python: PathBuf,
+        /// Why it did not start.
+        #[source]
+        source: std::io::Error,
+    },
     /// A SUMO tool could not be started or failed.
     #[error("`{command}` failed: {detail}")]
     Tool {
@@ -111,7 +120,7 @@ pub enum SumoError {
     },
     /// The virtual CAN bus between the co-simulation and the controllers failed.
     #[error("virtual CAN bus: {0}")]
-    Bus(String),
+    Bus(#[from] crate::link_error::LinkError),
     /// Controller parameters refused by the firmware.
     #[error("controller parameters: {0}")]
     Params(#[from] sotl_firmware::ParamsError),

@@ -14,8 +14,9 @@
 //! - [`loop_layout`], [`exit_layout`]: the E1 loops placed like the firmware's loop zones, and
 //!   the exit loops and downstream queues of the methods that read beyond the junction;
 //! - [`light_sites`]: every light of a network read over TraCI and built as a site file;
-//! - [`site_node`], [`controller_link`]: one light's controller (the firmware's phase
-//!   controller over its site, fed by its loops), reached directly or over the virtual CAN bus;
+//! - [`site_node`], [`controller_link`], [`link_error`]: one light's controller (the firmware's phase
+//!   controller over its site, fed by its loops), reached directly or over the virtual CAN bus,
+//!   and why that bus failed;
 //! - [`light_signals`], [`optim_position`]: a light's groups as SUMO signal indices, both
 //!   ways, and optim's grid position of a junction;
 //! - [`one_way_grid`], [`two_way_grid`], [`own_program`]: generated networks and demand, and the programs
@@ -32,6 +33,7 @@ pub mod exit_layout;
 pub mod figures;
 pub mod light_signals;
 pub mod light_sites;
+pub mod link_error;
 pub mod loop_layout;
 pub mod network;
 pub mod node_event_log;
