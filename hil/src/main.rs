@@ -146,8 +146,9 @@ fn serve(device: &DeviceSpec, args: &[String]) -> Result<bool> {
     let DeviceSpec::SocketCan(iface) = device else {
         anyhow::bail!("serve runs on socketcan:IFACE only");
     };
-    let config = sotl_firmware_node::args::parse(args.iter().map(String::as_str))
-        .map_err(|(i, e)| anyhow::anyhow!("argument {:?}: {e}", args.get(i).map_or("", String::as_str)))?;
+    let config = sotl_firmware_node::args::parse(args.iter().map(String::as_str)).map_err(|(i, e)| {
+        anyhow::Error::new(e).context(format!("argument {:?}", args.get(i).map_or("", String::as_str)))
+    })?;
     let mut link = SocketCanLink::open(iface)?;
     if let Some(ready) = std::env::var_os("SOTL_HIL_READY") {
         std::fs::write(&ready, b"ready\n").with_context(|| format!("create {}", ready.to_string_lossy()))?;
@@ -244,7 +245,7 @@ fn main() -> ExitCode {
                 println!("{}", s.node.args.join(" "));
                 Ok(true)
             }
-            Err(e) => Err(anyhow::anyhow!("{}: {e}", scenario.display())),
+            Err(e) => Err(anyhow::Error::new(e).context(scenario.display().to_string())),
         },
     };
     match outcome {

@@ -53,14 +53,40 @@ impl Bars {
     }
 }
 
+/// A `results.csv` line that is not what [`crate::results`] writes; `line` counts from 1.
+#[derive(Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ResultsCsvError {
+    /// The first line is not [`crate::results::HEADER`].
+    #[error("line 1: not the header of results.csv")]
+    NotHeader,
+    /// A row without the network, controller or loss column.
+    #[error("line {line}: too few fields")]
+    TooFewFields {
+        /// The line.
+        line: usize,
+    },
+    /// A loss that is not a number.
+    #[error("line {line}: `{value}` is not a number")]
+    NotANumber {
+        /// The line.
+        line: usize,
+        /// The field.
+        value: String,
+        /// The parser's refusal.
+        #[source]
+        source: std::num::ParseFloatError,
+    },
+}
+
 /// Reads the mean time loss of each network, controller and seed of `csv`, in first-seen order.
 ///
 /// # Errors
-/// A message naming the line that is not a row of [`crate::results::HEADER`].
-pub fn read(csv: &str) -> Result<Vec<Bars>, String> {
+/// [`ResultsCsvError`] naming the line that is not a row of [`crate::results::HEADER`].
+pub fn read(csv: &str) -> Result<Vec<Bars>, ResultsCsvError> {
     let mut lines = csv.lines();
     if lines.next() != Some(crate::results::HEADER) {
-        return Err("line 1: not the header of results.csv".into());
+        return Err(ResultsCsvError::NotHeader);
     }
     let loss_column = crate::results::HEADER.split(',').position(|c| c == "mean_time_loss").unwrap_or(5);
     let mut out: Vec<Bars> = Vec::new();
@@ -69,9 +95,13 @@ pub fn read(csv: &str) -> Result<Vec<Bars>, String> {
         let (Some(network), Some(controller), Some(loss)) =
             (fields.first(), fields.get(1), fields.get(loss_column))
         else {
-            return Err(format!("line {}: too few fields", n + 2));
+            return Err(ResultsCsvError::TooFewFields { line: n + 2 });
         };
-        let loss: f64 = loss.parse().map_err(|_| format!("line {}: `{loss}` is not a number", n + 2))?;
+        let loss: f64 = loss.parse().map_err(|source| ResultsCsvError::NotANumber {
+            line: n + 2,
+            value: (*loss).to_owned(),
+            source,
+        })?;
         match out.iter_mut().find(|b| b.network == *network && b.controller == *controller) {
             Some(b) => b.losses.push(loss),
             None => out.push(Bars {
@@ -326,7 +356,9 @@ mod tests {
         assert_eq!(bars.len(), 3);
         assert_eq!(bars[0].losses, [10.0, 20.0]);
         assert_eq!((bars[0].mean(), bars[0].range()), (15.0, (10.0, 20.0)));
-        assert_eq!(read("x\n"), Err("line 1: not the header of results.csv".into()));
+        assert_eq!(read("x\n"), Err(ResultsCsvError::NotHeader));
+        let bad = format!("{}\ng,optim,1,10,3,x\n", crate::results::HEADER);
+        assert!(matches!(read(&bad), Err(ResultsCsvError::NotANumber { line: 2, .. })), "{:?}", read(&bad));
     }
 
     #[test]

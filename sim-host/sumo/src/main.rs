@@ -216,7 +216,7 @@ fn main() -> anyhow::Result<()> {
         let mut bars = Vec::new();
         for path in results {
             let csv = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-            bars.extend(figures::read(&csv).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?);
+            bars.extend(figures::read(&csv).with_context(|| path.display().to_string())?);
         }
         for f in figures::draw_all(out, &bars)? {
             println!("{}", f.display());
@@ -250,7 +250,7 @@ fn main() -> anyhow::Result<()> {
             grid.generate(&sumo, &net)?;
             let text = std::fs::read_to_string(&net).with_context(|| format!("reading {}", net.display()))?;
             let demand = TwoWayGrid::demand(&text, veh_per_hour, begin, end)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", net.display()))?;
+                .with_context(|| format!("demand for {}", net.display()))?;
             let routes = out.join(format!("twoway{size}.rou.xml"));
             std::fs::write(&routes, demand).with_context(|| format!("writing {}", routes.display()))?;
             println!("{}\n{}", net.display(), routes.display());
@@ -358,7 +358,7 @@ fn main() -> anyhow::Result<()> {
             let path = window.out.join("results.csv");
             let csv = results::to_csv(&rows);
             std::fs::write(&path, &csv).with_context(|| format!("writing {}", path.display()))?;
-            let bars = figures::read(&csv).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            let bars = figures::read(&csv).with_context(|| path.display().to_string())?;
             figures::draw_all(&window.out.join("figures"), &bars)?;
             print!("{csv}");
         }

@@ -32,7 +32,8 @@ impl SumoHome {
     /// Asks `python` for its SUMO.
     ///
     /// # Errors
-    /// [`SumoError::NoSumo`] when the interpreter or its `sumo` package is missing.
+    /// [`SumoError::NoPython`] when the interpreter does not start, [`SumoError::NoSumo`] when it
+    /// or its `sumo` package is missing.
     pub fn locate(python: &Path) -> Result<SumoHome, SumoError> {
         let home = python_print(python, "import sumo; print(sumo.SUMO_HOME)")?;
         let home = PathBuf::from(home);
@@ -84,7 +85,10 @@ impl SumoHome {
 
 fn python_print(python: &Path, code: &str) -> Result<String, SumoError> {
     let no_sumo = |detail: String| SumoError::NoSumo { python: python.to_owned(), detail };
-    let out = Command::new(python).args(["-c", code]).output().map_err(|e| no_sumo(e.to_string()))?;
+    let out = Command::new(python)
+        .args(["-c", code])
+        .output()
+        .map_err(|source| SumoError::NoPython { python: python.to_owned(), source })?;
     if !out.status.success() {
         let err = String::from_utf8_lossy(&out.stderr);
         return Err(no_sumo(err.lines().last().unwrap_or("").to_owned()));

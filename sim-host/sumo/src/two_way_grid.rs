@@ -61,8 +61,8 @@ impl TwoWayGrid {
     /// edge in all, from `begin` to `end` seconds.
     ///
     /// # Errors
-    /// A message when the network is not XML or has no fringe edges.
-    pub fn demand(net_text: &str, per_entry: f64, begin: u32, end: u32) -> Result<String, String> {
+    /// [`DemandError`] when the network is not XML or has no fringe edges.
+    pub fn demand(net_text: &str, per_entry: f64, begin: u32, end: u32) -> Result<String, DemandError> {
         let (entries, exits) = fringe_edges(net_text)?;
         let mut s = String::from("<routes>\n");
         s.push_str("    <vType id=\"car\" length=\"5\" minGap=\"2.5\" maxSpeed=\"13.89\"/>\n");
@@ -82,13 +82,25 @@ impl TwoWayGrid {
     }
 }
 
+/// Why no demand could be written for a network.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DemandError {
+    /// The network is not XML.
+    #[error("not XML: {0}")]
+    Xml(#[from] roxmltree::Error),
+    /// No edge starts or ends at a dead-end junction.
+    #[error("no edge enters or leaves at a dead-end junction")]
+    NoFringe,
+}
+
 /// An edge at the fringe and its dead-end node: `(edge id, node id)`.
 type FringeEdge = (String, String);
 
 /// The edges entering the grid from a fringe node and those leaving to one, each with its
 /// fringe node, in file order.
-fn fringe_edges(net_text: &str) -> Result<(Vec<FringeEdge>, Vec<FringeEdge>), String> {
-    let doc = roxmltree::Document::parse(net_text).map_err(|e| e.to_string())?;
+fn fringe_edges(net_text: &str) -> Result<(Vec<FringeEdge>, Vec<FringeEdge>), DemandError> {
+    let doc = roxmltree::Document::parse(net_text)?;
     let fringe: Vec<&str> = doc
         .root_element()
         .children()
@@ -110,7 +122,7 @@ fn fringe_edges(net_text: &str) -> Result<(Vec<FringeEdge>, Vec<FringeEdge>), St
         }
     }
     if entries.is_empty() || exits.is_empty() {
-        return Err("no edge enters or leaves at a dead-end junction".into());
+        return Err(DemandError::NoFringe);
     }
     Ok((entries, exits))
 }
@@ -138,6 +150,7 @@ mod tests {
 
     #[test]
     fn a_network_without_fringe_is_refused() {
-        assert!(TwoWayGrid::demand("<net/>", 600.0, 0, 3600).is_err());
+        assert!(matches!(TwoWayGrid::demand("<net/>", 600.0, 0, 3600), Err(DemandError::NoFringe)));
+        assert!(matches!(TwoWayGrid::demand("<net", 600.0, 0, 3600), Err(DemandError::Xml(_))));
     }
 }
