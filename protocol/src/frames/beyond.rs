@@ -28,11 +28,11 @@
 
 use embedded_can::{Frame, StandardId};
 
-use super::{bit, flag, open_protected, reserved_zero, seal};
+use super::banked::{Bank, Banked};
+use super::{bit, flag, reserved_zero};
 use crate::e2e::AliveCounter;
 use crate::error::DecodeError;
 use crate::frame::CanFrame;
-use crate::frames::detector_counts::Bank;
 use crate::id::{Function, NodeId};
 use crate::tick_echo::TickEcho;
 
@@ -118,22 +118,18 @@ impl Repr {
 
     /// Decodes a beyond frame.
     pub fn parse(frame: &impl Frame) -> Result<Repr, DecodeError> {
-        let (node, counter, [_, b1, e0, e1, x0, d0, x1, d1]) = open_protected(frame, Repr::FUNCTION)?;
-        reserved_zero(Repr::FUNCTION, 1, b1 & 0xC0)?;
+        let banked = Banked::open(frame, Repr::FUNCTION)?;
+        let [[x0, d0], [x1, d1]] = banked.groups;
+        reserved_zero(Repr::FUNCTION, 1, banked.byte1 & 0xC0)?;
         reserved_zero(Repr::FUNCTION, 4, x0 & 0x80)?;
         reserved_zero(Repr::FUNCTION, 6, x1 & 0x80)?;
-        let bank = match (b1 >> 4) & 0b11 {
-            0 => Bank::AB,
-            1 => Bank::CD,
-            _ => return Err(DecodeError::InvalidValue { function: Repr::FUNCTION, byte: 1 }),
-        };
         let group =
             |x: u8, d: u8| BeyondCounts { exit_stopped: x & 0x3F, exit_loop: bit(x, 6), downstream: d };
         Ok(Repr {
-            node,
-            counter,
-            bank,
-            tick: TickEcho(u16::from_le_bytes([e0, e1])),
+            node: banked.node,
+            counter: banked.counter,
+            bank: banked.bank(Repr::FUNCTION)?,
+            tick: banked.tick,
             groups: [group(x0, d0), group(x1, d1)],
         })
     }
@@ -141,12 +137,14 @@ impl Repr {
     /// Encodes the frame.
     #[must_use]
     pub fn emit(&self) -> CanFrame {
-        let b1 = (self.bank as u8) << 4;
-        let [e0, e1] = self.tick.0.to_le_bytes();
         let [first, second] = self.groups;
-        let [x0, d0] = first.to_bytes();
-        let [x1, d1] = second.to_bytes();
-        seal(Repr::FUNCTION, self.node, self.counter, [0, b1, e0, e1, x0, d0, x1, d1])
+        Banked::seal(
+            Repr::FUNCTION,
+            (self.node, self.counter),
+            (self.bank, 0),
+            self.tick,
+            [first.to_bytes(), second.to_bytes()],
+        )
     }
 }
 

@@ -23,12 +23,13 @@
 
 use embedded_can::{Frame, StandardId};
 
-use super::{bit, flag, open_protected, reserved_zero, seal};
+pub use super::banked::Bank;
+use super::banked::Banked;
+use super::{bit, flag, reserved_zero};
 use crate::e2e::AliveCounter;
 use crate::error::DecodeError;
 use crate::frame::CanFrame;
 use crate::id::{Function, NodeId};
-use crate::signal_group::GroupSlot;
 use crate::tick_echo::TickEcho;
 
 /// The zone counts of one approach, saturated to their wire widths.
@@ -96,28 +97,6 @@ impl ZoneCounts {
     }
 }
 
-/// Which pair of signal groups a frame carries.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub enum Bank {
-    /// Groups A and B (bank 0; the only bank of a two-group intersection).
-    #[default]
-    AB = 0,
-    /// Groups C and D (bank 1).
-    CD = 1,
-}
-
-impl Bank {
-    /// The two groups, first and second.
-    #[must_use]
-    pub const fn groups(self) -> [GroupSlot; 2] {
-        match self {
-            Bank::AB => [GroupSlot::A, GroupSlot::B],
-            Bank::CD => [GroupSlot::C, GroupSlot::D],
-        }
-    }
-}
-
 /// A decoded detector-counts frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -148,22 +127,18 @@ impl Repr {
 
     /// Decodes a detector-counts frame.
     pub fn parse(frame: &impl Frame) -> Result<Repr, DecodeError> {
-        let (node, counter, [_, b1, e0, e1, f0, f1, s0, s1]) = open_protected(frame, Repr::FUNCTION)?;
-        reserved_zero(Repr::FUNCTION, 1, b1 & 0x80)?;
-        let bank = match (b1 >> 4) & 0b11 {
-            0 => Bank::AB,
-            1 => Bank::CD,
-            _ => return Err(DecodeError::InvalidValue { function: Repr::FUNCTION, byte: 1 }),
-        };
+        let banked = Banked::open(frame, Repr::FUNCTION)?;
+        reserved_zero(Repr::FUNCTION, 1, banked.byte1 & 0x80)?;
+        let [first, second] = banked.groups;
         Ok(Repr {
-            node,
-            counter,
-            bank,
-            degraded: bit(b1, 6),
-            tick: TickEcho(u16::from_le_bytes([e0, e1])),
+            node: banked.node,
+            counter: banked.counter,
+            bank: banked.bank(Repr::FUNCTION)?,
+            degraded: bit(banked.byte1, 6),
+            tick: banked.tick,
             counts: [
-                ZoneCounts::from_bits(u16::from_le_bytes([f0, f1])),
-                ZoneCounts::from_bits(u16::from_le_bytes([s0, s1])),
+                ZoneCounts::from_bits(u16::from_le_bytes(first)),
+                ZoneCounts::from_bits(u16::from_le_bytes(second)),
             ],
         })
     }
@@ -171,12 +146,14 @@ impl Repr {
     /// Encodes the frame.
     #[must_use]
     pub fn emit(&self) -> CanFrame {
-        let b1 = ((self.bank as u8) << 4) | flag(self.degraded, 6);
-        let [e0, e1] = self.tick.0.to_le_bytes();
         let [first, second] = self.counts;
-        let [f0, f1] = first.to_bits().to_le_bytes();
-        let [s0, s1] = second.to_bits().to_le_bytes();
-        seal(Repr::FUNCTION, self.node, self.counter, [0, b1, e0, e1, f0, f1, s0, s1])
+        Banked::seal(
+            Repr::FUNCTION,
+            (self.node, self.counter),
+            (self.bank, flag(self.degraded, 6)),
+            self.tick,
+            [first.to_bits().to_le_bytes(), second.to_bits().to_le_bytes()],
+        )
     }
 }
 

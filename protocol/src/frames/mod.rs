@@ -18,6 +18,7 @@
 //! `Repr::parse(&repr.emit()) == Ok(repr)` for every value a `Repr` can hold, and a frame that
 //! parses emits back to the same bytes. No `parse` panics, whatever the frame.
 
+mod banked;
 pub mod beyond;
 pub mod detector_counts;
 pub mod event_record;
