@@ -132,28 +132,12 @@ pub fn exit_loops(exits: &[ExitLane]) -> Vec<LoopSpec> {
 mod tests {
     use super::*;
     use crate::network::Lane;
-    use crate::site_from_program::GroupSpec;
+    use crate::test_programs::light_site;
 
     /// A light `B` of two groups: group 0 from `a_0` into `x_0` (another light's approach) and
     /// `y_0` (out of the network), group 1 from `c_0` into `y_0`.
     fn light() -> (LightSite, Vec<Vec<Link>>, Network, BTreeMap<String, String>) {
-        let group = |name: &str, signals: Vec<usize>, lane: &str| GroupSpec {
-            name: name.into(),
-            signals,
-            lanes: vec![lane.into()],
-            yellow_ms: 4000,
-            red_clearance_ms: 2000,
-        };
-        let site = LightSite {
-            light: "B".into(),
-            tick_ms: 1000,
-            groups: vec![group("L0-1", vec![0, 1], "a_0"), group("L2", vec![2], "c_0")],
-            phases: vec![],
-            conflicts: vec![],
-            intergreens: BTreeMap::default(),
-            unserved: vec![],
-            signals: 3,
-        };
+        let site = light_site("B", &[("L0-1", &[0, 1], "a_0"), ("L2", &[2], "c_0")], 3);
         let link =
             |i: &str, o: &str| vec![Link { incoming: i.into(), outgoing: o.into(), via: String::new() }];
         let links = vec![link("a_0", "x_0"), link("a_0", "y_0"), link("c_0", "y_0")];

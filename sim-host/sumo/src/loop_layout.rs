@@ -144,26 +144,10 @@ pub fn xml_escape(s: &str) -> String {
 mod tests {
     use super::*;
     use crate::network::Lane;
-    use crate::site_from_program::GroupSpec;
+    use crate::test_programs::light_site;
 
     fn site() -> (LightSite, Network) {
-        let group = |name: &str, lane: &str| GroupSpec {
-            name: name.into(),
-            signals: vec![0],
-            lanes: vec![lane.into()],
-            yellow_ms: 4000,
-            red_clearance_ms: 2000,
-        };
-        let site = LightSite {
-            light: "B1".into(),
-            tick_ms: 1000,
-            groups: vec![group("L0-1", "B2B1_0"), group("L2-3", "A1B1_0")],
-            phases: vec![],
-            conflicts: vec![],
-            intergreens: Default::default(),
-            unserved: vec![],
-            signals: 4,
-        };
+        let site = light_site("B1", &[("L0-1", &[0], "B2B1_0"), ("L2-3", &[0], "A1B1_0")], 4);
         let mut net = Network::default();
         for id in ["B2B1_0", "A1B1_0"] {
             net.lanes.insert(id.into(), Lane { length: 120.0, speed: 13.89, index: 0, heading: (1.0, 0.0) });

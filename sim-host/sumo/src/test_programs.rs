@@ -1,6 +1,32 @@
-//! Programs the unit tests share: netgenerate's light with a protected left turn.
+//! Programs and lights the unit tests share: netgenerate's light with a protected left turn,
+//! and a light of given groups with nothing else to it.
 
+use std::collections::BTreeMap;
+
+use crate::site_from_program::{GroupSpec, LightSite};
 use crate::traci::traffic_light::{Link, Program, ProgramPhase};
+
+/// Light `light` of one-second ticks whose groups are `(name, signal indices, incoming lane)`,
+/// each with a 4 s yellow and a 2 s red clearance; no phases, conflicts or intergreens.
+pub fn light_site(light: &str, groups: &[(&str, &[usize], &str)], signals: usize) -> LightSite {
+    let group = |&(name, signals, lane): &(&str, &[usize], &str)| GroupSpec {
+        name: name.into(),
+        signals: signals.to_vec(),
+        lanes: vec![lane.into()],
+        yellow_ms: 4000,
+        red_clearance_ms: 2000,
+    };
+    LightSite {
+        light: light.into(),
+        tick_ms: 1000,
+        groups: groups.iter().map(group).collect(),
+        phases: vec![],
+        conflicts: vec![],
+        intergreens: BTreeMap::default(),
+        unserved: vec![],
+        signals,
+    }
+}
 
 /// One link from `lane` into `o_0`.
 pub fn link(lane: &str) -> Vec<Link> {
