@@ -28,6 +28,46 @@ const G: usize = site::GROUPS;
 const P: usize = site::PHASES;
 const L: usize = site::DETECTORS;
 
+/// The master's side of the site's frames: the node it addresses, the number of detector pages
+/// of the site, and the alive counters of its sync and detector streams.
+struct Master {
+    node: NodeId,
+    pages: u8,
+    sync: AliveCounter,
+    detectors: AliveCounter,
+}
+
+impl Master {
+    fn new(node: NodeId, site: &Intersection<G, P, L>) -> Master {
+        let pages = Page::count_for(site.detectors().len(), DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
+        Master { node, pages, sync: AliveCounter::ZERO, detectors: AliveCounter::ZERO }
+    }
+
+    /// Tick `t` at `now` as the master sends it to `node`: the sync, then the site's `presence`
+    /// bits as its detector pages, sixteen detectors a page.
+    fn send_tick(&mut self, node: &mut SiteNode<G, P, L>, now: Millis, t: u32, presence: u64) {
+        self.sync = self.sync.next();
+        node.handle_message(
+            now,
+            Message::Sync(sync::Repr { counter: self.sync, tick: t, ..Default::default() }),
+        );
+        for p in 0..self.pages {
+            self.detectors = self.detectors.next();
+            let page = site_detectors::Repr {
+                node: self.node,
+                counter: self.detectors,
+                page: Page::from_bits(p),
+                last: p + 1 == self.pages,
+                card_fault: false,
+                presence: (presence.checked_shr(u32::from(p) * 16).unwrap_or(0) & 0xFFFF) as u16,
+                fault: 0,
+                tick: TickEcho::of(t),
+            };
+            node.handle_frame(now, &page.emit());
+        }
+    }
+}
+
 // Not inlined: its rule set stays out of `main`'s frame, under the node-alone measurement.
 #[inline(never)]
 fn check_method(site: &Intersection<G, P, L>, method: Method) -> bool {
@@ -41,34 +81,17 @@ fn check_method(site: &Intersection<G, P, L>, method: Method) -> bool {
     };
     let mut rules = LampRules::<G>::for_site(site);
     let ticks = 300 * (1000 / site.tick().millis().max(1));
-    let pages = Page::count_for(site.detectors().len(), DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
-    let (mut sc, mut dc) = (AliveCounter::ZERO, AliveCounter::ZERO);
+    let mut master = Master::new(node_id, site);
     let mut rng = SplitMix64::new(0x5173);
     let mut walked = 0u64;
     let mut presence = 0u64;
     for t in 0..ticks {
         let now = Millis::new(t.wrapping_mul(100));
-        sc = sc.next();
-        node.handle_message(now, Message::Sync(sync::Repr { counter: sc, tick: t, ..Default::default() }));
         // Every second a new sample: each detector on with probability 1/4.
         if t % 10 == 0 {
             presence = rng.next() & rng.next();
         }
-        for p in 0..pages {
-            dc = dc.next();
-            let shift = u32::from(p) * 16;
-            let page = site_detectors::Repr {
-                node: node_id,
-                counter: dc,
-                page: Page::from_bits(p),
-                last: p + 1 == pages,
-                card_fault: false,
-                presence: (presence.checked_shr(shift).unwrap_or(0) & 0xFFFF) as u16,
-                fault: 0,
-                tick: TickEcho::of(t),
-            };
-            node.handle_frame(now, &page.emit());
-        }
+        master.send_tick(&mut node, now, t, presence);
         let mut lamps = None;
         while let Some(l) = node.poll_lamps() {
             lamps = Some(l);
@@ -135,40 +158,21 @@ fn check_method(site: &Intersection<G, P, L>, method: Method) -> bool {
 #[inline(never)]
 fn run_node_alone(site: &Intersection<G, P, L>) -> bool {
     let node_id = NodeId::new(7).unwrap_or(NodeId::MAX);
-    let pages = Page::count_for(site.detectors().len(), DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
     let mut stepped = true;
     for method in Method::ALL {
         let config = SiteNodeConfig::field(node_id, method, site.tick());
         let Ok(safety) = site.safety_program() else { return false };
         let Ok(card) = MonitorProgram::from_site(&safety) else { return false };
         let Ok(mut node) = SiteNode::<G, P, L>::new(&config, site, card) else { return false };
-        let (mut sc, mut dc) = (AliveCounter::ZERO, AliveCounter::ZERO);
+        let mut master = Master::new(node_id, site);
         let mut rng = SplitMix64::new(0x5174);
         let mut presence = 0u64;
         for t in 0..60 * (1000 / site.tick().millis().max(1)) {
             let now = Millis::new(t.wrapping_mul(site.tick().millis()));
-            sc = sc.next();
-            node.handle_message(
-                now,
-                Message::Sync(sync::Repr { counter: sc, tick: t, ..Default::default() }),
-            );
             if t % 10 == 0 {
                 presence = rng.next() & rng.next();
             }
-            for p in 0..pages {
-                dc = dc.next();
-                let page = site_detectors::Repr {
-                    node: node_id,
-                    counter: dc,
-                    page: Page::from_bits(p),
-                    last: p + 1 == pages,
-                    card_fault: false,
-                    presence: (presence.checked_shr(u32::from(p) * 16).unwrap_or(0) & 0xFFFF) as u16,
-                    fault: 0,
-                    tick: TickEcho::of(t),
-                };
-                node.handle_frame(now, &page.emit());
-            }
+            master.send_tick(&mut node, now, t, presence);
             let mut any = false;
             while node.poll_lamps().is_some() {
                 any = true;
