@@ -1,5 +1,6 @@
-//! Links with cortex-m-rt's `link.x` and defmt's `defmt.x` (the embassy board-example layout),
-//! and turns the build-time settings into `config.rs`:
+//! Links with cortex-m-rt's `link.x` and defmt's `defmt.x` (the embassy board-example layout,
+//! shared with the emulated board through `sotl-board-build`, `firmware/board-build`), and turns
+//! the build-time settings into `config.rs`:
 //!
 //! | variable | default | meaning |
 //! |---|---|---|
@@ -15,7 +16,6 @@
 
 use std::env;
 use std::fs;
-use std::path::PathBuf;
 
 use sotl_firmware::Method;
 
@@ -27,14 +27,7 @@ fn setting<T: std::str::FromStr>(name: &str, default: T, ok: impl Fn(&T) -> bool
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = PathBuf::from(env::var_os("OUT_DIR").ok_or("OUT_DIR unset")?);
-    fs::write(out.join("memory.x"), include_bytes!("memory.x"))?;
-    println!("cargo:rustc-link-search={}", out.display());
-    println!("cargo:rerun-if-changed=memory.x");
-    println!("cargo:rerun-if-changed=build.rs");
-    println!("cargo:rustc-link-arg-bins=--nmagic");
-    println!("cargo:rustc-link-arg-bins=-Tlink.x");
-    println!("cargo:rustc-link-arg-bins=-Tdefmt.x");
+    sotl_board_build::link_cortex_m(include_bytes!("memory.x"))?;
 
     let node: u8 = setting("SOTL_NODE", 1, |n| (1..=127).contains(n))?;
     let method: Method = setting("SOTL_METHOD", Method::SotlPlatoon, |_| true)?;
@@ -60,14 +53,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          /// Where the detector data comes from.\n\
          pub const DETECTORS: sotl_firmware_node::node::DetectorSource = sotl_firmware_node::node::DetectorSource::{detectors};\n"
     );
-    fs::write(out.join("config.rs"), config)?;
-
-    println!("cargo:rerun-if-env-changed=SOTL_SITE");
-    let manifest = PathBuf::from(env::var_os("CARGO_MANIFEST_DIR").ok_or("CARGO_MANIFEST_DIR unset")?);
-    let site =
-        env::var_os("SOTL_SITE").map_or_else(|| manifest.join("../../sites/four-phase.toml"), PathBuf::from);
-    println!("cargo:rerun-if-changed={}", site.display());
-    let file = sotl_site_file::read_path(&site).map_err(|e| format!("SOTL_SITE: {e}"))?;
-    fs::write(out.join("site.rs"), sotl_site_file::codegen::rust_source(&file))?;
+    fs::write(sotl_board_build::out_dir()?.join("config.rs"), config)?;
+    sotl_board_build::compile_site()?;
     Ok(())
 }
