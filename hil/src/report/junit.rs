@@ -134,7 +134,7 @@ mod tests {
     use crate::evaluate::Outcome;
 
     fn o(name: &str, passed: bool, wrong: bool) -> Outcome {
-        super::super::test_outcome(name, passed, wrong, "d<&>")
+        super::super::switch_outcome(name, passed, wrong, "d<&>")
     }
 
     #[test]

@@ -82,7 +82,7 @@ impl ScenarioResult {
 
 /// An outcome of a `switch` expectation, for the report tests.
 #[cfg(test)]
-pub(crate) fn test_outcome(name: &str, passed: bool, wrong: bool, detail: &str) -> Outcome {
+pub(crate) fn switch_outcome(name: &str, passed: bool, wrong: bool, detail: &str) -> Outcome {
     Outcome { name: name.into(), kind: "switch", deliberately_wrong: wrong, passed, detail: detail.into() }
 }
 
@@ -91,7 +91,7 @@ mod tests {
     use super::*;
 
     fn o(name: &str, passed: bool, wrong: bool) -> Outcome {
-        test_outcome(name, passed, wrong, "")
+        switch_outcome(name, passed, wrong, "")
     }
 
     fn r(must_fail: bool, outcomes: Vec<Outcome>) -> ScenarioResult {

@@ -51,7 +51,7 @@ mod tests {
             name: "s\t1".into(),
             description: String::new(),
             must_fail: false,
-            outcomes: vec![super::super::test_outcome("a", false, false, "took 3 ms")],
+            outcomes: vec![super::super::switch_outcome("a", false, false, "took 3 ms")],
             error: None,
             duration: Duration::from_millis(3),
         };

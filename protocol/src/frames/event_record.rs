@@ -132,12 +132,12 @@ mod tests {
     }
 
     #[test]
-    fn test_parse() {
+    fn the_static_vector_parses() {
         assert_eq!(Repr::parse(&raw(0x405, &BYTES)), Ok(repr()));
     }
 
     #[test]
-    fn test_emit() {
+    fn the_static_vector_is_emitted() {
         let f = repr().emit();
         assert_eq!(f.data(), &BYTES);
         assert_eq!(f.raw_id(), 0x405);
