@@ -2,7 +2,7 @@
 //! with the same verdicts as without it, and the event records it sends hold every lamp change
 //! the node drove (each green and each yellow once, per group) and are written as ATSPM CSV.
 
-use std::path::{Path, PathBuf};
+mod support;
 
 use sotl_firmware::Aspect;
 use sotl_firmware::event_log::EventCode;
@@ -12,17 +12,7 @@ use sotl_hil::event_log_files::events_of;
 use sotl_hil::player::play;
 use sotl_hil::scenario::Scenario;
 use sotl_hil::suite::{DeviceSpec, Options, run_scenario};
-
-fn suite_files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
-}
+use support::suite_files;
 
 /// Changes into `to` of each group in the lamps the node drove.
 fn changes_into(driven: &[sotl_firmware::Lamps], to: Aspect) -> [usize; 2] {

@@ -2,7 +2,8 @@
 //! API: every scenario correct, the must-fail one failing exactly as marked, and the reports
 //! agreeing with the results.
 
-use std::path::{Path, PathBuf};
+mod support;
+
 use std::time::Duration;
 
 use sotl_hil::device::inproc::InProcess;
@@ -13,17 +14,7 @@ use sotl_hil::report::{Verdict, junit, verdicts};
 use sotl_hil::scenario::Scenario;
 use sotl_hil::suite::{DeviceSpec, Options, run_scenario};
 use sotl_protocol::CanFrame;
-
-fn suite_files() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
-    files
-}
+use support::suite_files;
 
 #[test]
 fn every_scenario_is_correct_on_the_native_node() {
@@ -133,7 +124,8 @@ impl Device for Breaks {
 }
 
 fn sotl_request() -> Scenario {
-    Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sotl-request.toml")).unwrap()
+    Scenario::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sotl-request.toml"))
+        .unwrap()
 }
 
 #[test]
