@@ -48,12 +48,8 @@
 //!
 //! ## Example
 //! ```
-//! use sotl_firmware::{ApproachDemand, Controller, Demand, Instant, Method, Params, Site, Aspect};
-//! # struct Zero; impl rand_core::TryRng for Zero { type Error = core::convert::Infallible;
-//! #   fn try_next_u32(&mut self) -> Result<u32, Self::Error> { Ok(0) }
-//! #   fn try_next_u64(&mut self) -> Result<u64, Self::Error> { Ok(0) }
-//! #   fn try_fill_bytes(&mut self, d: &mut [u8]) -> Result<(), Self::Error> { d.fill(0); Ok(()) } }
-//! let mut c = Controller::new(Method::SotlRequest, Params::PAPER, Site::default(), Instant(0), &mut Zero)?;
+//! use sotl_firmware::{ApproachDemand, Controller, Demand, FixedRng, Instant, Method, Params, Site, Aspect};
+//! let mut c = Controller::new(Method::SotlRequest, Params::PAPER, Site::default(), Instant(0), &mut FixedRng(0))?;
 //! // Ten cars wait at B's red: κ grows by 10 a tick and reaches θ = 41 on the fifth tick.
 //! let demand = Demand::new(ApproachDemand::default(), ApproachDemand { approaching: 10, ..Default::default() });
 //! for t in 0..4 { assert_eq!(c.step(Instant(t), &demand).a, Aspect::Green); }
@@ -74,6 +70,7 @@ pub mod demand;
 pub mod detector;
 pub mod event_log;
 pub mod field_timing;
+pub mod fixed_rng;
 pub mod group;
 pub mod lamp_sequence;
 pub mod method;
@@ -88,6 +85,7 @@ pub mod time;
 pub use controller::Controller;
 pub use demand::{ApproachDemand, Demand};
 pub use field_timing::{FieldTiming, FieldTimingError};
+pub use fixed_rng::FixedRng;
 pub use group::{Group, PerGroup};
 pub use method::{Method, UnknownMethod};
 pub use methods::fixed_time::FixedTimePlan;

@@ -14,6 +14,7 @@
 mod support;
 
 use proptest::prelude::*;
+use sotl_firmware::FixedRng;
 use sotl_firmware::detector::{ApproachSensor, LoopApproach, LoopApproachConfig, LoopSample};
 use sotl_firmware::site::{GroupId, Indication, Intersection};
 use sotl_firmware::{
@@ -21,9 +22,8 @@ use sotl_firmware::{
     SiteDemand, Ticks,
 };
 use support::lamp_sequence::{check, min_green_of};
-use support::sites::{Judge, is_go, shipped_sites, ticks};
+use support::sites::{Judge, is_go, longest_change, shipped_sites};
 use support::strategies::arb_approach;
-use support::timeline::Fixed;
 
 const ADAPTIVE: [Method; 7] = [
     Method::SotlRequest,
@@ -81,7 +81,7 @@ proptest! {
         script in prop::collection::vec(((arb_approach(), arb_approach()), 1usize..200), 1..40),
     ) {
         let params = params_with_max_red(method, extra, yellow, all_red);
-        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(0)).unwrap();
+        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut FixedRng(0)).unwrap();
         let demands: Vec<Demand> =
             script.iter().flat_map(|((a, b), n)| std::iter::repeat_n(Demand::new(*a, *b), *n)).collect();
         let lamps: Vec<Lamps> = demands.iter().enumerate().map(|(t, d)| c.step(Instant(t as u32), d)).collect();
@@ -100,7 +100,7 @@ proptest! {
         script in prop::collection::vec((any::<[bool; 8]>(), 1usize..150), 1..40),
     ) {
         let params = params_with_max_red(method, extra, 1, 0);
-        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(0)).unwrap();
+        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut FixedRng(0)).unwrap();
         let mut loops = [LoopApproach::new(LoopApproachConfig::simulation(params.lambda)); 2];
         let mut lamps = Vec::new();
         let mut demands = Vec::new();
@@ -123,30 +123,6 @@ proptest! {
     }
 }
 
-/// The longest change on `site`: its longest intergreen, clearance and red-yellow, plus a tick.
-fn longest_change(site: &Intersection) -> u32 {
-    let n = site.groups().len();
-    let mut ig = 0;
-    for i in 0..n {
-        for j in 0..n {
-            if let Some(t) = site.intergreen(GroupId(i as u8), GroupId(j as u8)) {
-                ig = ig.max(ticks(site, t.0));
-            }
-        }
-    }
-    let clearance = site.groups().iter().map(|g| ticks(site, g.clearance().0)).max().unwrap();
-    let red_yellow = site
-        .groups()
-        .iter()
-        .map(|g| match g.kind {
-            sotl_firmware::site::GroupKind::Vehicle(v) => v.red_yellow.map_or(0, |r| ticks(site, r.0)),
-            sotl_firmware::site::GroupKind::Pedestrian(_) => 0,
-        })
-        .max()
-        .unwrap();
-    ig + clearance + red_yellow + 1
-}
-
 /// Runs `method` with a maximum red of `max_red` on `site` for `ticks_run` ticks of `demand`
 /// (stretches of one demand per group); returns the longest wait and the first safety problem.
 fn site_run(
@@ -158,7 +134,7 @@ fn site_run(
 ) -> Result<(u32, u32), String> {
     let params = Params { max_red: Some(Ticks(max_red)), ..Params::for_method(method) };
     let mut c: PhaseController =
-        PhaseController::new(method, params, site, Site::default(), Instant(0), &mut Fixed(seed as u32))
+        PhaseController::new(method, params, site, Site::default(), Instant(0), &mut FixedRng(seed as u32))
             .unwrap();
     let program = c.timing().program().clone();
     let change = longest_change(site);
@@ -251,11 +227,12 @@ fn the_bound_is_tight_enough_to_fail_without_the_maximum_red() {
         let call = ApproachDemand { approaching: 1, ..ApproachDemand::NONE };
         let d = Demand::new(hold, call);
         let unbounded = Params { max_red: None, ..Params::for_method(method) };
-        let mut c = Controller::new(method, unbounded, Site::default(), Instant(0), &mut Fixed(0)).unwrap();
+        let mut c =
+            Controller::new(method, unbounded, Site::default(), Instant(0), &mut FixedRng(0)).unwrap();
         let lamps: Vec<Lamps> = (0..2000).map(|t| c.step(Instant(t), &d)).collect();
         assert_eq!(longest_waits(&lamps, &vec![d; 2000])[1], 2000, "{method}");
         let bounded = params_with_max_red(method, 100, 1, 0);
-        let mut c = Controller::new(method, bounded, Site::default(), Instant(0), &mut Fixed(0)).unwrap();
+        let mut c = Controller::new(method, bounded, Site::default(), Instant(0), &mut FixedRng(0)).unwrap();
         let lamps: Vec<Lamps> = (0..2000).map(|t| c.step(Instant(t), &d)).collect();
         assert!(longest_waits(&lamps, &vec![d; 2000])[1] <= bound(&bounded), "{method}");
     }

@@ -5,6 +5,7 @@
 
 mod support;
 
+use sotl_firmware::FixedRng;
 use sotl_firmware::{
     ApproachDemand, Demand, Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks,
 };
@@ -110,9 +111,15 @@ fn four_phase(
     demand: impl Fn(u32, &sotl_site_file::SiteFile) -> SiteDemand,
 ) -> Vec<(u32, Option<u8>)> {
     let file = sotl_site_file::read_str(include_str!("../sites/four-phase.toml")).unwrap();
-    let mut c: PhaseController =
-        PhaseController::new(method, params, &file.intersection, Site::default(), Instant(0), &mut Fixed(0))
-            .unwrap();
+    let mut c: PhaseController = PhaseController::new(
+        method,
+        params,
+        &file.intersection,
+        Site::default(),
+        Instant(0),
+        &mut FixedRng(0),
+    )
+    .unwrap();
     let mut out = Vec::new();
     let mut last = None;
     for t in 0..ticks {

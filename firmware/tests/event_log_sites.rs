@@ -6,11 +6,11 @@
 
 mod support;
 
+use sotl_firmware::FixedRng;
 use sotl_firmware::event_log::{Event, EventCode, LogTime, primary_code};
 use sotl_firmware::site::{GroupId, Indication};
 use sotl_firmware::{ApproachDemand, Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks};
 use support::sites::shipped_sites;
-use support::timeline::Fixed;
 
 const PARAMS: Params = Params { max_green: Some(Ticks(60)), ..Params::PAPER };
 
@@ -20,7 +20,7 @@ fn every_head_change_on_every_shipped_site_is_logged_once_in_order() {
         let site = &file.intersection;
         for (m, method) in Method::ALL.into_iter().enumerate() {
             let mut c: PhaseController =
-                PhaseController::new(method, PARAMS, site, Site::default(), Instant(0), &mut Fixed(7))
+                PhaseController::new(method, PARAMS, site, Site::default(), Instant(0), &mut FixedRng(7))
                     .unwrap();
             let mut log = c.lamp_log();
             let n = site.groups().len();

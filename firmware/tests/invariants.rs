@@ -3,12 +3,12 @@
 mod support;
 
 use proptest::prelude::*;
+use sotl_firmware::FixedRng;
 use sotl_firmware::{
     ApproachDemand, Aspect, Controller, Demand, Instant, Lamps, Method, Params, Site, Ticks,
 };
 use support::lamp_sequence::{check, min_green_of};
 use support::strategies::{arb_approach, arb_method, arb_params};
-use support::timeline::Fixed;
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
@@ -22,7 +22,7 @@ proptest! {
         script in prop::collection::vec((arb_approach(), arb_approach()), 1..600),
     ) {
         let site = Site { x, y, r: 80 };
-        let mut c = Controller::new(method, params, site, Instant(start), &mut Fixed(seed)).unwrap();
+        let mut c = Controller::new(method, params, site, Instant(start), &mut FixedRng(seed)).unwrap();
         let lamps: Vec<Lamps> = script
             .iter()
             .enumerate()
@@ -40,7 +40,7 @@ proptest! {
         reset_at in 0usize..300,
         script in prop::collection::vec((arb_approach(), arb_approach()), 300..600),
     ) {
-        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(7)).unwrap();
+        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut FixedRng(7)).unwrap();
         let mut lamps = Vec::new();
         let mut rejoined_at = None;
         for (t, (a, b)) in script.iter().enumerate() {
@@ -78,7 +78,7 @@ proptest! {
     fn counters_saturate_instead_of_overflowing(method in arb_method(), ticks in 1u32..3000) {
         // θ unreachable and huge demand: κ must saturate, never wrap or panic.
         let params = Params { theta: u32::MAX, ..Params::PAPER };
-        let mut c = Controller::new(method, params, Site::default(), Instant(u32::MAX - 10), &mut Fixed(u32::MAX)).unwrap();
+        let mut c = Controller::new(method, params, Site::default(), Instant(u32::MAX - 10), &mut FixedRng(u32::MAX)).unwrap();
         let max = ApproachDemand { approaching: u16::MAX, near: u16::MAX, stopped: u16::MAX, exit_stopped: 0, downstream: 0 };
         let mut last_kappa = 0;
         for t in 0..ticks {
@@ -101,7 +101,7 @@ proptest! {
     ) {
         use sotl_firmware::safety::{MonitorConfig, StartupSequence, Supervisor, SupervisorMode};
         use sotl_firmware::safety::supervisor::MonitorSource;
-        let c = Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(seed)).unwrap();
+        let c = Controller::new(method, params, Site::default(), Instant(0), &mut FixedRng(seed)).unwrap();
         let monitor = MonitorConfig { min_yellow: params.yellow, ..MonitorConfig::PAPER };
         let startup = StartupSequence { flash: Ticks(flash), all_red: Ticks(all_red) };
         let mut s = Supervisor::new(c, monitor, startup, MonitorSource::Commanded).unwrap();
@@ -153,7 +153,7 @@ proptest! {
         seed in any::<u32>(),
         steps in prop::collection::vec(prop::sample::select(vec![1i64, 1, 1, 1, 1, 1, 0, 2, -1]), 1..800),
     ) {
-        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(seed)).unwrap();
+        let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut FixedRng(seed)).unwrap();
         let mut now = 1000i64;
         let lamps: Vec<Lamps> = steps
             .iter()

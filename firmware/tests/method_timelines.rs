@@ -2,6 +2,7 @@
 
 mod support;
 
+use sotl_firmware::FixedRng;
 use sotl_firmware::methods::fixed_time::FixedTimePlan;
 use sotl_firmware::methods::optim;
 use sotl_firmware::{ApproachDemand, Controller, Demand, Instant, Method, Params, Site, Ticks};
@@ -54,7 +55,8 @@ fn optim_offsets_follow_the_formula_with_yellow_one_tick_earlier() {
         let site = Site { x, y, r };
         let offset = optim::offset(site).get();
         assert_eq!(offset, ((2 * i32::from(r) + i32::from(x) - i32::from(y) + 2) / 4) as u32);
-        let mut c = Controller::new(Method::Optim, Params::PAPER, site, Instant(0), &mut Fixed(0)).unwrap();
+        let mut c =
+            Controller::new(Method::Optim, Params::PAPER, site, Instant(0), &mut FixedRng(0)).unwrap();
         let lamps = run(&mut c, 400, any_demand);
         let a_greens: Vec<u32> =
             changes(&lamps).iter().filter(|(_, a, b)| (*a, *b) == (G, R)).map(|(t, _, _)| *t).collect();
@@ -76,12 +78,13 @@ fn optim_offsets_follow_the_formula_with_yellow_one_tick_earlier() {
 fn no_corr_offsets_come_from_the_rng_and_cover_the_whole_cycle() {
     // The offset is uniform on [0, 2p): next_u32 = 2^31 gives p, i.e. B's half first.
     let p = Params::PAPER;
-    let mut c = Controller::new(Method::NoCorr, p, Site::default(), Instant(0), &mut Fixed(1 << 31)).unwrap();
+    let mut c =
+        Controller::new(Method::NoCorr, p, Site::default(), Instant(0), &mut FixedRng(1 << 31)).unwrap();
     let lamps = run(&mut c, 200, any_demand);
     // Offset 83: tick 0 is phase 0 of B's half cycle, A's green begins at 83.
     assert_eq!(changes(&lamps), vec![(0, R, G), (82, R, Y), (83, G, R), (165, Y, R), (166, R, G)]);
     let mut c =
-        Controller::new(Method::NoCorr, p, Site::default(), Instant(0), &mut Fixed(u32::MAX)).unwrap();
+        Controller::new(Method::NoCorr, p, Site::default(), Instant(0), &mut FixedRng(u32::MAX)).unwrap();
     let lamps = run(&mut c, 5, any_demand);
     // Offset 165 = 2p - 1: A's green starts at tick 165, so tick 0 is one tick into A's green.
     assert_eq!(changes(&lamps), vec![(0, G, R)]);
@@ -282,7 +285,7 @@ fn faulty_intersections_run_their_fixed_phase_whatever_the_method() {
 fn invalid_params_are_refused_not_run() {
     let bad = Params { yellow: Ticks(0), ..Params::PAPER };
     for m in Method::ALL {
-        assert!(Controller::new(m, bad, Site::default(), Instant(0), &mut Fixed(0)).is_err());
+        assert!(Controller::new(m, bad, Site::default(), Instant(0), &mut FixedRng(0)).is_err());
     }
 }
 
@@ -313,7 +316,7 @@ fn max_green_never_ends_a_green_for_an_empty_approach() {
 fn a_fixed_time_plan_joined_in_its_clearance_starts_all_red() {
     // Offset 84: tick 0 is phase 82 of A's half cycle, the tick A's green would turn yellow.
     // A yellow nobody saw begin would be too short for the monitor: all-red until B's green.
-    let mut rng = Fixed(2_173_356_946);
+    let mut rng = FixedRng(2_173_356_946);
     let mut c =
         Controller::new(Method::NoCorr, Params::PAPER, Site::default(), Instant(0), &mut rng).unwrap();
     let lamps = run(&mut c, 90, any_demand);

@@ -7,6 +7,7 @@
 mod support;
 
 use proptest::prelude::*;
+use sotl_firmware::FixedRng;
 use sotl_firmware::methods::fixed_time::FixedTimePlan;
 use sotl_firmware::phase_control::{PhaseCycle, PhaseProgram};
 use sotl_firmware::site::{GroupId, Indication, Intersection};
@@ -15,7 +16,6 @@ use sotl_firmware::{
     Ticks,
 };
 use support::strategies::{arb_approach, arb_method};
-use support::timeline::Fixed;
 
 fn paper_site() -> (Intersection, GroupId, GroupId) {
     let file = sotl_site_file::read_str(include_str!("../sites/paper.toml")).unwrap();
@@ -81,8 +81,9 @@ fn first_difference(
     let (site, a, b) = paper_site();
     let (mut two, mut phases): (Controller, PhaseController) = match build {
         Build::New { position, seed } => (
-            Controller::new(method, params, position, Instant(start), &mut Fixed(seed)).unwrap(),
-            PhaseController::new(method, params, &site, position, Instant(start), &mut Fixed(seed)).unwrap(),
+            Controller::new(method, params, position, Instant(start), &mut FixedRng(seed)).unwrap(),
+            PhaseController::new(method, params, &site, position, Instant(start), &mut FixedRng(seed))
+                .unwrap(),
         ),
         Build::FixedTime { offset } => {
             let plan = FixedTimePlan::new(&params, Ticks(offset), Instant::ZERO);

@@ -22,11 +22,11 @@
 mod support;
 
 use proptest::prelude::*;
+use sotl_firmware::FixedRng;
 use sotl_firmware::site::{GroupId, Indication, Intersection, PhaseOrder};
 use sotl_firmware::{ApproachDemand, Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks};
-use support::sites::{Judge, is_go, shipped_sites, ticks};
+use support::sites::{Judge, is_go, longest_change, shipped_sites};
 use support::strategies::arb_method;
-use support::timeline::Fixed;
 
 const PARAMS: Params = Params { max_green: Some(Ticks(60)), ..Params::PAPER };
 
@@ -40,30 +40,6 @@ impl Draw {
         self.0 ^= self.0 << 17;
         ((self.0 >> 16) % u64::from(below.max(1))) as u32
     }
-}
-
-/// The longest change on `site`: its longest intergreen, clearance and red-yellow, plus a tick.
-fn longest_change(site: &Intersection) -> u32 {
-    let n = site.groups().len();
-    let mut ig = 0;
-    for i in 0..n {
-        for j in 0..n {
-            if let Some(t) = site.intergreen(GroupId(i as u8), GroupId(j as u8)) {
-                ig = ig.max(ticks(site, t.0));
-            }
-        }
-    }
-    let clearance = site.groups().iter().map(|g| ticks(site, g.clearance().0)).max().unwrap();
-    let red_yellow = site
-        .groups()
-        .iter()
-        .map(|g| match g.kind {
-            sotl_firmware::site::GroupKind::Vehicle(v) => v.red_yellow.map_or(0, |r| ticks(site, r.0)),
-            sotl_firmware::site::GroupKind::Pedestrian(_) => 0,
-        })
-        .max()
-        .unwrap();
-    ig + clearance + red_yellow + 1
 }
 
 /// The service bound of the module docs, in ticks.
@@ -102,7 +78,7 @@ fn run(
 ) -> Result<(), String> {
     let position = Site { x: (seed % 161) as i16 - 80, y: (seed / 161 % 161) as i16 - 80, r: 80 };
     let mut c: PhaseController =
-        PhaseController::new(method, PARAMS, site, position, Instant(start), &mut Fixed(seed as u32))
+        PhaseController::new(method, PARAMS, site, position, Instant(start), &mut FixedRng(seed as u32))
             .unwrap();
     let bound = service_bound(site, &c, method);
     let n = site.groups().len();
@@ -238,7 +214,7 @@ proptest! {
         for (name, file) in shipped_sites() {
             let site = &file.intersection;
             let mut c: PhaseController =
-                PhaseController::new(method, PARAMS, site, Site::default(), Instant(0), &mut Fixed(seed)).unwrap();
+                PhaseController::new(method, PARAMS, site, Site::default(), Instant(0), &mut FixedRng(seed)).unwrap();
             let mut judge = Judge::new(site);
             for (t, (counts, calls)) in script.iter().enumerate() {
                 let mut demand = SiteDemand::NONE;

@@ -11,9 +11,9 @@
 
 mod support;
 
+use sotl_firmware::FixedRng;
 use sotl_firmware::site::{GroupId, Indication, Intersection};
 use sotl_firmware::{ApproachDemand, Instant, Method, Params, PhaseController, Site, SiteDemand};
-use support::timeline::Fixed;
 
 struct FourPhase {
     site: Intersection,
@@ -31,7 +31,7 @@ impl FourPhase {
     }
 
     fn controller(&self, method: Method, params: Params, position: Site, seed: u32) -> PhaseController {
-        PhaseController::new(method, params, &self.site, position, Instant(0), &mut Fixed(seed)).unwrap()
+        PhaseController::new(method, params, &self.site, position, Instant(0), &mut FixedRng(seed)).unwrap()
     }
 }
 

@@ -15,23 +15,10 @@ use sotl_firmware::site::{
     Conflict, GroupId, GroupKind, GroupSet, Indication, Intersection, Millis, PermissiveDisplay, Phase,
     SignalGroup, TickLength, VehicleTiming,
 };
-use sotl_firmware::{ApproachDemand, Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks};
+use sotl_firmware::{
+    ApproachDemand, FixedRng, Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks,
+};
 use sotl_site_file::{SiteFile, read_path};
-
-struct Zero;
-impl rand_core::TryRng for Zero {
-    type Error = core::convert::Infallible;
-    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
-        Ok(0)
-    }
-    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
-        Ok(0)
-    }
-    fn try_fill_bytes(&mut self, d: &mut [u8]) -> Result<(), Self::Error> {
-        d.fill(0);
-        Ok(())
-    }
-}
 
 fn shipped(name: &str) -> SiteFile {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sites").join(name);
@@ -54,7 +41,7 @@ fn field_params() -> Params {
 }
 
 fn controller(site: &Intersection, method: Method) -> PhaseController {
-    PhaseController::new(method, field_params(), site, Site::default(), Instant(0), &mut Zero).unwrap()
+    PhaseController::new(method, field_params(), site, Site::default(), Instant(0), &mut FixedRng(0)).unwrap()
 }
 
 fn card(site: &Intersection) -> MonitorProgram {

@@ -6,26 +6,11 @@ use rand_pcg::Pcg32;
 use crate::event_log::{Event, EventCode, LampEvents, LogTime, Termination, indication_of, primary_code};
 use crate::methods::optim::Site;
 use crate::site::Indication;
-use crate::{ApproachDemand, Controller, Demand, Instant, Method, Params, Ticks};
-
-struct Zero;
-impl rand_core::TryRng for Zero {
-    type Error = core::convert::Infallible;
-    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
-        Ok(0)
-    }
-    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
-        Ok(0)
-    }
-    fn try_fill_bytes(&mut self, d: &mut [u8]) -> Result<(), Self::Error> {
-        d.fill(0);
-        Ok(())
-    }
-}
+use crate::{ApproachDemand, Controller, Demand, FixedRng, Instant, Method, Params, Ticks};
 
 /// Runs `method` for `ticks` on random demand; returns the heads of every tick and the log.
 fn run(method: Method, params: Params, ticks: u32, seed: u64) -> (Vec<[Indication; 2]>, Vec<Event>) {
-    let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut Zero).unwrap();
+    let mut c = Controller::new(method, params, Site::default(), Instant(0), &mut FixedRng(0)).unwrap();
     let mut rng = Pcg32::new(seed, 0x0a02_bdbf_7bb3_c0a7);
     let mut log = LampEvents::two_groups();
     let mut events = Vec::new();
@@ -151,7 +136,8 @@ fn every_green_end_has_one_counted_termination_then_green_termination_then_yello
 fn the_papers_crossing_logs_its_red_at_the_end_of_yellow_and_clears_it_at_the_next_green() {
     // sotl-request, ten cars at B's red: κ reaches θ = 41 on the fifth tick (see the crate docs).
     let mut c =
-        Controller::new(Method::SotlRequest, Params::PAPER, Site::default(), Instant(0), &mut Zero).unwrap();
+        Controller::new(Method::SotlRequest, Params::PAPER, Site::default(), Instant(0), &mut FixedRng(0))
+            .unwrap();
     let demand =
         Demand::new(ApproachDemand::default(), ApproachDemand { approaching: 10, ..Default::default() });
     let mut log = LampEvents::two_groups();

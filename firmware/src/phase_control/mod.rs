@@ -23,11 +23,7 @@
 //! ## Example
 //! ```
 //! use sotl_firmware::site::*;
-//! use sotl_firmware::{ApproachDemand, Instant, Method, Params, PhaseController, SiteDemand};
-//! # struct Zero; impl rand_core::TryRng for Zero { type Error = core::convert::Infallible;
-//! #   fn try_next_u32(&mut self) -> Result<u32, Self::Error> { Ok(0) }
-//! #   fn try_next_u64(&mut self) -> Result<u64, Self::Error> { Ok(0) }
-//! #   fn try_fill_bytes(&mut self, d: &mut [u8]) -> Result<(), Self::Error> { d.fill(0); Ok(()) } }
+//! use sotl_firmware::{ApproachDemand, FixedRng, Instant, Method, Params, PhaseController, SiteDemand};
 //! // Two conflicting groups, a 3 s yellow and a 2 s red clearance: intergreens of 5 ticks.
 //! let mut site: Intersection = Intersection::new(TickLength::PAPER);
 //! let main = site.add_group(SignalGroup::vehicle(Millis(3000), Millis(2000)))?;
@@ -39,7 +35,7 @@
 //!     site.add_phase(Phase { groups, min_green: Millis(10_000), max_green: None })?;
 //! }
 //! let mut c: PhaseController =
-//!     PhaseController::new(Method::SotlRequest, Params::PAPER, &site, Default::default(), Instant(0), &mut Zero)
+//!     PhaseController::new(Method::SotlRequest, Params::PAPER, &site, Default::default(), Instant(0), &mut FixedRng(0))
 //!         .map_err(|_| SiteError::NoGroups)?;
 //! // Ten cars wait at the side street: κ reaches θ = 41 on tick 4, the minimum green holds
 //! // the main street's green to tick 10, then 3 ticks of yellow and 2 of red clearance.

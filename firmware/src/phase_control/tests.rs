@@ -1,5 +1,6 @@
 //! Unit tests of the phase timing on small sites built in code.
 
+use crate::FixedRng;
 use crate::phase_control::{PhaseController, PhaseProgram, PhaseState, PhaseTiming, SiteDemand};
 use crate::site::{
     Conflict, GroupId, GroupKind, GroupSet, Indication, Intersection, Millis, Phase, PhaseId, SignalGroup,
@@ -209,7 +210,7 @@ fn a_site_that_does_not_validate_is_refused_with_its_error() {
     use crate::time::Instant;
     let mut broken = site(None);
     broken.add_phase(Phase { groups: set(&[0, 2]), min_green: Millis(4000), max_green: None }).unwrap();
-    let mut rng = ZeroRng;
+    let mut rng = FixedRng(0);
     let c = PhaseController::<4, 4>::new(
         Method::Marching,
         Params::PAPER,
@@ -236,22 +237,6 @@ fn a_site_that_does_not_validate_is_refused_with_its_error() {
         &mut rng,
     );
     assert!(matches!(c, Err(PhaseControllerError::Params(_))));
-}
-
-struct ZeroRng;
-
-impl rand_core::TryRng for ZeroRng {
-    type Error = core::convert::Infallible;
-    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
-        Ok(0)
-    }
-    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
-        Ok(0)
-    }
-    fn try_fill_bytes(&mut self, d: &mut [u8]) -> Result<(), Self::Error> {
-        d.fill(0);
-        Ok(())
-    }
 }
 
 /// A main street (group 0), its parallel crosswalk (group 2, walk 7 s,
@@ -302,7 +287,7 @@ fn a_reset_clears_every_group_through_its_own_clearance_and_holds_every_intergre
                 &site,
                 Default::default(),
                 Instant(0),
-                &mut ZeroRng,
+                &mut FixedRng(0),
             )
             .unwrap();
             let mut before = c.lamps();

@@ -36,6 +36,30 @@ pub fn ticks(site: &Intersection, ms: u32) -> u32 {
     ms / tick
 }
 
+/// The longest change on `site`: its longest intergreen, clearance and red-yellow, plus a tick.
+pub fn longest_change(site: &Intersection) -> u32 {
+    let n = site.groups().len();
+    let mut ig = 0;
+    for i in 0..n {
+        for j in 0..n {
+            if let Some(t) = site.intergreen(GroupId(i as u8), GroupId(j as u8)) {
+                ig = ig.max(ticks(site, t.0));
+            }
+        }
+    }
+    let clearance = site.groups().iter().map(|g| ticks(site, g.clearance().0)).max().unwrap();
+    let red_yellow = site
+        .groups()
+        .iter()
+        .map(|g| match g.kind {
+            GroupKind::Vehicle(v) => v.red_yellow.map_or(0, |r| ticks(site, r.0)),
+            GroupKind::Pedestrian(_) => 0,
+        })
+        .max()
+        .unwrap();
+    ig + clearance + red_yellow + 1
+}
+
 /// The aspect id of each indication in the rule set's tables (the firmware's own mapping: the
 /// tests rebuild the rules, not the numbering).
 pub use sotl_firmware::lamp_sequence::site_aspect as aspect_id;

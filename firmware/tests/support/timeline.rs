@@ -1,24 +1,9 @@
 //! Drives one controller through a scripted detector timeline and records its lamps.
 #![allow(dead_code, missing_docs)]
 
-use sotl_firmware::{ApproachDemand, Aspect, Controller, Demand, Instant, Lamps, Method, Params, Site};
-
-/// A zero RNG: only no-corr draws from it.
-pub struct Fixed(pub u32);
-
-impl rand_core::TryRng for Fixed {
-    type Error = core::convert::Infallible;
-    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
-        Ok(self.0)
-    }
-    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
-        Ok(u64::from(self.0))
-    }
-    fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Self::Error> {
-        dst.fill(0);
-        Ok(())
-    }
-}
+use sotl_firmware::{
+    ApproachDemand, Aspect, Controller, Demand, FixedRng, Instant, Lamps, Method, Params, Site,
+};
 
 pub fn demand(a: ApproachDemand, b: ApproachDemand) -> Demand {
     Demand::new(a, b)
@@ -29,7 +14,7 @@ pub fn approaching(n: u16) -> ApproachDemand {
 }
 
 pub fn controller(method: Method, params: Params) -> Controller {
-    Controller::new(method, params, Site::default(), Instant(0), &mut Fixed(0)).expect("valid params")
+    Controller::new(method, params, Site::default(), Instant(0), &mut FixedRng(0)).expect("valid params")
 }
 
 /// Runs `c` for `ticks` ticks from tick 0, with `script(t)` as the demand of tick `t`.
