@@ -70,6 +70,29 @@ impl Repr {
         Repr::FUNCTION.id(self.node)
     }
 
+    /// Page `page` of the `pages` of a fault-free sample that holds every detector's presence in
+    /// one word, bit `d` = detector `d`: the sixteen bits from detector `16 * page`.
+    #[must_use]
+    pub fn page_of_word(
+        node: NodeId,
+        counter: AliveCounter,
+        (page, pages): (u8, u8),
+        presence: u64,
+        tick: TickEcho,
+    ) -> Repr {
+        let bits = presence.checked_shr(u32::from(page) * DETECTORS_PER_PAGE as u32).unwrap_or(0);
+        Repr {
+            node,
+            counter,
+            page: Page::from_bits(page),
+            last: u16::from(page) + 1 == u16::from(pages),
+            card_fault: false,
+            presence: (bits & 0xFFFF) as u16,
+            fault: 0,
+            tick,
+        }
+    }
+
     /// The site detector index of bit `slot` of this page.
     #[must_use]
     pub const fn detector_of_slot(&self, slot: usize) -> usize {
@@ -132,6 +155,23 @@ mod tests {
             fault: 0x0002,
             tick: TickEcho(0xBEEF),
         }
+    }
+
+    #[test]
+    fn a_presence_word_is_cut_into_its_pages() {
+        let node = NodeId::new(7).unwrap();
+        let word = 0x0004_0003_0002_8001_u64;
+        let pages: Vec<Repr> =
+            (0..4).map(|p| Repr::page_of_word(node, AliveCounter::ZERO, (p, 3), word, TickEcho(9))).collect();
+        assert_eq!(pages.iter().map(|r| r.presence).collect::<Vec<_>>(), [0x8001, 0x0002, 0x0003, 0x0004]);
+        assert_eq!(pages.iter().map(|r| r.last).collect::<Vec<_>>(), [false, false, true, false]);
+        assert_eq!(
+            (pages[2].page.get(), pages[2].present(32), pages[2].present(33)),
+            (2, Some(true), Some(true))
+        );
+        assert!(
+            pages.iter().all(|r| !r.card_fault && r.fault == 0 && r.tick == TickEcho(9) && r.node == node)
+        );
     }
 
     #[test]

@@ -171,17 +171,13 @@ impl SiteBus {
         let pages = Page::count_for(self.detectors, DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
         for p in 0..pages {
             self.detector_counter = self.detector_counter.next();
-            let shift = u32::from(p) * 16;
-            let page = site_detectors::Repr {
-                node: self.node_id,
-                counter: self.detector_counter,
-                page: Page::from_bits(p),
-                last: p + 1 == pages,
-                card_fault: false,
-                presence: (presence.checked_shr(shift).unwrap_or(0) & 0xFFFF) as u16,
-                fault: 0,
-                tick: TickEcho::of(tick),
-            };
+            let page = site_detectors::Repr::page_of_word(
+                self.node_id,
+                self.detector_counter,
+                (p, pages),
+                presence,
+                TickEcho::of(tick),
+            );
             self.send_master(tick, &page.emit())?;
             self.stats.detector_pages += 1;
         }

@@ -53,16 +53,13 @@ impl Master {
         );
         for p in 0..self.pages {
             self.detectors = self.detectors.next();
-            let page = site_detectors::Repr {
-                node: self.node,
-                counter: self.detectors,
-                page: Page::from_bits(p),
-                last: p + 1 == self.pages,
-                card_fault: false,
-                presence: (presence.checked_shr(u32::from(p) * 16).unwrap_or(0) & 0xFFFF) as u16,
-                fault: 0,
-                tick: TickEcho::of(t),
-            };
+            let page = site_detectors::Repr::page_of_word(
+                self.node,
+                self.detectors,
+                (p, self.pages),
+                presence,
+                TickEcho::of(t),
+            );
             node.handle_frame(now, &page.emit());
         }
     }

@@ -71,18 +71,8 @@ fn run() -> Result<bool, CounterWrapped> {
         }
         for (p, f) in (0..pages).zip(frames.iter_mut().skip(1)) {
             dc = dc.next();
-            let shift = u32::from(p) * 16;
-            *f = site_detectors::Repr {
-                node: node_id,
-                counter: dc,
-                page: Page::from_bits(p),
-                last: p + 1 == pages,
-                card_fault: false,
-                presence: (presence.checked_shr(shift).unwrap_or(0) & 0xFFFF) as u16,
-                fault: 0,
-                tick: TickEcho::of(t),
-            }
-            .emit();
+            *f =
+                site_detectors::Repr::page_of_word(node_id, dc, (p, pages), presence, TickEcho::of(t)).emit();
         }
     }
     let ticks: &[[CanFrame; FRAMES]; N] = ticks;
