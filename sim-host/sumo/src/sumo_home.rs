@@ -69,6 +69,25 @@ impl SumoHome {
         c
     }
 
+    /// `netgenerate` for a `size` × `size` grid of `block`-metre blocks (the fringe roads as
+    /// long), the arguments both generated grids start with; the caller adds its own.
+    ///
+    /// # Errors
+    /// [`SumoError::GridSize`] for a size outside 2..=26.
+    pub fn grid_command(&self, size: u8, block: f64) -> Result<Command, SumoError> {
+        if !(2..=26).contains(&size) {
+            return Err(SumoError::GridSize(size));
+        }
+        let mut cmd = self.command("netgenerate");
+        cmd.args(["--grid", "--grid.number", &size.to_string()]).args([
+            "--grid.length",
+            &block.to_string(),
+            "--grid.attach-length",
+            &block.to_string(),
+        ]);
+        Ok(cmd)
+    }
+
     /// The networks PyPI's `sumo-rl` ships as data (`sumo_rl/nets`), found without importing
     /// the package (its dependencies are not installed).
     ///
@@ -111,4 +130,21 @@ pub fn run_tool(cmd: &mut Command) -> Result<(), SumoError> {
     let tail: Vec<&str> = err.lines().rev().take(5).collect();
     let tail: Vec<&str> = tail.into_iter().rev().collect();
     Err(SumoError::Tool { command, detail: format!("{}: {}", out.status, tail.join(" | ")) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grid_command_starts_with_the_grid_arguments_and_refuses_a_size_outside_2_to_26() {
+        let sumo = SumoHome { python: PathBuf::from("python3"), home: PathBuf::from("/sumo") };
+        let cmd = sumo.grid_command(3, 150.0).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(cmd.get_program(), Path::new("/sumo/bin/netgenerate"));
+        let args: Vec<&std::ffi::OsStr> = cmd.get_args().collect();
+        let want = ["--grid", "--grid.number", "3", "--grid.length", "150", "--grid.attach-length", "150"];
+        assert_eq!(args, want);
+        assert!(matches!(sumo.grid_command(1, 150.0), Err(SumoError::GridSize(1))));
+        assert!(matches!(sumo.grid_command(27, 150.0), Err(SumoError::GridSize(27))));
+    }
 }

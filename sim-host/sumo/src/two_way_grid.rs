@@ -34,25 +34,20 @@ impl TwoWayGrid {
     /// # Errors
     /// [`SumoError::GridSize`] for a size outside 2..=26, [`SumoError::Tool`] when netgenerate fails.
     pub fn generate(&self, sumo: &SumoHome, net: &Path) -> Result<(), SumoError> {
-        if !(2..=26).contains(&self.size) {
-            return Err(SumoError::GridSize(self.size));
-        }
-        let mut cmd = sumo.command("netgenerate");
-        cmd.args(["--grid", "--grid.number", &self.size.to_string()])
-            .args(["--grid.length", &self.block.to_string(), "--grid.attach-length", &self.block.to_string()])
-            .args([
-                "--default.lanenumber",
-                "2",
-                "--turn-lanes",
-                "1",
-                "--turn-lanes.length",
-                &self.turn_lane.to_string(),
-            ])
-            .args(["--default-junction-type", "traffic_light", "--no-turnarounds", "true"])
-            .args(["--tls.yellow.time", "4", "--tls.allred.time", "2", "--tls.left-green.time", "6"])
-            .args(["--no-warnings", "true", "--seed", "0"])
-            .arg("-o")
-            .arg(net);
+        let mut cmd = sumo.grid_command(self.size, self.block)?;
+        cmd.args([
+            "--default.lanenumber",
+            "2",
+            "--turn-lanes",
+            "1",
+            "--turn-lanes.length",
+            &self.turn_lane.to_string(),
+        ])
+        .args(["--default-junction-type", "traffic_light", "--no-turnarounds", "true"])
+        .args(["--tls.yellow.time", "4", "--tls.allred.time", "2", "--tls.left-green.time", "6"])
+        .args(["--no-warnings", "true", "--seed", "0"])
+        .arg("-o")
+        .arg(net);
         run_tool(&mut cmd)
     }
 
