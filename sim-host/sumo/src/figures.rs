@@ -131,11 +131,8 @@ pub fn draw_all(dir: &Path, bars: &[Bars]) -> Result<Vec<PathBuf>, SumoError> {
     for network in &networks {
         let of: Vec<&Bars> = bars.iter().filter(|b| b.network == *network).collect();
         let stem = dir.join(format!("time_loss_{}", crate::cosim::file_safe(network)));
-        let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
         let title = format!("{network}: mean time loss per trip (bar: mean of seeds, whisker: range)");
-        draw_bars(BitMapBackend::new(&png, (1400, 520)).into_drawing_area(), &png, &title, &of)?;
-        draw_bars(SVGBackend::new(&svg, (1400, 520)).into_drawing_area(), &svg, &title, &of)?;
-        written.extend([png, svg]);
+        written.extend(draw_png_and_svg(&stem, (1400, 520), &title, &Figure::Bars(&of))?);
     }
     let mut bases: Vec<&str> = Vec::new();
     for n in &networks {
@@ -148,13 +145,47 @@ pub fn draw_all(dir: &Path, bars: &[Bars]) -> Result<Vec<PathBuf>, SumoError> {
     for base in bases {
         let lines = demand_lines(bars, base);
         let stem = dir.join(format!("time_loss_vs_demand_{}", crate::cosim::file_safe(base)));
-        let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
         let title = format!("{base}: mean time loss per trip against demand (mean of seeds)");
-        draw_lines(BitMapBackend::new(&png, (1000, 600)).into_drawing_area(), &png, &title, &lines)?;
-        draw_lines(SVGBackend::new(&svg, (1000, 600)).into_drawing_area(), &svg, &title, &lines)?;
-        written.extend([png, svg]);
+        written.extend(draw_png_and_svg(&stem, (1000, 600), &title, &Figure::Lines(&lines))?);
     }
     Ok(written)
+}
+
+/// One of the comparison's figures.
+enum Figure<'a> {
+    /// The bars of one network.
+    Bars(&'a [&'a Bars]),
+    /// Each controller's time loss against demand.
+    Lines(&'a [(String, Vec<(f64, f64)>)]),
+}
+
+/// Writes `figure` of `size` pixels titled `title` as `stem.png` and `stem.svg`; returns the two
+/// files.
+fn draw_png_and_svg(
+    stem: &Path,
+    size: (u32, u32),
+    title: &str,
+    figure: &Figure,
+) -> Result<[PathBuf; 2], SumoError> {
+    let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
+    draw(BitMapBackend::new(&png, size).into_drawing_area(), &png, title, figure)?;
+    draw(SVGBackend::new(&svg, size).into_drawing_area(), &svg, title, figure)?;
+    Ok([png, svg])
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    path: &Path,
+    title: &str,
+    figure: &Figure,
+) -> Result<(), SumoError>
+where
+    DB::ErrorType: 'static,
+{
+    match figure {
+        Figure::Bars(bars) => draw_bars(root, path, title, bars),
+        Figure::Lines(lines) => draw_lines(root, path, title, lines),
+    }
 }
 
 /// Per controller, `(demand, mean time loss)` over the networks `<base>@<demand>`, by demand.
