@@ -211,6 +211,24 @@ fn demand_lines(bars: &[Bars], base: &str) -> Vec<(String, Vec<(f64, f64)>)> {
     lines
 }
 
+/// Hands out the colours in first-seen order: the project's controllers from one set, SUMO's
+/// (`sumo:`) from the other.
+#[derive(Default)]
+struct Palette {
+    project: usize,
+    sumo: usize,
+}
+
+impl Palette {
+    /// The next colour for `controller`, and whether it is one of SUMO's.
+    fn next(&mut self, controller: &str) -> (RGBColor, bool) {
+        let is_sumo = controller.starts_with("sumo:");
+        let seen = if is_sumo { &mut self.sumo } else { &mut self.project };
+        *seen += 1;
+        (color(*seen - 1, is_sumo), is_sumo)
+    }
+}
+
 fn color(i: usize, sumo: bool) -> RGBColor {
     const PROJECT: [RGBColor; 10] = [
         RGBColor(31, 119, 180),
@@ -270,16 +288,9 @@ where
         .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(&err)?;
-    let (mut project, mut sumo) = (0, 0);
+    let mut palette = Palette::default();
     for (i, b) in (0u32..).zip(bars) {
-        let is_sumo = b.controller.starts_with("sumo:");
-        let c = if is_sumo {
-            sumo += 1;
-            color(sumo - 1, true)
-        } else {
-            project += 1;
-            color(project - 1, false)
-        };
+        let (c, _) = palette.next(&b.controller);
         let bar = Rectangle::new(
             [(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), b.mean())],
             c.filled(),
@@ -330,16 +341,9 @@ where
         .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(&err)?;
-    let (mut project, mut sumo) = (0, 0);
+    let mut palette = Palette::default();
     for (controller, points) in lines {
-        let is_sumo = controller.starts_with("sumo:");
-        let c = if is_sumo {
-            sumo += 1;
-            color(sumo - 1, true)
-        } else {
-            project += 1;
-            color(project - 1, false)
-        };
+        let (c, is_sumo) = palette.next(controller);
         let style = if is_sumo { c.stroke_width(3) } else { c.stroke_width(2) };
         chart
             .draw_series(LineSeries::new(points.iter().copied(), style))
