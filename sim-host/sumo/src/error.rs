@@ -140,12 +140,20 @@ pub enum SumoError {
         fault: sotl_firmware::safety::SiteMonitorFault,
     },
     /// A figure could not be drawn.
-    #[error("{path}: drawing failed: {detail}")]
+    #[error("{path}: drawing failed: {source}")]
     Plot {
         /// The figure.
         path: PathBuf,
-        /// The plotting backend's message.
-        detail: String,
+        /// The plotting backend's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// The font embedded for the figures does not parse (plotters' `InvalidFont` carries no
+    /// detail and is no `Error`).
+    #[error("{path}: the embedded font does not parse")]
+    BadFont {
+        /// The font file the binary embeds.
+        path: PathBuf,
     },
     /// `--controller` names no controller.
     #[error("unknown controller `{name}`: one of {known}")]

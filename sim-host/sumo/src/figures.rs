@@ -22,12 +22,8 @@ static REGISTER: Once = Once::new();
 fn register_font() -> Result<(), SumoError> {
     let mut result = Ok(());
     REGISTER.call_once(|| {
-        result = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).map_err(|_| {
-            SumoError::Plot {
-                path: PathBuf::from("sim-host/assets/DejaVuSans.ttf"),
-                detail: "the embedded font does not parse".into(),
-            }
-        });
+        result = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+            .map_err(|_| SumoError::BadFont { path: PathBuf::from("sim-host/assets/DejaVuSans.ttf") });
     });
     result
 }
@@ -250,7 +246,7 @@ fn color(i: usize, sumo: bool) -> RGBColor {
 fn plot_error<E: std::error::Error + Send + Sync + 'static>(
     path: &Path,
 ) -> impl Fn(DrawingAreaErrorKind<E>) -> SumoError + '_ {
-    move |e| SumoError::Plot { path: path.to_owned(), detail: e.to_string() }
+    move |e| SumoError::Plot { path: path.to_owned(), source: Box::new(e) }
 }
 
 fn draw_bars<DB: DrawingBackend>(
