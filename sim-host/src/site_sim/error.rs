@@ -21,8 +21,19 @@ pub enum SiteSimError {
         #[source]
         source: sotl_firmware::UnknownMethod,
     },
-    /// A rate flag that does not parse, is negative or not finite, or names no group of the
-    /// right kind.
+    /// A rate that is not a number.
+    #[error("{flag} {text:?}: not a number")]
+    RateNotANumber {
+        /// `--arrivals` or `--ped-arrivals`.
+        flag: &'static str,
+        /// The offending entry.
+        text: String,
+        /// The parser's refusal.
+        #[source]
+        source: std::num::ParseFloatError,
+    },
+    /// A rate flag that is negative or not finite, is not of the form it must have, or names no
+    /// group of the right kind.
     #[error("{flag} {text:?}: {reason}")]
     BadRate {
         /// `--arrivals` or `--ped-arrivals`.

@@ -50,8 +50,9 @@ impl RateKind {
 /// the other kind).
 ///
 /// # Errors
-/// [`SiteSimError::BadRate`] for a rate that is not a number, negative or not finite, a list of
-/// the wrong length, or a name that is no group of the kind.
+/// [`SiteSimError::RateNotANumber`] for a rate that is not a number; [`SiteSimError::BadRate`]
+/// for one negative or not finite, a list of the wrong length, or a name that is no group of the
+/// kind.
 pub fn parse_rates<const G: usize, const P: usize, const L: usize>(
     text: &str,
     kind: RateKind,
@@ -63,7 +64,11 @@ pub fn parse_rates<const G: usize, const P: usize, const L: usize>(
     let eligible: Vec<usize> =
         site.groups().iter().enumerate().filter(|(_, g)| kind.holds(&g.kind)).map(|(i, _)| i).collect();
     let rate = |entry: &str| -> Result<f64, SiteSimError> {
-        let value: f64 = entry.trim().parse().map_err(|_| bad(entry, "not a number".to_owned()))?;
+        let value: f64 = entry.trim().parse().map_err(|source| SiteSimError::RateNotANumber {
+            flag,
+            text: entry.to_owned(),
+            source,
+        })?;
         if !value.is_finite() || value < 0.0 {
             return Err(bad(entry, "a rate must be a finite number ≥ 0 per hour".to_owned()));
         }

@@ -136,9 +136,14 @@ fn refusal(edit: impl FnOnce(&mut SiteRunRequest)) -> SiteSimError {
 #[test]
 fn bad_input_is_refused_with_a_typed_error_before_any_work() {
     assert!(matches!(refusal(|r| r.method = "sotl-fast".into()), SiteSimError::UnknownMethod { .. }));
-    for bad in ["-5", "NaN", "inf", "fast", "N_T=-1", "X_Y=100", "P_N=100", "1,2,3"] {
+    for bad in ["-5", "NaN", "inf", "N_T=-1", "X_Y=100", "P_N=100", "1,2,3"] {
         let e = refusal(|r| r.arrivals = bad.into());
         assert!(matches!(e, SiteSimError::BadRate { flag: "--arrivals", .. }), "{bad}: {e}");
+    }
+    for bad in ["fast", "N_T=slow"] {
+        let e = refusal(|r| r.arrivals = bad.into());
+        assert!(matches!(e, SiteSimError::RateNotANumber { flag: "--arrivals", .. }), "{bad}: {e}");
+        assert!(std::error::Error::source(&e).is_some(), "{bad}: the parser's error is kept");
     }
     let e = refusal(|r| r.ped_arrivals = "N_T=5".into());
     assert!(matches!(e, SiteSimError::BadRate { flag: "--ped-arrivals", .. }), "{e}");
