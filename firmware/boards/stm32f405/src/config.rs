@@ -96,9 +96,10 @@ pub const fn node_config() -> NodeConfig {
         sync_timeout_ms: SYNC_TIMEOUT_MS,
         detector_timeout_ms: TICK_MS / 2,
         heartbeat_ticks: sotl_protocol::frames::status::HEARTBEAT_PERIOD_TICKS,
-        // The acceptance filter passes the sync and this node's detector frames only, so the
-        // board steps on those: sotl-2012 and max-pressure read no spillback or downstream
-        // queue here (the `Beyond` frame is not filtered in yet).
-        reads_beyond: false,
+        // The acceptance filter passes the sync and this node's detector and beyond frames;
+        // a method that reads spillback or downstream queues (sotl-2012, max-pressure) steps
+        // once both the detector and the beyond frame of the tick came, the others on the
+        // detector frame alone.
+        reads_beyond: METHOD.reads_beyond(),
     }
 }

@@ -33,15 +33,16 @@ fn sample(loops: &mut LoopInputs<SensePin>) -> PerGroup<LoopSample> {
     }
 }
 
-/// The acceptance filter's four ids: sync, this node's presence and counts frames (sync twice:
-/// a 16-bit list bank holds exactly four).
+/// The acceptance filter's four ids (a 16-bit list bank holds exactly four): sync, this node's
+/// presence, counts and beyond frames (spillback and downstream queues, which sotl-2012 and
+/// max-pressure read; the master sends them only for those methods).
 fn accepted_ids(node: NodeId) -> [bxcan::StandardId; 4] {
     let raw = |f: Function, n: NodeId| f.id(n).as_raw();
     let ids = [
         raw(Function::Sync, NodeId::MASTER),
         raw(Function::LoopPresence, node),
         raw(Function::DetectorCounts, node),
-        raw(Function::Sync, NodeId::MASTER),
+        raw(Function::Beyond, node),
     ];
     ids.map(|id| bxcan::StandardId::new(id).unwrap_or(bxcan::StandardId::ZERO))
 }
