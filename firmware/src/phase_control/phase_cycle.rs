@@ -98,16 +98,25 @@ impl<const P: usize> PhaseCycle<P> {
         Ok(cycle)
     }
 
-    /// The splits the paper's profile gives every phase: `p` each, raised where a phase needs
-    /// more for its shortest green and the change after it.
+    /// The splits the paper's profile gives every phase: `p` each, cut to the phase's own
+    /// maximum green and the change after it (the site's timing bounds a fixed plan's green as
+    /// it bounds a demand method's), and raised where a phase needs more for its shortest green
+    /// and the change after it. Without the cut, `p` per phase on a site of many short phases
+    /// makes a cycle far longer than the site's timing allows (eight phases of 83 s on the NEMA
+    /// site: 11 minutes before a pedestrian group's phase comes round). A phase without its own
+    /// maximum green (the paper's) keeps `p`: [`Params::max_green`] bounds demand methods only.
     pub fn paper_splits<const G: usize>(program: &PhaseProgram<G, P>, params: &Params) -> Vec<Ticks, P> {
         (0..program.phase_count())
             .map(|k| {
                 let id = phase(k);
                 let next = program.following(id);
-                let need =
-                    program.shortest_green(id, next).get().saturating_add(program.transition(id, next).get());
-                Ticks(params.period.get().max(need))
+                let change = program.transition(id, next).get();
+                let need = program.shortest_green(id, next).get().saturating_add(change);
+                let most = program
+                    .phase(id)
+                    .and_then(|t| t.max_green)
+                    .map_or(u32::MAX, |m| m.get().saturating_add(change));
+                Ticks(params.period.get().min(most).max(need))
             })
             .collect()
     }
