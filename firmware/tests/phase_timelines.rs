@@ -108,12 +108,25 @@ fn optim_shifts_the_cycle_by_its_offset_and_joins_it_in_a_change_all_red() {
 #[test]
 fn no_corr_draws_its_offset_over_the_whole_cycle_and_joins_a_green_where_it_stands() {
     let f = FourPhase::read();
+    // Offset (0x845A_8ECE · 735) >> 32 = 380: at tick 0 the cycle is 355 ticks in, where phase
+    // 3's split begins: its whole 50-tick green is ahead, so the plan joins it.
+    let mut c = f.controller(Method::NoCorr, Params::PAPER, Site::default(), 0x845A_8ECE);
+    assert_eq!(
+        changes(&mut c, 500, |_| SiteDemand::NONE),
+        [(0, Some(3)), (50, None), (100, Some(4)), (200, None), (380, Some(1)), (430, None), (480, Some(2))]
+    );
+}
+
+#[test]
+fn no_corr_never_joins_a_green_with_less_than_its_minimum_green_ahead() {
+    let f = FourPhase::read();
     // Offset (2³¹ · 735) >> 32 = 367: at tick 0 the cycle is 368 ticks in, 13 into phase 3's
-    // green, which ends 37 ticks later.
+    // green, which ends 37 ticks later: shown from there it would be a 37-tick green, shorter
+    // than phase 3's minimum green of 50, so every group stays stopped until phase 4's split.
     let mut c = f.controller(Method::NoCorr, Params::PAPER, Site::default(), 1 << 31);
     assert_eq!(
         changes(&mut c, 500, |_| SiteDemand::NONE),
-        [(0, Some(3)), (37, None), (87, Some(4)), (187, None), (367, Some(1)), (417, None), (467, Some(2))]
+        [(0, None), (87, Some(4)), (187, None), (367, Some(1)), (417, None), (467, Some(2))]
     );
 }
 

@@ -224,10 +224,15 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         match &self.rule {
             PhaseRule::FixedTime(cycle) => {
                 let position = cycle.position(now);
-                if position.into < cycle.green_of(position.serving) {
+                let next = self.timing.program().following(position.serving);
+                // Join a green only with its shortest green still ahead: a green shown for less
+                // than its phase's minimum green is a short green, whoever started it.
+                let left = cycle.green_of(position.serving).get().saturating_sub(position.into.get());
+                if position.into < cycle.green_of(position.serving)
+                    && left >= self.timing.program().shortest_green(position.serving, next).get()
+                {
                     self.timing.jump_from_red(position.serving, position.into);
                 } else {
-                    let next = self.timing.program().following(position.serving);
                     let left = cycle.split_of(position.serving).get().saturating_sub(position.into.get());
                     self.timing.jump_to_all_stop(next, Ticks(left.max(1)));
                 }
