@@ -40,8 +40,9 @@ pub mod site_core;
 mod site_rx;
 pub mod site_wire;
 
+use core::mem::MaybeUninit;
 use heapless::Deque;
-#[allow(unused_imports)] // `SiteLoops` is named by the docs.
+
 use sotl_firmware::detector::SiteLoops;
 use sotl_firmware::detector::SiteLoopsConfig;
 use sotl_firmware::phase_control::PhaseLamps;
@@ -236,10 +237,29 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
         site: &Intersection<G, P, SL>,
         card: MonitorProgram<G>,
     ) -> Result<SiteNode<G, P, L>, SiteNodeError> {
-        let core = SiteCore::new(config, site, card)?;
-        Ok(SiteNode {
+        // On a host the copy out of the slot costs nothing that matters; boards use `new_in`.
+        let mut slot = MaybeUninit::uninit();
+        Self::new_in(&mut slot, config, site, card).map(|node| node.clone())
+    }
+
+    /// [`new`](Self::new) built in `slot` (a board's static: the node never sits on the stack,
+    /// nor does a copy of it in a `Result`); returns the node in it.
+    ///
+    /// The node itself never sits on the stack nor in a `Result` (the supervisor's construction
+    /// does: the controller's and monitor's tables are still built by value and moved).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); the slot is left as it was (uninitialised).
+    pub fn new_in<'s, const SL: usize>(
+        slot: &'s mut MaybeUninit<SiteNode<G, P, L>>,
+        config: &SiteNodeConfig,
+        site: &Intersection<G, P, SL>,
+        card: MonitorProgram<G>,
+    ) -> Result<&'s mut SiteNode<G, P, L>, SiteNodeError> {
+        let supervisor = SiteCore::<G, P, L>::supervisor_for(config, site, card)?;
+        Ok(slot.write(SiteNode {
             config: *config,
-            core,
+            core: SiteCore::from_parts(supervisor, SiteLoops::new(site, config.loops)),
             rx: SiteRx::new(config.node, config.detectors == SiteDetectorSource::Frames),
             lock_step: LockStep::with(
                 config.detectors == SiteDetectorSource::Pins,
@@ -260,7 +280,7 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
             refused_resets: 0,
             tx_overflows: 0,
             ended: false,
-        })
+        }))
     }
 
     /// A frame received at `now`: decoded, checked, acted on.

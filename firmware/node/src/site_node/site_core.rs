@@ -34,6 +34,27 @@ impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
         site: &Intersection<G, P, SL>,
         card: MonitorProgram<G>,
     ) -> Result<SiteCore<G, P, L>, SiteNodeError> {
+        let supervisor = Self::supervisor_for(config, site, card)?;
+        Ok(SiteCore::from_parts(supervisor, SiteLoops::new(site, config.loops)))
+    }
+
+    /// The core of `supervisor` and `loops` (the site node builds it in its own storage).
+    pub(super) const fn from_parts(
+        supervisor: SiteSupervisor<G, P>,
+        loops: SiteLoops<G, L>,
+    ) -> SiteCore<G, P, L> {
+        SiteCore { supervisor, loops }
+    }
+
+    /// The supervisor of [`new`](Self::new): the size check, the controller and the card.
+    ///
+    /// # Errors
+    /// As [`new`](Self::new).
+    pub(super) fn supervisor_for<const SL: usize>(
+        config: &SiteNodeConfig,
+        site: &Intersection<G, P, SL>,
+        card: MonitorProgram<G>,
+    ) -> Result<SiteSupervisor<G, P>, SiteNodeError> {
         if site.groups().len() > site_lamp_state::MAX_GROUPS
             || site.detectors().len() > site_detectors::MAX_DETECTORS.min(L)
         {
@@ -43,10 +64,8 @@ impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
         let controller =
             PhaseController::new(config.method, config.params, site, config.position, Instant(0), &mut rng)
                 .map_err(SiteNodeError::Controller)?;
-        let supervisor =
-            SiteSupervisor::new(controller, site, card, config.profile, config.startup, config.source)
-                .map_err(SiteNodeError::Supervisor)?;
-        Ok(SiteCore { supervisor, loops: SiteLoops::new(site, config.loops) })
+        SiteSupervisor::new(controller, site, card, config.profile, config.startup, config.source)
+            .map_err(SiteNodeError::Supervisor)
     }
 
     /// One control step at `now` on a sample: bit `k` of `presence` and `fault` for detector

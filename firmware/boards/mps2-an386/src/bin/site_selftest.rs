@@ -3,12 +3,15 @@
 //! tick). Every lamp state the node hands out is judged by the site's lamp-sequence rule set
 //! (`LampRules::for_site`), its lamp pages must carry exactly those lamps, every pedestrian group
 //! must get a walk, and the monitor must never trip. Exits 0 when all hold, 1 otherwise.
-//! First, with the stack painted, every method's node runs alone (site, card and node on the
-//! stack as in the STM32F405 site_controller): its peak stack is the figure
-//! tools/board-size.sh holds against the real board's 16 KiB RAM.
+//! First, with the stack painted, every method's node runs alone, built as the STM32F405
+//! site_controller builds it (the site and the node each in a `cortex_m::singleton!` static,
+//! the node built there by `SiteNode::new_in`): that peak stack plus the real board's static
+//! RAM is the figure tools/board-size.sh holds against the board's 16 KiB.
 #![no_std]
 #![no_main]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
+
+use core::mem::MaybeUninit;
 
 use sotl_board_mps2_an386::exit::{ExitCode, exit, exit_with};
 use sotl_board_mps2_an386::site;
@@ -30,12 +33,12 @@ const L: usize = site::DETECTORS;
 
 // Not inlined: its rule set stays out of `main`'s frame, under the node-alone measurement.
 #[inline(never)]
-fn check_method(site: &Intersection<G, P, L>, method: Method) -> bool {
+fn check_method(site: &Intersection<G, P, L>, slot: &mut NodeSlot, method: Method) -> bool {
     let node_id = NodeId::new(7).unwrap_or(NodeId::MAX);
     let config = SiteNodeConfig::field(node_id, method, site.tick());
     let Ok(safety) = site.safety_program() else { return false };
     let Ok(card) = MonitorProgram::from_site(&safety) else { return false };
-    let Ok(mut node) = SiteNode::<G, P, L>::new(&config, site, card) else {
+    let Ok(node) = SiteNode::new_in(slot, &config, site, card) else {
         defmt::error!("site_selftest: {=str}: the node refused the site", method.name());
         return false;
     };
@@ -129,19 +132,20 @@ fn check_method(site: &Intersection<G, P, L>, method: Method) -> bool {
     ok
 }
 
+/// The node's storage, in a static as the STM32F405 site_controller keeps it.
+type NodeSlot = MaybeUninit<SiteNode<G, P, L>>;
+
 /// Every method's node through 60 s of the site's pages with nothing else on the stack: the
-/// site, its monitor card and its node are locals, as in the STM32F405 site_controller's `main`.
-/// Returns whether every node stepped every tick.
+/// node built in `slot` (a static) with the monitor card `card`, as in the STM32F405
+/// site_controller's `main`. Returns whether every node stepped every tick.
 #[inline(never)]
-fn run_node_alone(site: &Intersection<G, P, L>) -> bool {
+fn run_node_alone(site: &Intersection<G, P, L>, card: MonitorProgram<G>, slot: &mut NodeSlot) -> bool {
     let node_id = NodeId::new(7).unwrap_or(NodeId::MAX);
     let pages = Page::count_for(site.detectors().len(), DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
     let mut stepped = true;
     for method in Method::ALL {
         let config = SiteNodeConfig::field(node_id, method, site.tick());
-        let Ok(safety) = site.safety_program() else { return false };
-        let Ok(card) = MonitorProgram::from_site(&safety) else { return false };
-        let Ok(mut node) = SiteNode::<G, P, L>::new(&config, site, card) else { return false };
+        let Ok(node) = SiteNode::new_in(slot, &config, site, card) else { return false };
         let (mut sc, mut dc) = (AliveCounter::ZERO, AliveCounter::ZERO);
         let mut rng = SplitMix64::new(0x5174);
         let mut presence = 0u64;
@@ -185,13 +189,19 @@ fn main() -> ! {
     // Stack painting first: the node alone (as the STM32F405 site_controller runs it), then
     // the judged runs; tools/board-size.sh reads the node's figure.
     sotl_board_mps2_an386::stack::paint();
-    let Ok(site) = site::site::<G, P, L>() else {
-        defmt::error!("site_selftest: the compiled-in site does not validate");
+    let (Some(site_slot), Some(slot)) = (
+        cortex_m::singleton!(: MaybeUninit<Intersection<G, P, L>> = MaybeUninit::uninit()),
+        cortex_m::singleton!(: NodeSlot = MaybeUninit::uninit()),
+    ) else {
         exit(ExitCode::Fault)
     };
-    let alone = run_node_alone(&site);
+    let Some((site, card)) = site::load(site_slot) else {
+        defmt::error!("site_selftest: the compiled-in site or its monitor card does not validate");
+        exit(ExitCode::Fault)
+    };
+    let alone = run_node_alone(site, card, slot);
     defmt::info!(
-        "site_selftest: peak stack {=usize} bytes on {=str}: the site, its card and its node, every method for 60 s{=str}",
+        "site_selftest: peak stack {=usize} bytes on {=str}: the site, its card and its node's start (the node in a static), every method for 60 s{=str}",
         sotl_board_mps2_an386::stack::peak(),
         site::NAME,
         if alone { "" } else { " (a tick was NOT stepped)" }
@@ -201,7 +211,7 @@ fn main() -> ! {
     }
     let mut ok = true;
     for method in Method::ALL {
-        ok &= check_method(&site, method);
+        ok &= check_method(site, slot, method);
     }
     defmt::info!(
         "site_selftest: peak stack with the judging rule set {=usize} bytes (the selftest's alone)",

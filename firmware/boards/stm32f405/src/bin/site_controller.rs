@@ -11,10 +11,12 @@
 #![no_main]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
+use core::mem::MaybeUninit;
+
 use sotl_board_stm32f405::config::{self, NODE};
 use sotl_board_stm32f405::watchdog::HealthWatchdog;
 use sotl_board_stm32f405::{can_bus, site, tick};
-use sotl_firmware::safety::MonitorProgram;
+use sotl_firmware::site::Intersection;
 use sotl_firmware_node::site_node::{SiteNode, SiteNodeConfig};
 use sotl_protocol::{Function, NodeId};
 use stm32f4xx_hal::pac;
@@ -46,15 +48,23 @@ fn main() -> ! {
     let mut rcc = dp.RCC.freeze(
         Config::hse(config::HSE_HZ.Hz()).sysclk(168.MHz()).hclk(168.MHz()).pclk1(42.MHz()).pclk2(84.MHz()),
     );
-    let Ok(site) = site::site::<G, P, L>() else { defmt::panic!("the compiled-in site does not validate") };
+    // The site and the node live in statics (`.bss`), each built there: on `main`'s stack they
+    // and their copies on the way in were most of the board's RAM. `cortex_m::singleton!`
+    // because both boards already depend on cortex-m (its critical section is this single-core
+    // chip's); `static_cell` would add a crate for the same `&'static mut MaybeUninit` slot.
+    let (Some(site_slot), Some(slot)) = (
+        cortex_m::singleton!(: MaybeUninit<Intersection<G, P, L>> = MaybeUninit::uninit()),
+        cortex_m::singleton!(: MaybeUninit<SiteNode<G, P, L>> = MaybeUninit::uninit()),
+    ) else {
+        defmt::panic!("the site's or the node's storage taken twice")
+    };
+    let Some((site, card)) = site::load(site_slot) else {
+        defmt::panic!("the compiled-in site or its monitor program does not validate")
+    };
     let tick_ms = site.tick().millis();
     let node_id = NodeId::new(NODE).unwrap_or(NodeId::MAX);
     let node_config = SiteNodeConfig::field(node_id, config::METHOD, site.tick());
-    let card = match site.safety_program().map(|s| MonitorProgram::from_site(&s)) {
-        Ok(Ok(card)) => card,
-        _ => defmt::panic!("no monitor program for the compiled-in site"),
-    };
-    let mut node = match SiteNode::<G, P, L>::new(&node_config, &site, card) {
+    let node = match SiteNode::new_in(slot, &node_config, site, card) {
         Ok(n) => n,
         Err(e) => defmt::panic!("site node refused to start: {}", e),
     };
