@@ -15,8 +15,9 @@
 //!   (figure: the number of go starts judged);
 //! - `monitor-trip-on-injected-conflict`: the monitor watches the lamps read back, and from
 //!   tick 1000 two conflicting groups' green lamps read lit together (a welded load switch); the
-//!   monitor must trip after more than 200 ms and by 500 ms (NEMA TS2, 100 ms ticks), the node
-//!   must flash, flag `fail_safe` in its lamp pages and send its latched fault report (figure:
+//!   monitor must trip after more than 200 ms and by 500 ms (NEMA TS2, 100 ms ticks; on the
+//!   paper's one-second tick, the paper profile: in the tick of the injection), the node must
+//!   flash, flag `fail_safe` in its lamp pages and send its latched fault report (figure:
 //!   ticks from the injection to the trip);
 //! - `phase-skipped-without-demand`: vehicles on the through lanes only; once a served group was
 //!   green, the groups without demand must never be green while two served groups are, in turn
@@ -28,7 +29,7 @@
 use sotl_firmware::Method;
 use sotl_firmware::phase_control::PhaseLamps;
 use sotl_firmware::safety::supervisor::MonitorSource;
-use sotl_firmware::safety::{LampReading, MonitorProgram};
+use sotl_firmware::safety::{LampReading, MonitorProfile, MonitorProgram};
 use sotl_firmware::site::{GroupId, Indication, Intersection};
 use sotl_protocol::frames::site_detectors::{self, DETECTORS_PER_PAGE};
 use sotl_protocol::frames::sync;
@@ -445,8 +446,12 @@ fn monitor_trip<const G: usize, const P: usize, const L: usize>(
                     matches!(i, Indication::FlashingRed | Indication::FlashingYellow | Indication::Dark)
                 })
             });
-            // TS2 at 100 ms ticks: more than 200 ms (2 ticks) and by 500 ms (5 ticks).
-            let timed = (3..=5).contains(&after);
+            // TS2 at 100 ms ticks: more than 200 ms (2 ticks) and by 500 ms (5 ticks); the paper
+            // profile (the paper's one-second tick) trips in the tick of the conflict.
+            let timed = match SiteNodeConfig::field(bench.id, Method::SotlPhase, site.tick()).profile {
+                MonitorProfile::Paper => after == 1,
+                MonitorProfile::Field => (3..=5).contains(&after),
+            };
             let reported = bench.fault_report == Some(FaultCode::ConflictingGreens);
             return Verdict {
                 passed: timed && flashing && bench.fail_safe_seen && reported && t >= FROM,
