@@ -38,7 +38,10 @@ pub fn paint() {
 #[must_use]
 pub fn peak() -> usize {
     let top = top();
-    let mut p = top.saturating_sub(PAINTED + 1024) & !3;
+    // [top - PAINTED, sp - MARGIN) is painted whatever `sp` was at `paint` (it is at most the
+    // top): start there, never below the painted floor (a `main` of a small frame puts the
+    // floor within a kibibyte of `top - PAINTED`, where unpainted RAM would read as written).
+    let mut p = (top.saturating_sub(PAINTED) + 3) & !3;
     // The first non-pattern word above the painted floor is the deepest one written.
     while p < top {
         // SAFETY: reads of RAM words between the painted floor and the stack's top.
