@@ -3,12 +3,13 @@
 # firmware/node/src/site_scenarios.rs on a site file, with the site's names it plays with) on the
 # native site node for every shipped site they apply to, and on the emulated board
 # (firmware/boards/mps2-an386 `site_hil` under QEMU, the site compiled in by build.rs from
-# SOTL_SITE) for the sites in EMULATED (one board image per site; default: four-phase and
-# nema-eight-phase, the largest). Passes only when every scenario passes natively, every one of
+# SOTL_SITE) for the sites in EMULATED (one board image per site; default: every shipped site
+# that has a scenario file). Passes only when every scenario passes natively, every one of
 # the emulated sites' scenarios passes on the board, and the board's verdict list (name, story,
 # verdict, figure) is byte-identical to the native node's for the same files.
 #
-#   tools/site-hil.sh                  EMULATED="four-phase nema-eight-phase" by default
+#   tools/site-hil.sh                  every shipped site with scenarios on the board
+#   EMULATED="four-phase nema-eight-phase" tools/site-hil.sh
 #   EMULATED="four-phase" tools/site-hil.sh
 #
 # Writes into ${SOTL_HIL_OUT:-target/site-hil}: native-all.tsv (every file), native.tsv and
@@ -20,7 +21,16 @@ t0=$(date +%s%N)
 OUT=${SOTL_HIL_OUT:-$ROOT/target/site-hil}
 TARGET=${CARGO_TARGET_DIR:-$ROOT/target}
 HIL=$TARGET/debug/sotl-hil
-EMULATED=${EMULATED:-four-phase nema-eight-phase}
+# Every shipped site (firmware/sites/*.toml) that a scenario file plays on.
+shipped_with_scenarios() {
+  local f site
+  for f in firmware/sites/*.toml; do
+    site=$(basename "$f" .toml)
+    grep -lq "^site = \"firmware/sites/$site.toml\"" hil/site-scenarios/*.toml && printf '%s ' "$site"
+  done
+  return 0
+}
+EMULATED=${EMULATED:-$(shipped_with_scenarios)}
 BOARD=$ROOT/firmware/boards/mps2-an386
 rm -rf "$OUT"
 mkdir -p "$OUT"
