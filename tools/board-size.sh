@@ -16,10 +16,11 @@
 # is a budget figure, not a limit the linker sets.
 # Measured stack: the emulated board's site_selftest built with the largest shipped site runs
 # under QEMU (tools/qemu-run.sh) with the stack painted; its peak while every method's node runs
-# alone (the site, its monitor card and its node on the stack, as the STM32F405 site_controller
-# keeps them in `main`) plus the real board's static RAM is printed against the 16 KiB budget
-# (a warning when over, not yet a failure). The control code is the same on both boards (same
-# crates, same thumbv7em target and opt-level); the inlining into each `main` differs.
+# alone (the site and the node in statics, the node built there by SiteNode::new_in, as the
+# STM32F405 site_controller builds them) plus the real board's static RAM (which holds the site
+# and the node) is printed against the 16 KiB budget (a warning when over, not yet a failure:
+# see below). The control code is the same on both boards (same crates, same thumbv7em target
+# and opt-level); the inlining into each `main` differs.
 # llvm-size comes from the rustup component llvm-tools (tools/board-deps.sh adds it).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -90,10 +91,9 @@ done
 if [ -z "${SOTL_NO_QEMU:-}" ]; then
   bash "$ROOT/tools/board-deps.sh" qemu defmt-print
   selftest=$MPS/target/largest-site/thumbv7em-none-eabihf/release/site_selftest
-  # Only the stack figure is read here: the selftest's own verdicts are tools/qemu-board.sh's
-  # (on the four-phase site); on nema-eight-phase no-corr misses a walk within its 300 s.
-  log=$(SOTL_QEMU_TIMEOUT=180 bash "$ROOT/tools/qemu-run.sh" "$selftest" 2>&1) ||
-    echo "board-size: note: site_selftest (nema-eight-phase) exited non-zero; its verdicts are not checked here" >&2
+  # The selftest's verdicts must hold on this site too (every method, every pedestrian walks).
+  log=$(SOTL_QEMU_TIMEOUT=180 bash "$ROOT/tools/qemu-run.sh" "$selftest" 2>&1) || {
+    echo "board-size: site_selftest (nema-eight-phase) failed its checks" >&2; fail=1; }
   peak=$(printf '%s\n' "$log" | sed -n 's/.*site_selftest: peak stack \([0-9][0-9]*\) bytes on.*/\1/p' | tail -1)
   if [ -z "$peak" ]; then
     echo "board-size: no peak stack figure from site_selftest (nema-eight-phase)" >&2; fail=1
@@ -104,8 +104,10 @@ if [ -z "${SOTL_NO_QEMU:-}" ]; then
     printf '%-44s %10s %12d  (static %d + measured peak stack %d: %d%% of 16 KiB, %s)\n' \
       "stm32f405 site_controller (nema-eight-phase)" "measured" "$total" "$ram" "$peak" \
       "$((total * 100 / RAM_BUDGET))" "$verdict"
-    # Reported, not enforced yet: the site node's construction (SiteNode::new and the
-    # controller's and monitor's tables built by value) needs more stack than the budget today.
+    # Reported, not enforced yet (the board tier would fail): with the node built in a static
+    # the total is 18 496 B; the rest of the excess is the supervisor's construction (the
+    # controller's program, timing and controller, the monitor's program, each built by value
+    # and moved, about 8.9 KiB of SiteNode::new_in's frame), to be built in place in turn.
     if [ "$verdict" = OVER ]; then
       echo "board-size: warning: static RAM $ram B + measured stack $peak B is over the 16 KiB budget" >&2
     fi
