@@ -224,6 +224,42 @@ fn a_monitor_card_of_another_site_refuses_to_start_the_node() {
 }
 
 #[test]
+fn a_node_built_in_place_answers_every_tick_as_the_node_new_builds() {
+    let file = shipped("four-phase.toml");
+    let site = &file.intersection;
+    for method in [Method::NoCorr, Method::SotlPhase] {
+        let mut by_value: SiteNode = SiteNode::new(&config(site, method), site, card(site)).unwrap();
+        // A slot as a board's static is: uninitialised storage the node is built in.
+        let mut slot = Box::new(std::mem::MaybeUninit::<SiteNode>::uninit());
+        let in_place = SiteNode::new_in(&mut slot, &config(site, method), site, card(site)).unwrap();
+        let (mut a, mut b) = (Master::new(site.detectors().len()), Master::new(site.detectors().len()));
+        for (t, bits) in samples(7, 600, site.detectors().len()).into_iter().enumerate() {
+            let t = t as u32;
+            let now = Millis::new(100 * t);
+            for (node, master) in [(&mut by_value, &mut a), (&mut *in_place, &mut b)] {
+                node.handle_message(now, Message::Sync(master.sync(t)));
+                for page in master.pages(t, bits, 0) {
+                    node.handle_frame(now, &page.emit());
+                }
+            }
+            let (x, y) = (drain(&mut by_value), drain(in_place));
+            assert!(!x.lamps.is_empty(), "{method}, tick {t} stepped");
+            assert_eq!(x.lamps, y.lamps, "{method}, tick {t}: lamps");
+            assert_eq!(x.pages, y.pages, "{method}, tick {t}: lamp pages");
+            assert_eq!(x.statuses, y.statuses, "{method}, tick {t}: status frames");
+        }
+    }
+}
+
+#[test]
+fn a_site_with_more_detectors_than_the_node_holds_is_refused_in_place_too() {
+    let site = shipped("four-phase.toml").intersection;
+    let mut slot = std::mem::MaybeUninit::<SiteNode<32, 16, 8>>::uninit();
+    let refused = SiteNode::new_in(&mut slot, &config(&site, Method::SotlPhase), &site, card(&site));
+    assert!(matches!(refused, Err(SiteNodeError::TooLargeForTheBus)));
+}
+
+#[test]
 fn a_tick_whose_last_page_is_lost_steps_at_its_timeout_on_recall_and_says_so() {
     let file = shipped("four-phase.toml");
     let site = &file.intersection;
