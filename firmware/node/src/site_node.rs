@@ -237,9 +237,8 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
         site: &Intersection<G, P, SL>,
         card: MonitorProgram<G>,
     ) -> Result<SiteNode<G, P, L>, SiteNodeError> {
-        // On a host the copy out of the slot costs nothing that matters; boards use `new_in`.
-        let mut slot = MaybeUninit::uninit();
-        Self::new_in(&mut slot, config, site, card).map(|node| node.clone())
+        let core = SiteCore::new(config, site, card)?;
+        Ok(Self::with_core(config, core))
     }
 
     /// [`new`](Self::new) built in `slot` (a board's static: the node never sits on the stack,
@@ -257,9 +256,17 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
         card: MonitorProgram<G>,
     ) -> Result<&'s mut SiteNode<G, P, L>, SiteNodeError> {
         let supervisor = SiteCore::<G, P, L>::supervisor_for(config, site, card)?;
-        Ok(slot.write(SiteNode {
+        let core = SiteCore::from_parts(supervisor, SiteLoops::new(site, config.loops));
+        Ok(slot.write(Self::with_core(config, core)))
+    }
+
+    /// The node of `core` as it is before any frame (inlined: in `new_in` it is built in the
+    /// slot itself).
+    #[inline(always)]
+    fn with_core(config: &SiteNodeConfig, core: SiteCore<G, P, L>) -> SiteNode<G, P, L> {
+        SiteNode {
             config: *config,
-            core: SiteCore::from_parts(supervisor, SiteLoops::new(site, config.loops)),
+            core,
             rx: SiteRx::new(config.node, config.detectors == SiteDetectorSource::Frames),
             lock_step: LockStep::with(
                 config.detectors == SiteDetectorSource::Pins,
@@ -280,7 +287,7 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
             refused_resets: 0,
             tx_overflows: 0,
             ended: false,
-        }))
+        }
     }
 
     /// A frame received at `now`: decoded, checked, acted on.
