@@ -8,7 +8,7 @@
 #
 #   tools/hil-suite.sh [SCENARIO...]     default: every hil/scenarios/*.toml, then the site
 #                                        scenarios (tools/site-hil.sh: hil/site-scenarios/*.toml
-#                                        natively, two sites on the emulated board)
+#                                        natively, every site with scenarios on the emulated board)
 #
 # Both runs record the node's hi-resolution event log (`--event-log`: the in-process node's log
 # switched on, the board booted with `event-log=MS`, each sending its events as EventRecord
