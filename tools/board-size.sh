@@ -105,7 +105,7 @@ if [ -z "${SOTL_NO_QEMU:-}" ]; then
       "stm32f405 site_controller (nema-eight-phase)" "measured" "$total" "$ram" "$peak" \
       "$((total * 100 / RAM_BUDGET))" "$verdict"
     # Reported, not enforced yet (the board tier would fail): with the node built in a static
-    # the total is 18 496 B; the rest of the excess is the supervisor's construction (the
+    # the total is 18 480 B; the rest of the excess is the supervisor's construction (the
     # controller's program, timing and controller, the monitor's program, each built by value
     # and moved, about 8.9 KiB of SiteNode::new_in's frame), to be built in place in turn.
     if [ "$verdict" = OVER ]; then
