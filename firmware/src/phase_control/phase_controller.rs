@@ -148,28 +148,64 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         start: Instant,
         rng: &mut impl Rng,
     ) -> Result<PhaseController<G, P>, PhaseControllerError> {
-        let params = params.validate()?;
-        let program = PhaseProgram::from_site(site)?;
-        let splits = PhaseCycle::paper_splits(&program, &params);
-        let cycle = |offset: Ticks| PhaseCycle::new(&program, &splits, offset, Instant::ZERO);
-        let rule = match method {
-            Method::Marching => PhaseRule::FixedTime(cycle(Ticks::ZERO)?),
-            Method::Optim => PhaseRule::FixedTime(cycle(optim::offset(position))?),
-            Method::NoCorr => {
-                let length = u64::from(cycle(Ticks::ZERO)?.cycle().get());
-                // Lemire's multiply-shift, as the two-group no-corr draws its offset.
-                let offset = (u64::from(rng.next_u32()) * length) >> 32;
-                PhaseRule::FixedTime(cycle(Ticks(u32::try_from(offset).unwrap_or(0)))?)
-            }
-            Method::SotlRequest => PhaseRule::Sotl(PhaseSotl::new(SotlVariant::Request)),
-            Method::SotlPhase => PhaseRule::Sotl(PhaseSotl::new(SotlVariant::Phase)),
-            Method::SotlPlatoon => PhaseRule::Sotl(PhaseSotl::new(SotlVariant::Platoon)),
-            Method::CutOff => PhaseRule::CutOff,
-            Method::Sotl2012 => PhaseRule::Sotl2012(Sotl2012::new()),
-            Method::MaxPressure => PhaseRule::MaxPressure,
-            Method::Actuated => PhaseRule::Actuated(Actuated::new()),
-        };
-        Ok(PhaseController::with_rule(method, params, rule, program, start))
+        let mut controller = PhaseController::EMPTY;
+        controller.init(method, params, site, position, start, rng)?;
+        Ok(controller)
+    }
+
+    /// No program, no rule: storage for [`init`](Self::init) (a board's static), never stepped
+    /// before it.
+    pub const EMPTY: PhaseController<G, P> = PhaseController {
+        method: Method::CutOff,
+        params: Params::PAPER,
+        rule: PhaseRule::CutOff,
+        timing: PhaseTiming::EMPTY,
+        calls: GroupSet::EMPTY,
+        fresh: true,
+        clearing: false,
+        ended: None,
+        held: false,
+        holding: false,
+        last_green: PhaseId(0),
+        red_clock: RedClock::new(),
+    };
+
+    /// [`new`](Self::new) written in place: the program and timing are built in `self` (no
+    /// controller crosses the stack or a `Result`).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); the parameters are checked before anything is written. On an
+    /// error `self` is left partly built: build it again before stepping it.
+    pub fn init<const L: usize>(
+        &mut self,
+        method: Method,
+        params: Params,
+        site: &Intersection<G, P, L>,
+        position: Site,
+        start: Instant,
+        rng: &mut impl Rng,
+    ) -> Result<(), PhaseControllerError> {
+        self.init_with(method, params, site, start, |program, params| {
+            let splits = PhaseCycle::paper_splits(program, params);
+            let cycle = |offset: Ticks| PhaseCycle::new(program, &splits, offset, Instant::ZERO);
+            Ok(match method {
+                Method::Marching => PhaseRule::FixedTime(cycle(Ticks::ZERO)?),
+                Method::Optim => PhaseRule::FixedTime(cycle(optim::offset(position))?),
+                Method::NoCorr => {
+                    let length = u64::from(cycle(Ticks::ZERO)?.cycle().get());
+                    // Lemire's multiply-shift, as the two-group no-corr draws its offset.
+                    let offset = (u64::from(rng.next_u32()) * length) >> 32;
+                    PhaseRule::FixedTime(cycle(Ticks(u32::try_from(offset).unwrap_or(0)))?)
+                }
+                Method::SotlRequest => PhaseRule::Sotl(PhaseSotl::new(SotlVariant::Request)),
+                Method::SotlPhase => PhaseRule::Sotl(PhaseSotl::new(SotlVariant::Phase)),
+                Method::SotlPlatoon => PhaseRule::Sotl(PhaseSotl::new(SotlVariant::Platoon)),
+                Method::CutOff => PhaseRule::CutOff,
+                Method::Sotl2012 => PhaseRule::Sotl2012(Sotl2012::new()),
+                Method::MaxPressure => PhaseRule::MaxPressure,
+                Method::Actuated => PhaseRule::Actuated(Actuated::new()),
+            })
+        })
     }
 
     /// A controller running `cycle` whatever its method is called (a cycle with its own
@@ -184,35 +220,36 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         cycle: PhaseCycle<P>,
         start: Instant,
     ) -> Result<PhaseController<G, P>, PhaseControllerError> {
-        let params = params.validate()?;
-        let program = PhaseProgram::from_site(site)?;
-        Ok(PhaseController::with_rule(method, params, PhaseRule::FixedTime(cycle), program, start))
+        let mut controller = PhaseController::EMPTY;
+        controller.init_with(method, params, site, start, |_, _| Ok(PhaseRule::FixedTime(cycle)))?;
+        Ok(controller)
     }
 
-    fn with_rule(
+    /// The controller of `site` whose rule `rule` makes from its program and the validated
+    /// parameters, taken over at `start`, written in place.
+    fn init_with<const L: usize>(
+        &mut self,
         method: Method,
         params: Params,
-        rule: PhaseRule<P>,
-        program: PhaseProgram<G, P>,
+        site: &Intersection<G, P, L>,
         start: Instant,
-    ) -> PhaseController<G, P> {
-        let timing = PhaseTiming::all_stop(program, PhaseId(0), Ticks(1));
-        let mut c = PhaseController {
-            method,
-            params,
-            rule,
-            timing,
-            calls: GroupSet::EMPTY,
-            fresh: true,
-            clearing: false,
-            ended: None,
-            held: false,
-            holding: false,
-            last_green: PhaseId(0),
-            red_clock: RedClock::new(),
-        };
-        c.take_over(start);
-        c
+        rule: impl FnOnce(&PhaseProgram<G, P>, &Params) -> Result<PhaseRule<P>, PhaseControllerError>,
+    ) -> Result<(), PhaseControllerError> {
+        let params = params.validate()?;
+        self.timing.init_all_stop(site, PhaseId(0), Ticks(1))?;
+        self.rule = rule(self.timing.program(), &params)?;
+        self.method = method;
+        self.params = params;
+        self.calls = GroupSet::EMPTY;
+        self.fresh = true;
+        self.clearing = false;
+        self.ended = None;
+        self.held = false;
+        self.holding = false;
+        self.last_green = PhaseId(0);
+        self.red_clock = RedClock::new();
+        self.take_over(start);
+        Ok(())
     }
 
     /// The timing the controller takes over with at `now`, the lamps having been dark or red:

@@ -31,7 +31,7 @@ use heapless::Vec;
 
 use crate::phase_control::group_signal::{GroupSignal, Stage};
 use crate::phase_control::program::{PhaseProgram, minus};
-use crate::site::{GroupId, GroupSet, Indication, PhaseId};
+use crate::site::{GroupId, GroupSet, Indication, Intersection, PhaseId, SiteError};
 use crate::time::Ticks;
 
 /// Where the phase timing stands.
@@ -113,6 +113,29 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
             PhaseTiming { program, signals: Vec::new(), state: PhaseState::Changing { to, hold } };
         timing.jump_to_all_stop(to, hold);
         timing
+    }
+
+    /// No program and no signal: storage for [`init_all_stop`](Self::init_all_stop).
+    pub(crate) const EMPTY: PhaseTiming<G, P> = PhaseTiming {
+        program: PhaseProgram::EMPTY,
+        signals: Vec::new(),
+        state: PhaseState::Changing { to: PhaseId(0), hold: Ticks(1) },
+    };
+
+    /// [`all_stop`](Self::all_stop) of `site`'s program, written in place.
+    ///
+    /// # Errors
+    /// As [`PhaseProgram::fill_from_site`] (the timing is then left with no signal).
+    pub(crate) fn init_all_stop<const L: usize>(
+        &mut self,
+        site: &Intersection<G, P, L>,
+        to: PhaseId,
+        hold: Ticks,
+    ) -> Result<(), SiteError> {
+        self.signals.clear();
+        self.program.fill_from_site(site)?;
+        self.jump_to_all_stop(to, hold);
+        Ok(())
     }
 
     /// Takes over as [`PhaseTiming::green`] does, whatever the lamps showed (the phase's

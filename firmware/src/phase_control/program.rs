@@ -64,13 +64,56 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
     /// # Errors
     /// The first [`SiteError`] of [`Intersection::validate`], or a phase time off the tick.
     pub fn from_site<const L: usize>(site: &Intersection<G, P, L>) -> Result<PhaseProgram<G, P>, SiteError> {
+        let mut program = PhaseProgram::EMPTY;
+        program.fill_from_site(site)?;
+        Ok(program)
+    }
+
+    /// No group and no phase: storage for [`fill_from_site`](Self::fill_from_site).
+    pub const EMPTY: PhaseProgram<G, P> = PhaseProgram {
+        groups: Vec::new(),
+        intergreen: [[0; G]; G],
+        forbidden: [GroupSet::EMPTY; G],
+        permissive: [GroupSet::EMPTY; G],
+        holding: [GroupSet::EMPTY; G],
+        pedestrians: GroupSet::EMPTY,
+        phases: Vec::new(),
+        order: PhaseOrder::CyclicSkipping,
+    };
+
+    /// [`from_site`](Self::from_site) written in place (a board builds its controller in a
+    /// static: no program crosses the stack).
+    ///
+    /// # Errors
+    /// As [`from_site`](Self::from_site); the site is validated before anything is written,
+    /// and on a later error (a time off the tick) the program is left [`EMPTY`](Self::EMPTY).
+    pub fn fill_from_site<const L: usize>(&mut self, site: &Intersection<G, P, L>) -> Result<(), SiteError> {
         site.validate()?;
+        let filled = self.fill_validated(site);
+        if filled.is_err() {
+            self.clear();
+        }
+        filled
+    }
+
+    /// Back to [`EMPTY`](Self::EMPTY), in place.
+    fn clear(&mut self) {
+        self.groups.clear();
+        self.intergreen = [[0; G]; G];
+        self.forbidden = [GroupSet::EMPTY; G];
+        self.permissive = [GroupSet::EMPTY; G];
+        self.holding = [GroupSet::EMPTY; G];
+        self.pedestrians = GroupSet::EMPTY;
+        self.phases.clear();
+        self.order = PhaseOrder::CyclicSkipping;
+    }
+
+    fn fill_validated<const L: usize>(&mut self, site: &Intersection<G, P, L>) -> Result<(), SiteError> {
+        self.clear();
         let tick = site.tick();
         let ticks = |time: Millis, item: TimeItem| tick.ticks(time).ok_or(SiteError::TimeNotOnTick(item));
-        let mut groups = Vec::new();
-        let mut intergreen = [[0u16; G]; G];
-        let mut forbidden = [GroupSet::EMPTY; G];
-        let mut permissive = [GroupSet::EMPTY; G];
+        let PhaseProgram { groups, intergreen, forbidden, permissive, holding, pedestrians, phases, order } =
+            self;
         for (i, ((g, (row, forbidden)), permissive)) in site
             .groups()
             .iter()
@@ -116,7 +159,6 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
                 }
             }
         }
-        let mut phases = Vec::new();
         for (p, phase) in site.phases().iter().enumerate() {
             let id = PhaseId(u8::try_from(p).unwrap_or(u8::MAX));
             let min_green =
@@ -129,11 +171,10 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
                 PhaseTimes { groups: phase.groups, min_green: Ticks(min_green.get().max(1)), max_green };
             phases.push(times).map_err(|_| SiteError::CapacityExceeded(Capacity::Phases))?;
         }
-        let mut holding = forbidden;
-        let mut pedestrians = GroupSet::EMPTY;
-        for (i, (row, times)) in intergreen.iter().zip(&groups).enumerate() {
+        *holding = *forbidden;
+        for (i, (row, times)) in intergreen.iter().zip(groups.iter()).enumerate() {
             if times.pedestrian {
-                pedestrians = pedestrians.with(group(i)).unwrap_or(pedestrians);
+                *pedestrians = pedestrians.with(group(i)).unwrap_or(*pedestrians);
             }
             for (cell, column) in row.iter().zip(holding.iter_mut()) {
                 if *cell > 0 {
@@ -141,16 +182,8 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
                 }
             }
         }
-        Ok(PhaseProgram {
-            groups,
-            intergreen,
-            forbidden,
-            permissive,
-            holding,
-            pedestrians,
-            phases,
-            order: site.order(),
-        })
+        *order = site.order();
+        Ok(())
     }
 
     /// The groups' times, in group order.
