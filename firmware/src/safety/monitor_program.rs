@@ -48,6 +48,16 @@ impl<const G: usize> MonitorProgram<G> {
         })
     }
 
+    /// No group on the paper's tick: storage for a monitor built in place.
+    pub const EMPTY: MonitorProgram<G> = MonitorProgram {
+        tick: TickLength::PAPER,
+        groups: 0,
+        forbidden: [GroupSet::EMPTY; G],
+        min_yellow: [0; G],
+        min_clearance: [[0; G]; G],
+        red_yellow: GroupSet::EMPTY,
+    };
+
     /// The program that matches `site`: its forbidden pairs (permissive pairs allowed), each
     /// group's yellow or flashing don't-walk as the minimum yellow, its intergreens as the
     /// minimum clearances, and its red-yellow groups.

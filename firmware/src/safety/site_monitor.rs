@@ -214,16 +214,42 @@ impl<const G: usize> SiteMonitor<G> {
         profile: MonitorProfile,
         site: &SafetyProgram<G>,
     ) -> Result<SiteMonitor<G>, ProgramMismatch> {
-        check_program(&program, site)?;
+        let mut monitor = SiteMonitor::EMPTY;
+        monitor.restart(&program, profile, site)?;
+        Ok(monitor)
+    }
+
+    /// A monitor of [`MonitorProgram::EMPTY`]: storage for [`restart`](Self::restart).
+    pub const EMPTY: SiteMonitor<G> = SiteMonitor {
+        program: MonitorProgram::EMPTY,
+        timing: MonitorTiming::PAPER,
+        channels: [FRESH; G],
+        conflict: FaultIntegrator::NEW,
+        started: false,
+        tripped: None,
+    };
+
+    /// [`start`](Self::start) in place: `self` becomes the monitor `start` returns (nothing
+    /// latched, no lamp history).
+    ///
+    /// # Errors
+    /// As [`start`](Self::start); `self` is left as it was (the program and timing are checked
+    /// before anything is written).
+    pub fn restart(
+        &mut self,
+        program: &MonitorProgram<G>,
+        profile: MonitorProfile,
+        site: &SafetyProgram<G>,
+    ) -> Result<(), ProgramMismatch> {
+        check_program(program, site)?;
         let timing = MonitorTiming::of(profile, program.tick())?;
-        Ok(SiteMonitor {
-            program,
-            timing,
-            channels: [FRESH; G],
-            conflict: FaultIntegrator::NEW,
-            started: false,
-            tripped: None,
-        })
+        self.program = *program;
+        self.timing = timing;
+        self.channels = [FRESH; G];
+        self.conflict = FaultIntegrator::NEW;
+        self.started = false;
+        self.tripped = None;
+        Ok(())
     }
 
     /// The program.
