@@ -21,7 +21,10 @@
 
 use core::fmt;
 
-use crate::phase_control::{PhaseController, PhaseLamps, PhaseProgram, SiteDemand};
+use crate::method::Method;
+use crate::methods::optim::Site;
+use crate::params::Params;
+use crate::phase_control::{PhaseController, PhaseControllerError, PhaseLamps, PhaseProgram, SiteDemand};
 use crate::safety::lamp_reading::LampReading;
 use crate::safety::monitor_program::MonitorProgram;
 use crate::safety::monitor_timing::MonitorProfile;
@@ -63,6 +66,9 @@ pub enum SiteSupervisorError {
     NotTheControllersSite,
     /// The monitor card does not match the controller's site.
     MonitorCard(ProgramMismatch),
+    /// The controller built in place ([`SiteSupervisor::init`]) refused the site or the
+    /// parameters.
+    Controller(PhaseControllerError),
 }
 
 impl fmt::Display for SiteSupervisorError {
@@ -75,6 +81,7 @@ impl fmt::Display for SiteSupervisorError {
             SiteSupervisorError::MonitorCard(e) => {
                 write!(f, "monitor card does not match the controller: {e}")
             }
+            SiteSupervisorError::Controller(e) => write!(f, "controller: {e}"),
         }
     }
 }
@@ -128,10 +135,68 @@ impl<const G: usize, const P: usize> SiteSupervisor<G, P> {
         if &program != controller.timing().program() {
             return Err(SiteSupervisorError::NotTheControllersSite);
         }
+        let mut supervisor = SiteSupervisor { controller, ..SiteSupervisor::EMPTY };
+        supervisor.arm(site, &card, profile, startup, source)?;
+        Ok(supervisor)
+    }
+
+    /// A supervisor of [`PhaseController::EMPTY`] and [`SiteMonitor::EMPTY`], running: storage
+    /// for [`init`](Self::init), never stepped before it.
+    pub const EMPTY: SiteSupervisor<G, P> = SiteSupervisor {
+        controller: PhaseController::EMPTY,
+        monitor: SiteMonitor::EMPTY,
+        startup: StartupSequence { flash: Ticks(0), all_red: Ticks(0) },
+        source: MonitorSource::Commanded,
+        mode: SiteSupervisorMode::Running,
+        heads: Heads { flash: [Indication::Dark; G], stop: [Indication::Red; G], len: 0 },
+        after_flash: Ticks(1),
+        rejoin: false,
+    };
+
+    /// [`new`](Self::new) of the controller [`PhaseController::new`] builds for `site` with
+    /// `method`, `params` and `position` (first step at 0, the no-corr offset drawn from
+    /// `rng`), written in place: no controller, monitor or supervisor crosses the stack or a
+    /// `Result` (a board builds its supervisor in a static). The controller is `site`'s by
+    /// construction, so it is not compared again.
+    ///
+    /// # Errors
+    /// [`SiteSupervisorError::Controller`] when the controller refuses the site or the
+    /// parameters, else as [`new`](Self::new). On an error `self` is left partly built: build
+    /// it again before stepping it.
+    #[allow(clippy::too_many_arguments)] // new's arguments and the controller's, none derivable
+    pub fn init<const L: usize>(
+        &mut self,
+        method: Method,
+        params: Params,
+        position: Site,
+        rng: &mut impl rand_core::Rng,
+        site: &Intersection<G, P, L>,
+        card: &MonitorProgram<G>,
+        profile: MonitorProfile,
+        startup: StartupSequence,
+        source: MonitorSource,
+    ) -> Result<(), SiteSupervisorError> {
+        self.controller
+            .init(method, params, site, position, Instant(0), rng)
+            .map_err(SiteSupervisorError::Controller)?;
+        self.arm(site, card, profile, startup, source)
+    }
+
+    /// Everything but the controller: the card checked against `site` and the monitor started
+    /// with it, the heads, the start-up; the mode is the start-up's first.
+    fn arm<const L: usize>(
+        &mut self,
+        site: &Intersection<G, P, L>,
+        card: &MonitorProgram<G>,
+        profile: MonitorProfile,
+        startup: StartupSequence,
+        source: MonitorSource,
+    ) -> Result<(), SiteSupervisorError> {
         let safety = site.safety_program().map_err(SiteSupervisorError::Site)?;
-        check_program(&card, &safety).map_err(SiteSupervisorError::MonitorCard)?;
-        let monitor = SiteMonitor::start(card, profile, &safety).map_err(SiteSupervisorError::MonitorCard)?;
-        let mut heads = Heads { flash: [Indication::Dark; G], stop: [Indication::Red; G], len: 0 };
+        check_program(card, &safety).map_err(SiteSupervisorError::MonitorCard)?;
+        self.monitor.restart(card, profile, &safety).map_err(SiteSupervisorError::MonitorCard)?;
+        let heads = &mut self.heads;
+        *heads = Heads { flash: [Indication::Dark; G], stop: [Indication::Red; G], len: 0 };
         for ((flash, stop), group) in heads.flash.iter_mut().zip(heads.stop.iter_mut()).zip(site.groups()) {
             *flash = group.flash.indication();
             *stop = match group.kind {
@@ -160,18 +225,12 @@ impl<const G: usize, const P: usize> SiteSupervisor<G, P> {
             }
         });
         let after_flash = Ticks(startup.all_red.get().max(clearing.max().unwrap_or(0)).max(1));
-        let mut supervisor = SiteSupervisor {
-            controller,
-            monitor,
-            startup,
-            source,
-            mode: SiteSupervisorMode::Running,
-            heads,
-            after_flash,
-            rejoin: false,
-        };
-        supervisor.mode = supervisor.first_mode();
-        Ok(supervisor)
+        self.startup = startup;
+        self.source = source;
+        self.after_flash = after_flash;
+        self.rejoin = false;
+        self.mode = self.first_mode();
+        Ok(())
     }
 
     /// One control tick at `now` with this tick's `demand`: the lamps to drive.
