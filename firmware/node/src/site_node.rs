@@ -43,7 +43,6 @@ pub mod site_wire;
 use core::mem::MaybeUninit;
 use heapless::Deque;
 
-use sotl_firmware::detector::SiteLoops;
 use sotl_firmware::detector::SiteLoopsConfig;
 use sotl_firmware::phase_control::PhaseLamps;
 use sotl_firmware::safety::supervisor::MonitorSource;
@@ -241,23 +240,21 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
         Ok(Self::with_core(config, core))
     }
 
-    /// [`new`](Self::new) built in `slot` (a board's static: the node never sits on the stack,
-    /// nor does a copy of it in a `Result`); returns the node in it.
-    ///
-    /// The node itself never sits on the stack nor in a `Result` (the supervisor's construction
-    /// does: the controller's and monitor's tables are still built by value and moved).
+    /// [`new`](Self::new) built in `slot` (a board's static); returns the node in it. Nothing
+    /// large crosses the stack or a `Result`: the node is written in the slot with an empty
+    /// supervisor, whose controller (program, timing, rule) and monitor are then built in place.
     ///
     /// # Errors
-    /// As [`new`](Self::new); the slot is left as it was (uninitialised).
+    /// As [`new`](Self::new); the slot then holds a node that is never handed out.
     pub fn new_in<'s, const SL: usize>(
         slot: &'s mut MaybeUninit<SiteNode<G, P, L>>,
         config: &SiteNodeConfig,
         site: &Intersection<G, P, SL>,
         card: MonitorProgram<G>,
     ) -> Result<&'s mut SiteNode<G, P, L>, SiteNodeError> {
-        let supervisor = SiteCore::<G, P, L>::supervisor_for(config, site, card)?;
-        let core = SiteCore::from_parts(supervisor, SiteLoops::new(site, config.loops));
-        Ok(slot.write(Self::with_core(config, core)))
+        let node = slot.write(Self::with_core(config, SiteCore::unarmed(site, config)));
+        node.core.arm(config, site, &card)?;
+        Ok(node)
     }
 
     /// The node of `core` as it is before any frame (inlined: in `new_in` it is built in the

@@ -4,11 +4,11 @@
 //! ticks; the simulator's direct path calls it itself, so a run over the bus and a direct run
 //! step the same code on the same samples.
 
+use sotl_firmware::Instant;
 use sotl_firmware::detector::SiteLoops;
 use sotl_firmware::phase_control::PhaseLamps;
-use sotl_firmware::safety::{MonitorProgram, SiteSupervisor};
+use sotl_firmware::safety::{MonitorProgram, SiteSupervisor, SiteSupervisorError};
 use sotl_firmware::site::Intersection;
-use sotl_firmware::{Instant, PhaseController};
 use sotl_protocol::frames::{site_detectors, site_lamp_state};
 
 use super::{SiteNodeConfig, SiteNodeError};
@@ -34,38 +34,55 @@ impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
         site: &Intersection<G, P, SL>,
         card: MonitorProgram<G>,
     ) -> Result<SiteCore<G, P, L>, SiteNodeError> {
-        let supervisor = Self::supervisor_for(config, site, card)?;
-        Ok(SiteCore::from_parts(supervisor, SiteLoops::new(site, config.loops)))
+        let mut core = SiteCore::unarmed(site, config);
+        core.arm(config, site, &card)?;
+        Ok(core)
     }
 
-    /// The core of `supervisor` and `loops` (the site node builds it in its own storage).
-    pub(super) const fn from_parts(
-        supervisor: SiteSupervisor<G, P>,
-        loops: SiteLoops<G, L>,
+    /// The core of `site`'s loop front end and [`SiteSupervisor::EMPTY`], to be
+    /// [`arm`](Self::arm)ed before it is stepped (inlined: the site node builds it in its own
+    /// storage).
+    #[inline(always)]
+    pub(super) fn unarmed<const SL: usize>(
+        site: &Intersection<G, P, SL>,
+        config: &SiteNodeConfig,
     ) -> SiteCore<G, P, L> {
-        SiteCore { supervisor, loops }
+        SiteCore { supervisor: SiteSupervisor::EMPTY, loops: SiteLoops::new(site, config.loops) }
     }
 
-    /// The supervisor of [`new`](Self::new): the size check, the controller and the card.
+    /// The supervisor of [`new`](Self::new), built in place: the size check, the controller
+    /// and the card.
     ///
     /// # Errors
-    /// As [`new`](Self::new).
-    pub(super) fn supervisor_for<const SL: usize>(
+    /// As [`new`](Self::new); on an error the supervisor is left partly built.
+    pub(super) fn arm<const SL: usize>(
+        &mut self,
         config: &SiteNodeConfig,
         site: &Intersection<G, P, SL>,
-        card: MonitorProgram<G>,
-    ) -> Result<SiteSupervisor<G, P>, SiteNodeError> {
+        card: &MonitorProgram<G>,
+    ) -> Result<(), SiteNodeError> {
         if site.groups().len() > site_lamp_state::MAX_GROUPS
             || site.detectors().len() > site_detectors::MAX_DETECTORS.min(L)
         {
             return Err(SiteNodeError::TooLargeForTheBus);
         }
         let mut rng = SplitMix64::new(config.seed);
-        let controller =
-            PhaseController::new(config.method, config.params, site, config.position, Instant(0), &mut rng)
-                .map_err(SiteNodeError::Controller)?;
-        SiteSupervisor::new(controller, site, card, config.profile, config.startup, config.source)
-            .map_err(SiteNodeError::Supervisor)
+        self.supervisor
+            .init(
+                config.method,
+                config.params,
+                config.position,
+                &mut rng,
+                site,
+                card,
+                config.profile,
+                config.startup,
+                config.source,
+            )
+            .map_err(|e| match e {
+                SiteSupervisorError::Controller(e) => SiteNodeError::Controller(e),
+                e => SiteNodeError::Supervisor(e),
+            })
     }
 
     /// One control step at `now` on a sample: bit `k` of `presence` and `fault` for detector
