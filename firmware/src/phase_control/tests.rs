@@ -243,7 +243,12 @@ fn a_site_that_does_not_validate_is_refused_with_its_error() {
 /// flashing don't-walk 6 s, red clearance 2 s) and a side street (group 1) that conflicts
 /// with both; tick 1 s, yellow 3 s, red clearance 2 s. Phases {0, 2} and {1}.
 fn crossing() -> Intersection<3, 2, 2> {
-    let mut s = Intersection::<3, 2, 2>::new(TickLength::PAPER);
+    crossing_on(TickLength::PAPER)
+}
+
+/// [`crossing`] counted in ticks of `tick`.
+fn crossing_on(tick: TickLength) -> Intersection<3, 2, 2> {
+    let mut s = Intersection::<3, 2, 2>::new(tick);
     let main = s.add_group(SignalGroup::vehicle(Millis(3000), Millis(2000))).unwrap();
     let side = s.add_group(SignalGroup::vehicle(Millis(3000), Millis(2000))).unwrap();
     let walk = s
@@ -362,4 +367,56 @@ fn a_clearance_lets_a_red_yellow_run_into_its_green_and_then_clears_it() {
     // intergreen of 5 has passed since its green ended.
     assert_eq!(group_2, [RedYellow, Green, Yellow, Yellow, Yellow, Red, Red]);
     assert!(t.signals().iter().all(|s| s.stage() == crate::phase_control::Stage::Stop));
+}
+
+#[test]
+fn a_controller_rebuilt_in_place_over_a_used_one_is_the_one_new_builds() {
+    use crate::method::Method;
+    use crate::time::Instant;
+    use crate::{ApproachDemand, Params};
+    let site = crossing();
+    let cars = ApproachDemand { approaching: 12, near: 2, stopped: 3, exit_stopped: 0, downstream: 0 };
+    let demand = (0..3).fold(SiteDemand::NONE, |d, g| d.with_group(GroupId(g), cars)).with_call(GroupId(2));
+    let new = |method| {
+        PhaseController::<3, 2>::new(
+            method,
+            Params::PAPER,
+            &site,
+            Default::default(),
+            Instant(7),
+            &mut FixedRng(9),
+        )
+        .unwrap()
+    };
+    for (used, method) in Method::ALL.iter().zip(Method::ALL.iter().cycle().skip(1)) {
+        let mut c = PhaseController::<3, 2>::new(
+            *used,
+            Params::PAPER,
+            &site,
+            Default::default(),
+            Instant(0),
+            &mut FixedRng(0),
+        )
+        .unwrap();
+        for t in 0..40 {
+            if t == 23 {
+                c.reset(Instant(t));
+            }
+            c.step(Instant(t), &demand);
+        }
+        c.init(*method, Params::PAPER, &site, Default::default(), Instant(7), &mut FixedRng(9)).unwrap();
+        assert_eq!(c, new(*method), "{method} rebuilt over a used {used}");
+    }
+}
+
+#[test]
+fn a_program_filled_in_place_is_from_sites_and_a_refused_site_writes_nothing() {
+    let mut program = PhaseProgram::<3, 2>::EMPTY;
+    program.fill_from_site(&crossing()).unwrap();
+    let filled = PhaseProgram::from_site(&crossing()).unwrap();
+    assert_eq!(program, filled);
+    // Yellows of 3 s are off a 2 s tick: the site is refused before anything is written.
+    let off_tick = crossing_on(TickLength::from_millis(2000).unwrap());
+    assert!(program.fill_from_site(&off_tick).is_err());
+    assert_eq!(program, filled);
 }

@@ -133,6 +133,20 @@ fn a_latched_fault_stays_until_the_manual_reset() {
 }
 
 #[test]
+fn a_tripped_monitor_restarted_in_place_is_the_one_start_builds_and_a_wrong_card_leaves_it_tripped() {
+    let site = site();
+    let card = MonitorProgram::from_site(&site).unwrap();
+    let mut m = monitor(MonitorProfile::Paper);
+    let fault = SiteMonitorFault::Conflict { a: A, b: B };
+    assert_eq!(m.observe(&[G, G, R]), Some(fault));
+    let other_tick = MonitorProgram::<8>::new(TickLength::PAPER, 3).unwrap();
+    assert!(m.restart(&other_tick, MonitorProfile::Paper, &site).is_err());
+    assert_eq!(m.tripped(), Some(fault), "a refused card changes nothing");
+    m.restart(&card, MonitorProfile::Field, &site).unwrap();
+    assert_eq!(m, monitor(MonitorProfile::Field));
+}
+
+#[test]
 fn a_program_for_another_tick_or_group_count_is_refused() {
     let site = site();
     let other_tick = MonitorProgram::<8>::new(TickLength::PAPER, 3).unwrap();
