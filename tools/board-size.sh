@@ -18,9 +18,9 @@
 # under QEMU (tools/qemu-run.sh) with the stack painted; its peak while every method's node runs
 # alone (the site and the node in statics, the node built there by SiteNode::new_in, as the
 # STM32F405 site_controller builds them) plus the real board's static RAM (which holds the site
-# and the node) is printed against the 16 KiB budget (a warning when over, not yet a failure:
-# see below). The control code is the same on both boards (same crates, same thumbv7em target
-# and opt-level); the inlining into each `main` differs.
+# and the node) is checked against the 16 KiB budget (over it fails). The control code is the
+# same on both boards (same crates, same thumbv7em target and opt-level); the inlining into each
+# `main` differs.
 # llvm-size comes from the rustup component llvm-tools (tools/board-deps.sh adds it).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -104,12 +104,8 @@ if [ -z "${SOTL_NO_QEMU:-}" ]; then
     printf '%-44s %10s %12d  (static %d + measured peak stack %d: %d%% of 16 KiB, %s)\n' \
       "stm32f405 site_controller (nema-eight-phase)" "measured" "$total" "$ram" "$peak" \
       "$((total * 100 / RAM_BUDGET))" "$verdict"
-    # Reported, not enforced yet (the board tier would fail): with the node built in a static
-    # the total is 18 480 B; the rest of the excess is the supervisor's construction (the
-    # controller's program, timing and controller, the monitor's program, each built by value
-    # and moved, about 8.9 KiB of SiteNode::new_in's frame), to be built in place in turn.
     if [ "$verdict" = OVER ]; then
-      echo "board-size: warning: static RAM $ram B + measured stack $peak B is over the 16 KiB budget" >&2
+      echo "board-size: static RAM $ram B + measured stack $peak B is over the 16 KiB budget" >&2; fail=1
     fi
   fi
 fi
