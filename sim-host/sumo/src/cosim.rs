@@ -8,8 +8,8 @@
 //! its loops' presence (never SUMO's vehicle list), directly or over the virtual CAN bus
 //! ([`ControllerLink`]); its groups' indications become the light's red-yellow-green state
 //! ([`LightSignals`]), which the firmware's site monitor reads back and checks before it is
-//! pushed; the changed states and the step go in one message, and the loop readings come back
-//! in its reply (subscriptions).
+//! pushed; the changed states, the step and a get of every loop after it go in one message, and
+//! the loop readings come back in its reply.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant as WallClock};
@@ -31,7 +31,7 @@ use crate::run_event_log;
 use crate::site_node::{NodeControl, SiteNode};
 use crate::sumo_home::SumoHome;
 use crate::sumo_process::SumoProcess;
-use crate::traci::step_presence::LoopRead;
+use crate::traci::step_presence::{LoopGets, LoopRead};
 
 pub use crate::light_sites::{BuiltSite, LightInfo, build_sites, field_params, inspect};
 
@@ -204,8 +204,8 @@ fn drive(
             net.junctions.get(&info.id).map_or_else(Default::default, |&(x, y)| optim_site(x, y, bounds));
         let names: Vec<String> = built.site.groups.iter().map(|g| g.name.clone()).collect();
         let control = NodeControl { method, params, position, step_ms: cfg.step_ms };
-        // A fixed-time plan reads no detector: its loops are neither declared nor subscribed
-        // (SUMO's answer to a loop subscription is most of a run's cost).
+        // A fixed-time plan reads no detector: its loops are neither declared nor read (SUMO's
+        // answers to the loop reads are much of a run's cost).
         let loops: &[LoopSpec] = if method.is_fixed_time() { &[] } else { &built.loops };
         let node = SiteNode::new(&info.id, &built.file, &names, loops, &built.exits, &control, &mut rng)?;
         let safety = built
@@ -383,7 +383,7 @@ fn step_project(
     bar: &indicatif::ProgressBar,
 ) -> Result<(Duration, u64, u64, u64), SumoError> {
     let mut client = process.connect()?;
-    client.subscribe_loop_reads(&driven.loop_ids, &driven.reads)?;
+    let gets = LoopGets::new(&driven.loop_ids, &driven.reads)?;
     let mut queues = Vec::with_capacity(driven.feeds.len());
     let mut presence = vec![false; driven.loop_ids.len()];
     let groups = driven.slots.last().map_or(0, |s| s.groups + s.group_count);
@@ -419,7 +419,7 @@ fn step_project(
         pushed += changed.len() as u64;
         let lights = &driven.lights;
         let sets = changed.iter().filter_map(|&i| lights.get(i)).map(|l| (l.id.as_str(), l.shown.as_slice()));
-        client.set_states_and_step_presence(sets, &driven.loop_ids, &driven.reads, &mut presence)?;
+        client.set_states_and_step_presence(sets, &gets, &mut presence)?;
         if k % 64 == 0 {
             bar.set_position(k);
         }

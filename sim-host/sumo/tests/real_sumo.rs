@@ -16,6 +16,7 @@ use sotl_sumo::site_from_program::LightSite;
 use sotl_sumo::sumo_home::SumoHome;
 use sotl_sumo::sumo_process::SumoProcess;
 use sotl_sumo::traci::TraciError;
+use sotl_sumo::traci::step_presence::{LoopGets, LoopRead};
 use sotl_sumo::two_way_grid::TwoWayGrid;
 
 fn sumo(test: &str) -> Option<SumoHome> {
@@ -44,11 +45,10 @@ fn small_grid(sumo: &SumoHome, dir: &Path) -> (PathBuf, PathBuf) {
     (net, routes)
 }
 
-#[test]
-fn the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops() {
-    let Some(sumo) = sumo("the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops") else { return };
-    let dir = scratch("traci");
-    let (net, routes) = small_grid(&sumo, &dir);
+/// SUMO on the small grid with one loop, `probe`, at the stop line of the east-bound lane into
+/// `B1`.
+fn probe_sumo(sumo: &SumoHome, dir: &Path) -> SumoProcess {
+    let (net, routes) = small_grid(sumo, dir);
     let network = Network::read(&net).unwrap_or_else(|e| panic!("{e}"));
     let loops = [loop_layout::LoopSpec {
         id: "probe".into(),
@@ -70,12 +70,20 @@ fn the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops() {
         &add.to_string_lossy(),
         "--no-step-log",
         "true",
+        "--seed",
+        "1",
     ]
     .iter()
     .map(|s| (*s).to_owned())
     .collect();
-    let mut process =
-        SumoProcess::start(&sumo, &args, &dir.join("sumo.log")).unwrap_or_else(|e| panic!("{e}"));
+    SumoProcess::start(sumo, &args, &dir.join("sumo.log")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops() {
+    let Some(sumo) = sumo("the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops") else { return };
+    let dir = scratch("traci");
+    let mut process = probe_sumo(&sumo, &dir);
     let mut client = process.connect().unwrap_or_else(|e| panic!("{e}"));
 
     let version = client.version().unwrap_or_else(|e| panic!("{e}"));
@@ -121,6 +129,46 @@ fn the_traci_client_reads_and_sets_a_real_sumos_lights_and_loops() {
     client.close().unwrap_or_else(|e| panic!("{e}"));
     process.wait().unwrap_or_else(|e| panic!("{e}"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_loop_gets_after_a_step_read_that_step_as_a_subscription_does() {
+    let Some(sumo) = sumo("the_loop_gets_after_a_step_read_that_step_as_a_subscription_does") else { return };
+    const STEPS: usize = 150;
+    // One run reads the probe by subscription (its results come with each step's reply)…
+    let dir = scratch("subscribed");
+    let mut process = probe_sumo(&sumo, &dir);
+    let mut client = process.connect().unwrap_or_else(|e| panic!("{e}"));
+    client.subscribe_loops(&["probe".to_owned()], &[0x10]).unwrap_or_else(|e| panic!("{e}"));
+    let mut subscribed = Vec::with_capacity(STEPS);
+    for _ in 0..STEPS {
+        let results = client.set_states_and_step(&[("B1", "rrGG")]).unwrap_or_else(|e| panic!("{e}"));
+        let bit = sotl_sumo::traci::induction_loop::presence_from_subscription(&results[0])
+            .unwrap_or_else(|e| panic!("{e}"));
+        subscribed.push(bit);
+    }
+    client.close().unwrap_or_else(|e| panic!("{e}"));
+    process.wait().unwrap_or_else(|e| panic!("{e}"));
+    // …the other, on the same seed, by the gets sent after each step's message.
+    let dir2 = scratch("gets");
+    let mut process = probe_sumo(&sumo, &dir2);
+    let mut client = process.connect().unwrap_or_else(|e| panic!("{e}"));
+    let gets = LoopGets::new(&["probe".to_owned()], &[LoopRead::Presence]).unwrap_or_else(|e| panic!("{e}"));
+    let mut read = Vec::with_capacity(STEPS);
+    let mut bit = [false];
+    for _ in 0..STEPS {
+        let states = [("B1", b"rrGG".as_slice())];
+        client
+            .set_states_and_step_presence(states.into_iter(), &gets, &mut bit)
+            .unwrap_or_else(|e| panic!("{e}"));
+        read.push(bit[0]);
+    }
+    client.close().unwrap_or_else(|e| panic!("{e}"));
+    process.wait().unwrap_or_else(|e| panic!("{e}"));
+    assert!(subscribed.iter().filter(|b| **b).count() > 3, "cars cross the probe while B1 shows green");
+    assert_eq!(read, subscribed, "the same bit in the same step, not a step late");
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&dir2);
 }
 
 fn sites_of(sumo: &SumoHome, net: &Path, dir: &Path) -> Vec<(LightSite, Vec<loop_layout::LoopSpec>)> {

@@ -9,7 +9,7 @@ use crate::traci::error::TraciError;
 use crate::traci::framing::Request;
 use crate::traci::induction_loop::{self, LoopReading};
 use crate::traci::reader::Reader;
-use crate::traci::step_presence::{self, LoopRead};
+use crate::traci::step_presence::{self, LoopGets};
 use crate::traci::subscription::{self, SubscriptionResult};
 use crate::traci::traffic_light::{self, Link, Program};
 use crate::traci::transport::Transport;
@@ -39,17 +39,7 @@ impl Client {
         req: &Request,
         read: impl FnOnce(&mut Reader<'_>) -> Result<T, TraciError>,
     ) -> Result<T, TraciError> {
-        let body = self.transport.exchange(req)?;
-        let mut r = Reader::new(body);
-        let out = read(&mut r)?;
-        if r.remaining() != 0 {
-            return Err(TraciError::LengthMismatch {
-                what: "reply",
-                declared: body.len(),
-                actual: r.position(),
-            });
-        }
-        Ok(out)
+        read_whole(self.transport.exchange(req)?, read)
     }
 
     /// SUMO's API level and version.
@@ -108,7 +98,7 @@ impl Client {
         Ok(self.get_tls(traffic_light::VAR_STATE, id)?.as_str("traffic light state")?.to_owned())
     }
 
-    /// One loop's reading of the last step, polled (tests and diagnostics; runs subscribe).
+    /// One loop's reading of the last step, polled (tests and diagnostics).
     ///
     /// # Errors
     /// A refusal or a malformed reply.
@@ -181,44 +171,16 @@ impl Client {
         })
     }
 
-    /// Subscribes to the vehicle number of every loop in `ids`, the only variable
-    /// [`set_states_and_step_presence`](Self::set_states_and_step_presence) reads.
+    /// Sets each `(light, state)` of `states` and runs one simulation step in one message, then
+    /// reads every loop of `gets` in a second, both sent in one write; writes each loop's bit (in
+    /// [`LoopGets::ids`] order) into `presence`. Allocates nothing once its buffers have grown.
     ///
     /// # Errors
-    /// A refusal (an unknown loop) or a malformed reply.
-    pub fn subscribe_loop_presence(&mut self, ids: &[String]) -> Result<(), TraciError> {
-        self.subscribe_loops(ids, &[induction_loop::VAR_LAST_STEP_VEHICLE_NUMBER])
-    }
-
-    /// Subscribes to the one variable of each loop of `ids` that its entry of `reads` reads
-    /// ([`LoopRead::variable`]), in that order, for
-    /// [`set_states_and_step_presence`](Self::set_states_and_step_presence).
-    ///
-    /// # Errors
-    /// A refusal (an unknown loop) or a malformed reply.
-    pub fn subscribe_loop_reads(&mut self, ids: &[String], reads: &[LoopRead]) -> Result<(), TraciError> {
-        let mut start = 0;
-        while start < ids.len().min(reads.len()) {
-            let read = reads.get(start).copied().unwrap_or(LoopRead::Presence);
-            let run = reads.iter().skip(start).take_while(|r| **r == read).count();
-            self.subscribe_loops(ids.get(start..start + run).unwrap_or_default(), &[read.variable()])?;
-            start += run;
-        }
-        Ok(())
-    }
-
-    /// Sets each `(light, state)` of `states`, then runs one simulation step, in one message;
-    /// writes each loop's presence (loops `ids`, subscribed in that order by
-    /// [`subscribe_loop_presence`](Self::subscribe_loop_presence)) into `presence`. Allocates
-    /// nothing once its buffers have grown.
-    ///
-    /// # Errors
-    /// A refused state (wrong length, unknown light) or a malformed reply.
+    /// A refused state (wrong length, unknown light) or loop, or a malformed reply.
     pub fn set_states_and_step_presence<'a>(
         &mut self,
         states: impl Iterator<Item = (&'a str, &'a [u8])>,
-        ids: &[String],
-        reads: &[LoopRead],
+        gets: &LoopGets,
         presence: &mut [bool],
     ) -> Result<(), TraciError> {
         self.step.clear();
@@ -228,17 +190,14 @@ impl Client {
             sets += 1;
         }
         control::push_simulation_step(&mut self.step, 0.0)?;
-        let body = self.transport.exchange(&self.step)?;
-        let mut r = Reader::new(body);
-        step_presence::read_step_presence(&mut r, sets, ids, reads, presence)?;
-        if r.remaining() != 0 {
-            return Err(TraciError::LengthMismatch {
-                what: "reply",
-                declared: body.len(),
-                actual: r.position(),
-            });
+        if gets.request().is_empty() {
+            // SUMO sends no reply to an empty message: without a loop, the step alone.
+            let body = self.transport.exchange(&self.step)?;
+            return read_whole(body, |r| step_presence::read_step(r, sets));
         }
-        Ok(())
+        let (step, loops) = self.transport.exchange_two(&self.step, gets.request())?;
+        read_whole(step, |r| step_presence::read_step(r, sets))?;
+        read_whole(loops, |r| step_presence::read_loop_bits(r, gets, presence))
     }
 
     /// Runs the simulation up to `target` seconds (several steps in one exchange), discarding
@@ -261,4 +220,17 @@ impl Client {
         control::push_close(&mut req)?;
         self.exchange(&req, |r| crate::traci::framing::read_status(r, control::CMD_CLOSE))
     }
+}
+
+/// Reads `body` with `read`, which must consume all of it.
+fn read_whole<T>(
+    body: &[u8],
+    read: impl FnOnce(&mut Reader<'_>) -> Result<T, TraciError>,
+) -> Result<T, TraciError> {
+    let mut r = Reader::new(body);
+    let out = read(&mut r)?;
+    if r.remaining() != 0 {
+        return Err(TraciError::LengthMismatch { what: "reply", declared: body.len(), actual: r.position() });
+    }
+    Ok(out)
 }

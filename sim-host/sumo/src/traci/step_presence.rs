@@ -1,21 +1,28 @@
-//! The co-simulation's step, encoded and decoded in place: the changed lights' red-yellow-green
-//! states and one simulation step in one message, and the reply's loop bits read into a
-//! caller's buffer, with no allocation per step.
+//! The co-simulation's step, encoded and decoded in place: one message with the changed lights'
+//! red-yellow-green states and one simulation step, and a second with one get per loop, written
+//! together; the loop bits of the second reply read into a caller's buffer, with no allocation
+//! per step.
 //!
-//! SUMO answers a step with the results of every subscription in the order they were made;
-//! [`read_step_presence`] relies on that order and checks it: the `k`-th result must name the
-//! `k`-th loop, for the one variable its [`LoopRead`] subscribes, or the reply is refused.
+//! The loops are read by gets, not subscriptions: SUMO answers a get in a fraction of what it
+//! spends on a subscription result (a subscription's answer goes through a set of ids and three
+//! temporary buffers per object and step, copied byte by byte; `sim-host/sumo/README.md`,
+//! Speed). The gets are a message of their own because SUMO runs every command of a message
+//! before the step it holds: in the step's message they would read the step before. SUMO reads
+//! the second message once the step has run, so the gets read the step just run, as a
+//! subscription's results would; both messages go out in one write, so a step still waits for
+//! one round trip. The gets are encoded once ([`LoopGets`]); SUMO answers them in order, and
+//! [`read_loop_bits`] checks it: the `k`-th answer must name the `k`-th loop and the one
+//! variable its [`LoopRead`] reads, or the reply is refused.
 
 use crate::traci::control::CMD_SIMULATION_STEP;
 use crate::traci::error::TraciError;
 use crate::traci::framing::{Request, read_command, read_status};
-use crate::traci::induction_loop::{VAR_LAST_STEP_MEAN_SPEED, VAR_LAST_STEP_VEHICLE_NUMBER};
+use crate::traci::induction_loop::{CMD_GET, VAR_LAST_STEP_MEAN_SPEED, VAR_LAST_STEP_VEHICLE_NUMBER};
 use crate::traci::reader::Reader;
-use crate::traci::subscription::CMD_SUBSCRIBE_INDUCTION_LOOP;
 use crate::traci::traffic_light::{CMD_SET, VAR_STATE};
 use crate::traci::value::{emit_string, type_byte as types};
 
-/// What one loop's bit of a step says, and the one variable subscribed for it.
+/// What one loop's bit of a step says, and the one variable read for it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LoopRead {
     /// A vehicle was over the loop during the step (its vehicle number is not 0): presence, as
@@ -31,13 +38,66 @@ pub enum LoopRead {
 pub const STANDING_SPEED: f64 = 1.0;
 
 impl LoopRead {
-    /// The induction-loop variable subscribed for this reading.
+    /// The induction-loop variable read for this reading.
     #[must_use]
     pub const fn variable(self) -> u8 {
         match self {
             LoopRead::Presence => VAR_LAST_STEP_VEHICLE_NUMBER,
             LoopRead::Standing => VAR_LAST_STEP_MEAN_SPEED,
         }
+    }
+
+    /// The type of that variable's value.
+    #[must_use]
+    pub const fn value_type(self) -> u8 {
+        match self {
+            LoopRead::Presence => types::INTEGER,
+            LoopRead::Standing => types::DOUBLE,
+        }
+    }
+}
+
+/// The gets of every loop's one variable, encoded once as the message sent after each step's.
+#[derive(Clone, Debug)]
+pub struct LoopGets {
+    gets: Request,
+    ids: Vec<String>,
+    reads: Vec<LoopRead>,
+}
+
+impl LoopGets {
+    /// The gets of loops `ids`, each of the variable of its entry of `reads`, in that order.
+    ///
+    /// # Errors
+    /// [`TraciError::Shape`] when `ids` and `reads` differ in length, [`TraciError::TooLarge`]
+    /// for an oversized id.
+    pub fn new(ids: &[String], reads: &[LoopRead]) -> Result<LoopGets, TraciError> {
+        if ids.len() != reads.len() {
+            return Err(TraciError::Shape {
+                what: "loop gets",
+                detail: format!("{} loops with {} readings", ids.len(), reads.len()),
+            });
+        }
+        let (mut gets, mut content) = (Request::new(), Vec::new());
+        for (id, read) in ids.iter().zip(reads) {
+            content.clear();
+            content.push(read.variable());
+            emit_string(id, &mut content)?;
+            gets.push(CMD_GET, &content)?;
+        }
+        Ok(LoopGets { gets, ids: ids.to_vec(), reads: reads.to_vec() })
+    }
+
+    /// The loops, in the order their bits are read.
+    #[must_use]
+    pub fn ids(&self) -> &[String] {
+        &self.ids
+    }
+
+    /// The message of the gets (empty without a loop).
+    #[must_use]
+    pub fn request(&self) -> &Request {
+        &self.gets
     }
 }
 
@@ -62,83 +122,92 @@ pub fn push_set_state(
     req.push(CMD_SET, scratch)
 }
 
-/// Reads the statuses of `sets` state sets, then the step's reply: the bit of each loop of `ids`
-/// (subscribed in that order to the variable of its entry in `reads`) into `presence`.
+/// Reads the reply to the step's message: the statuses of `sets` state sets and of the step.
 ///
 /// # Errors
-/// A refusal, a result out of order or for another variable, a negative count, or a
-/// malformed reply.
-pub fn read_step_presence(
-    r: &mut Reader<'_>,
-    sets: usize,
-    ids: &[String],
-    reads: &[LoopRead],
-    presence: &mut [bool],
-) -> Result<(), TraciError> {
+/// A refusal, a subscription result (this client makes none during a run), or a malformed
+/// reply.
+pub fn read_step(r: &mut Reader<'_>, sets: usize) -> Result<(), TraciError> {
     for _ in 0..sets {
         read_status(r, CMD_SET)?;
     }
     read_status(r, CMD_SIMULATION_STEP)?;
     let n = r.count("subscription result count")?;
-    if n != ids.len() || presence.len() != ids.len() || reads.len() != ids.len() {
+    if n != 0 {
         return Err(TraciError::Shape {
             what: "step reply",
-            detail: format!("{n} subscription results for {} subscribed loops", ids.len()),
+            detail: format!("{n} subscription results; this client subscribes to none during a run"),
         });
     }
-    for ((id, cell), read) in ids.iter().zip(presence.iter_mut()).zip(reads) {
-        let mut cmd = read_command(r)?;
-        let expected = CMD_SUBSCRIBE_INDUCTION_LOOP.wrapping_add(0x10);
-        if cmd.id != expected {
-            return Err(TraciError::WrongCommand { expected, got: cmd.id });
-        }
-        let object = cmd.content.string_bytes("subscribed object")?;
-        if object != id.as_bytes() {
-            return Err(TraciError::WrongObject {
-                expected: id.clone(),
-                got: String::from_utf8_lossy(object).into_owned(),
-            });
-        }
-        let (count, var, status, kind) = (
-            cmd.content.u8("subscribed variable count")?,
-            cmd.content.u8("subscribed variable")?,
-            cmd.content.u8("subscribed variable status")?,
-            cmd.content.u8("subscribed value type")?,
-        );
-        let (want_var, want_kind) = match read {
-            LoopRead::Presence => (VAR_LAST_STEP_VEHICLE_NUMBER, types::INTEGER),
-            LoopRead::Standing => (VAR_LAST_STEP_MEAN_SPEED, types::DOUBLE),
-        };
-        if count != 1 || var != want_var || status != 0 || kind != want_kind {
-            return Err(TraciError::Shape {
-                what: "loop subscription result",
-                detail: format!(
-                    "`{id}`: {count} variables, variable 0x{var:02x}, status {status}, type 0x{kind:02x}; expected one 0x{want_var:02x} of type 0x{want_kind:02x}"
-                ),
-            });
-        }
-        *cell = match read {
-            LoopRead::Presence => {
-                let vehicles = cmd.content.i32("loop vehicle number")?;
-                if vehicles < 0 {
-                    return Err(TraciError::NegativeLength { what: "loop vehicle number", value: vehicles });
-                }
-                vehicles > 0
-            }
-            LoopRead::Standing => {
-                let speed = cmd.content.f64("loop mean speed")?;
-                (0.0..STANDING_SPEED).contains(&speed)
-            }
-        };
-        if cmd.content.remaining() != 0 {
-            return Err(TraciError::LengthMismatch {
-                what: "loop subscription result",
-                declared: cmd.content.position() + cmd.content.remaining(),
-                actual: cmd.content.position(),
-            });
-        }
+    Ok(())
+}
+
+/// Reads the reply to `gets`: the bit of each loop into `presence` (in [`LoopGets::ids`]
+/// order).
+///
+/// # Errors
+/// A refusal, an answer out of order or for another variable, a negative count, or a malformed
+/// reply.
+pub fn read_loop_bits(r: &mut Reader<'_>, gets: &LoopGets, presence: &mut [bool]) -> Result<(), TraciError> {
+    if presence.len() != gets.ids.len() {
+        return Err(TraciError::Shape {
+            what: "loop bits",
+            detail: format!("{} bits for {} loops", presence.len(), gets.ids.len()),
+        });
+    }
+    for ((id, cell), read) in gets.ids.iter().zip(presence.iter_mut()).zip(&gets.reads) {
+        *cell = read_loop_bit(r, id, *read)?;
     }
     Ok(())
+}
+
+/// Reads the status and the answer of one loop's get: its bit.
+fn read_loop_bit(r: &mut Reader<'_>, id: &str, read: LoopRead) -> Result<bool, TraciError> {
+    read_status(r, CMD_GET)?;
+    let mut cmd = read_command(r)?;
+    let expected = CMD_GET.wrapping_add(0x10);
+    if cmd.id != expected {
+        return Err(TraciError::WrongCommand { expected, got: cmd.id });
+    }
+    let var = cmd.content.u8("loop variable")?;
+    let object = cmd.content.string_bytes("loop id")?;
+    if object != id.as_bytes() {
+        return Err(TraciError::WrongObject {
+            expected: id.to_owned(),
+            got: String::from_utf8_lossy(object).into_owned(),
+        });
+    }
+    let kind = cmd.content.u8("loop value type")?;
+    let (want_var, want_kind) = (read.variable(), read.value_type());
+    if var != want_var || kind != want_kind {
+        return Err(TraciError::Shape {
+            what: "loop get answer",
+            detail: format!(
+                "`{id}`: variable 0x{var:02x} of type 0x{kind:02x}; expected 0x{want_var:02x} of type 0x{want_kind:02x}"
+            ),
+        });
+    }
+    let bit = match read {
+        LoopRead::Presence => {
+            let vehicles = cmd.content.i32("loop vehicle number")?;
+            if vehicles < 0 {
+                return Err(TraciError::NegativeLength { what: "loop vehicle number", value: vehicles });
+            }
+            vehicles > 0
+        }
+        LoopRead::Standing => {
+            let speed = cmd.content.f64("loop mean speed")?;
+            (0.0..STANDING_SPEED).contains(&speed)
+        }
+    };
+    if cmd.content.remaining() != 0 {
+        return Err(TraciError::LengthMismatch {
+            what: "loop get answer",
+            declared: cmd.content.position() + cmd.content.remaining(),
+            actual: cmd.content.position(),
+        });
+    }
+    Ok(bit)
 }
 
 #[cfg(test)]
@@ -149,98 +218,183 @@ mod tests {
         vec![7, id, 0, 0, 0, 0, 0]
     }
 
-    fn result(object: &str, vehicles: i32) -> Vec<u8> {
-        let mut content = Vec::new();
+    /// SUMO's answer to a get of `var` of loop `object`: its status, then the response command.
+    fn answer(object: &str, var: u8, kind: u8, value: &[u8]) -> Vec<u8> {
+        let mut content = vec![var];
         let _ = emit_string(object, &mut content);
-        content.extend_from_slice(&[1, VAR_LAST_STEP_VEHICLE_NUMBER, 0, types::INTEGER]);
-        content.extend_from_slice(&vehicles.to_be_bytes());
-        let mut bytes = vec![u8::try_from(content.len() + 2).unwrap_or(0), 0xE0];
+        content.push(kind);
+        content.extend_from_slice(value);
+        let mut bytes = status(CMD_GET);
+        bytes.extend([u8::try_from(content.len() + 2).unwrap_or(0), CMD_GET + 0x10]);
         bytes.extend_from_slice(&content);
         bytes
     }
 
-    fn reply(sets: usize, results: &[(&str, i32)]) -> Vec<u8> {
+    fn vehicles(object: &str, n: i32) -> Vec<u8> {
+        answer(object, VAR_LAST_STEP_VEHICLE_NUMBER, types::INTEGER, &n.to_be_bytes())
+    }
+
+    fn speed(object: &str, v: f64) -> Vec<u8> {
+        answer(object, VAR_LAST_STEP_MEAN_SPEED, types::DOUBLE, &v.to_be_bytes())
+    }
+
+    /// The reply to the step's message: `sets` state sets and the step, `results` subscription
+    /// results (none).
+    fn step_reply(sets: usize, results: i32) -> Vec<u8> {
         let mut bytes = Vec::new();
         for _ in 0..sets {
             bytes.extend(status(CMD_SET));
         }
         bytes.extend(status(CMD_SIMULATION_STEP));
-        bytes.extend_from_slice(&i32::try_from(results.len()).unwrap_or(0).to_be_bytes());
-        for (object, n) in results {
-            bytes.extend(result(object, *n));
-        }
+        bytes.extend_from_slice(&results.to_be_bytes());
         bytes
     }
 
+    /// The reply to the gets.
+    fn reply(answers: &[Vec<u8>]) -> Vec<u8> {
+        answers.concat()
+    }
+
+    fn gets(ids: &[&str], reads: &[LoopRead]) -> LoopGets {
+        let ids: Vec<String> = ids.iter().map(|&i| i.to_owned()).collect();
+        LoopGets::new(&ids, reads).unwrap_or_else(|e| panic!("{e}"))
+    }
+
     #[test]
-    fn presence_is_read_in_subscription_order() {
+    fn every_loop_is_one_get_of_its_one_variable() {
+        let gets = gets(&["a", "exit"], &[LoopRead::Presence, LoopRead::Standing]);
+        assert_eq!(gets.request().ids(), &[CMD_GET, CMD_GET]);
+        let bytes = gets.request().to_bytes().unwrap_or_default();
+        assert_eq!(
+            &bytes[4..],
+            &[
+                8,
+                CMD_GET,
+                VAR_LAST_STEP_VEHICLE_NUMBER,
+                0,
+                0,
+                0,
+                1,
+                b'a', //
+                11,
+                CMD_GET,
+                VAR_LAST_STEP_MEAN_SPEED,
+                0,
+                0,
+                0,
+                4,
+                b'e',
+                b'x',
+                b'i',
+                b't'
+            ]
+        );
+    }
+
+    #[test]
+    fn loops_without_a_reading_each_are_refused() {
         let ids = vec!["a".to_owned(), "b".to_owned()];
+        assert!(matches!(LoopGets::new(&ids, &[LoopRead::Presence]), Err(TraciError::Shape { .. })));
+    }
+
+    #[test]
+    fn presence_is_read_in_the_order_of_the_gets() {
+        let gets = gets(&["a", "b"], &[LoopRead::Presence; 2]);
         let mut presence = [false, true];
-        let bytes = reply(1, &[("a", 2), ("b", 0)]);
-        let read =
-            read_step_presence(&mut Reader::new(&bytes), 1, &ids, &[LoopRead::Presence; 2], &mut presence);
+        let bytes = reply(&[vehicles("a", 2), vehicles("b", 0)]);
+        let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut presence);
         assert!(read.is_ok(), "{read:?}");
         assert_eq!(presence, [true, false]);
     }
 
     #[test]
-    fn a_result_out_of_order_is_refused() {
-        let ids = vec!["a".to_owned(), "b".to_owned()];
-        let bytes = reply(0, &[("b", 0), ("a", 0)]);
-        let read =
-            read_step_presence(&mut Reader::new(&bytes), 0, &ids, &[LoopRead::Presence; 2], &mut [false; 2]);
+    fn an_answer_out_of_order_is_refused() {
+        let gets = gets(&["a", "b"], &[LoopRead::Presence; 2]);
+        let bytes = reply(&[vehicles("b", 0), vehicles("a", 0)]);
+        let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut [false; 2]);
         assert!(matches!(read, Err(TraciError::WrongObject { .. })), "{read:?}");
     }
 
     #[test]
-    fn a_missing_result_is_refused() {
-        let ids = vec!["a".to_owned(), "b".to_owned()];
-        let bytes = reply(0, &[("a", 0)]);
-        let read =
-            read_step_presence(&mut Reader::new(&bytes), 0, &ids, &[LoopRead::Presence; 2], &mut [false; 2]);
+    fn a_missing_answer_is_a_short_read() {
+        let gets = gets(&["a", "b"], &[LoopRead::Presence; 2]);
+        let bytes = reply(&[vehicles("a", 0)]);
+        let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut [false; 2]);
+        assert!(matches!(read, Err(TraciError::ShortRead { .. })), "{read:?}");
+    }
+
+    #[test]
+    fn the_step_reply_holds_the_statuses_of_the_sets_and_the_step() {
+        let bytes = step_reply(2, 0);
+        let mut r = Reader::new(&bytes);
+        assert!(read_step(&mut r, 2).is_ok());
+        assert_eq!(r.remaining(), 0);
+        assert!(matches!(
+            read_step(&mut Reader::new(&bytes), 1),
+            Err(TraciError::WrongCommand { expected: CMD_SIMULATION_STEP, got: CMD_SET })
+        ));
+    }
+
+    #[test]
+    fn a_subscription_result_in_the_step_reply_is_refused() {
+        let read = read_step(&mut Reader::new(&step_reply(0, 1)), 0);
         assert!(matches!(read, Err(TraciError::Shape { .. })), "{read:?}");
     }
 
     #[test]
-    fn a_negative_vehicle_number_is_refused() {
-        let ids = vec!["a".to_owned()];
-        let bytes = reply(0, &[("a", -1)]);
-        let read = read_step_presence(&mut Reader::new(&bytes), 0, &ids, &[LoopRead::Presence], &mut [false]);
-        assert!(matches!(read, Err(TraciError::NegativeLength { .. })), "{read:?}");
+    fn a_refused_get_keeps_sumos_message() {
+        let gets = gets(&["a"], &[LoopRead::Presence]);
+        let mut refusal = vec![0, CMD_GET, 0xFF, 0, 0, 0, 7];
+        refusal.extend_from_slice(b"no loop");
+        refusal[0] = u8::try_from(refusal.len()).unwrap_or(0);
+        let bytes = reply(&[refusal]);
+        let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut [false]);
+        assert!(
+            matches!(read, Err(TraciError::Refused { command: CMD_GET, ref message, .. }) if message == "no loop"),
+            "{read:?}"
+        );
     }
 
-    fn speed_result(object: &str, speed: f64) -> Vec<u8> {
-        let mut content = Vec::new();
-        let _ = emit_string(object, &mut content);
-        content.extend_from_slice(&[1, VAR_LAST_STEP_MEAN_SPEED, 0, types::DOUBLE]);
-        content.extend_from_slice(&speed.to_be_bytes());
-        let mut bytes = vec![u8::try_from(content.len() + 2).unwrap_or(0), 0xE0];
-        bytes.extend_from_slice(&content);
-        bytes
+    #[test]
+    fn a_negative_vehicle_number_is_refused() {
+        let gets = gets(&["a"], &[LoopRead::Presence]);
+        let bytes = reply(&[vehicles("a", -1)]);
+        let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut [false]);
+        assert!(matches!(read, Err(TraciError::NegativeLength { .. })), "{read:?}");
     }
 
     #[test]
     fn an_exit_loop_reads_standing_from_its_mean_speed() {
-        let ids: Vec<String> = ["in", "exit-empty", "exit-moving", "exit-standing"].map(String::from).into();
         let reads = [LoopRead::Presence, LoopRead::Standing, LoopRead::Standing, LoopRead::Standing];
-        let mut bytes = reply(0, &[("in", 1)]);
-        // Four results, not one.
-        bytes[7..11].copy_from_slice(&4i32.to_be_bytes());
-        bytes.extend(speed_result("exit-empty", -1.0));
-        bytes.extend(speed_result("exit-moving", 8.5));
-        bytes.extend(speed_result("exit-standing", 0.2));
+        let gets = gets(&["in", "exit-empty", "exit-moving", "exit-standing"], &reads);
+        let bytes = reply(&[
+            vehicles("in", 1),
+            speed("exit-empty", -1.0),
+            speed("exit-moving", 8.5),
+            speed("exit-standing", 0.2),
+        ]);
         let mut bits = [false; 4];
-        let read = read_step_presence(&mut Reader::new(&bytes), 0, &ids, &reads, &mut bits);
+        let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut bits);
         assert!(read.is_ok(), "{read:?}");
         assert_eq!(bits, [true, false, false, true]);
     }
 
     #[test]
-    fn a_vehicle_number_where_a_speed_was_subscribed_is_refused() {
-        let ids = vec!["a".to_owned()];
-        let bytes = reply(0, &[("a", 1)]);
-        let read = read_step_presence(&mut Reader::new(&bytes), 0, &ids, &[LoopRead::Standing], &mut [false]);
+    fn a_vehicle_number_where_a_speed_was_asked_is_refused() {
+        let gets = gets(&["a"], &[LoopRead::Standing]);
+        let bytes = reply(&[vehicles("a", 1)]);
+        let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut [false]);
         assert!(matches!(read, Err(TraciError::Shape { .. })), "{read:?}");
+    }
+
+    #[test]
+    fn trailing_bytes_in_an_answer_are_a_length_mismatch() {
+        let gets = gets(&["a"], &[LoopRead::Presence]);
+        let mut value = 1i32.to_be_bytes().to_vec();
+        value.push(0);
+        let bytes = reply(&[answer("a", VAR_LAST_STEP_VEHICLE_NUMBER, types::INTEGER, &value)]);
+        let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut [false]);
+        assert!(matches!(read, Err(TraciError::LengthMismatch { .. })), "{read:?}");
     }
 
     #[test]

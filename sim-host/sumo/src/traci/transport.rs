@@ -15,9 +15,11 @@ const MAX_REPLY: usize = 64 << 20;
 #[derive(Debug)]
 pub struct Transport {
     stream: TcpStream,
-    /// The message being sent and the last reply, reused from exchange to exchange.
+    /// The messages being sent and the last replies, reused from exchange to exchange.
     message: Vec<u8>,
     reply: Vec<u8>,
+    second_message: Vec<u8>,
+    second_reply: Vec<u8>,
 }
 
 impl Transport {
@@ -32,7 +34,13 @@ impl Transport {
             match TcpStream::connect_timeout(&addr, Duration::from_secs(1)) {
                 Ok(stream) => {
                     stream.set_nodelay(true)?;
-                    return Ok(Transport { stream, message: Vec::new(), reply: Vec::new() });
+                    return Ok(Transport {
+                        stream,
+                        message: Vec::new(),
+                        reply: Vec::new(),
+                        second_message: Vec::new(),
+                        second_reply: Vec::new(),
+                    });
                 }
                 Err(e) if Instant::now() >= deadline => return Err(e.into()),
                 Err(_) => std::thread::sleep(Duration::from_millis(50)),
@@ -48,21 +56,39 @@ impl Transport {
     pub fn exchange(&mut self, req: &Request) -> Result<&[u8], TraciError> {
         req.write_to(&mut self.message)?;
         self.stream.write_all(&self.message)?;
-        let mut len = [0u8; 4];
-        self.stream.read_exact(&mut len)?;
-        let declared = i32::from_be_bytes(len);
-        let total = usize::try_from(declared).ok().filter(|n| (4..=MAX_REPLY).contains(n)).ok_or(
-            TraciError::LengthMismatch {
-                what: "reply message",
-                declared: declared.max(0) as usize,
-                actual: 4,
-            },
-        )?;
-        self.reply.clear();
-        self.reply.extend_from_slice(&len);
-        // Grows once to the largest reply; later steps reuse it.
-        self.reply.resize(total, 0);
-        self.stream.read_exact(self.reply.get_mut(4..).unwrap_or_default())?;
+        read_reply(&mut self.stream, &mut self.reply)?;
         message_body(&self.reply)
     }
+
+    /// Sends `first` and `second` in one write and returns both replies' bodies: SUMO reads
+    /// the second message only once it has answered the first, so a step and the reads of its
+    /// result cost one round trip.
+    ///
+    /// # Errors
+    /// As [`exchange`](Self::exchange).
+    pub fn exchange_two(&mut self, first: &Request, second: &Request) -> Result<(&[u8], &[u8]), TraciError> {
+        first.write_to(&mut self.message)?;
+        second.write_to(&mut self.second_message)?;
+        self.message.extend_from_slice(&self.second_message);
+        self.stream.write_all(&self.message)?;
+        read_reply(&mut self.stream, &mut self.reply)?;
+        read_reply(&mut self.stream, &mut self.second_reply)?;
+        Ok((message_body(&self.reply)?, message_body(&self.second_reply)?))
+    }
+}
+
+/// Reads one whole reply message, its length prefix included, into `reply` (grown once to the
+/// largest reply and reused).
+fn read_reply(stream: &mut TcpStream, reply: &mut Vec<u8>) -> Result<(), TraciError> {
+    let mut len = [0u8; 4];
+    stream.read_exact(&mut len)?;
+    let declared = i32::from_be_bytes(len);
+    let total = usize::try_from(declared).ok().filter(|n| (4..=MAX_REPLY).contains(n)).ok_or_else(|| {
+        TraciError::LengthMismatch { what: "reply message", declared: declared.max(0) as usize, actual: 4 }
+    })?;
+    reply.clear();
+    reply.extend_from_slice(&len);
+    reply.resize(total, 0);
+    stream.read_exact(reply.get_mut(4..).unwrap_or_default())?;
+    Ok(())
 }
