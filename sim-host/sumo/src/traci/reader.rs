@@ -35,18 +35,10 @@ impl<'a> Reader<'a> {
     /// [`TraciError::ShortRead`] when fewer are left.
     pub fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], TraciError> {
         let left = self.remaining();
-        let end = self.pos.checked_add(n).filter(|_| n <= left).ok_or(TraciError::ShortRead {
-            what,
-            offset: self.pos,
-            needed: n,
-            left,
-        })?;
-        let slice = self.bytes.get(self.pos..end).ok_or(TraciError::ShortRead {
-            what,
-            offset: self.pos,
-            needed: n,
-            left,
-        })?;
+        // The error is built only on failure: a step reads every loop's answer through here.
+        let short = || TraciError::ShortRead { what, offset: self.pos, needed: n, left };
+        let end = self.pos.checked_add(n).filter(|_| n <= left).ok_or_else(short)?;
+        let slice = self.bytes.get(self.pos..end).ok_or_else(short)?;
         self.pos = end;
         Ok(slice)
     }
