@@ -20,6 +20,7 @@ use sotl_firmware::site::Indication;
 use sotl_firmware::{Instant, Method};
 
 use crate::controller_link::{BusChoice, ControllerLink, Slots};
+use crate::cpu_time;
 use crate::error::SumoError;
 use crate::light_signals::LightSignals;
 use crate::loop_layout::{self, LoopSpec};
@@ -107,6 +108,9 @@ pub struct RunReport {
     pub steps: u64,
     /// Wall-clock time of the stepping.
     pub wall: Duration,
+    /// CPU time of the stepping, SUMO's and this process's together (zero where `/proc` cannot
+    /// be read): what a loaded machine disturbs less than the wall clock.
+    pub cpu: Duration,
     /// Lights driven by the project's controllers (0 for SUMO's own).
     pub lights: usize,
     /// States pushed.
@@ -126,6 +130,33 @@ impl RunReport {
     pub fn steps_per_second(&self) -> f64 {
         self.steps as f64 / self.wall.as_secs_f64().max(1e-9)
     }
+
+    /// Simulation steps per CPU second of the stepping (both processes).
+    #[must_use]
+    pub fn steps_per_cpu_second(&self) -> f64 {
+        self.steps as f64 / self.cpu.as_secs_f64().max(1e-9)
+    }
+}
+
+/// The wall clock and the CPU time of SUMO and this process, from the start of the stepping.
+struct SteppingClock {
+    wall: WallClock,
+    cpu: Duration,
+}
+
+impl SteppingClock {
+    fn start(process: &SumoProcess) -> SteppingClock {
+        SteppingClock { wall: WallClock::now(), cpu: both_cpu(process) }
+    }
+
+    /// Wall-clock and CPU time since the start.
+    fn read(&self, process: &SumoProcess) -> (Duration, Duration) {
+        (self.wall.elapsed(), both_cpu(process).saturating_sub(self.cpu))
+    }
+}
+
+fn both_cpu(process: &SumoProcess) -> Duration {
+    cpu_time::of_process(None, false) + process.cpu()
 }
 
 /// One light under a project controller, as the co-simulation sees it: its signals, its
@@ -355,7 +386,7 @@ fn run_project(
     let mut process =
         SumoProcess::start(sumo, &sumo_args(cfg, Some(&loops_path)), &cfg.out.join("sumo.log"))?;
     let stepped = step_project(&mut process, cfg, &mut driven, steps, bar);
-    let (wall, pushed, checked, digest) = stepped.map_err(|e| process.explain(e))?;
+    let Stepped { wall, cpu, pushed, checked, digest } = stepped.map_err(|e| process.explain(e))?;
     process.wait()?;
     let metrics = read_outputs(cfg)?;
     let events = match log {
@@ -365,7 +396,7 @@ fn run_project(
         }
         None => 0,
     };
-    Ok(RunReport { metrics, steps, wall, lights: driven.lights.len(), pushed, checked, digest, events })
+    Ok(RunReport { metrics, steps, wall, cpu, lights: driven.lights.len(), pushed, checked, digest, events })
 }
 
 /// FNV-1a over `bytes`, continuing from `hash`.
@@ -373,15 +404,23 @@ fn fnv1a(hash: u64, bytes: &[u8]) -> u64 {
     bytes.iter().fold(hash, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
 }
 
-/// Steps a project run to its end and closes TraCI: wall time, states pushed, states checked,
-/// the digest of the pushed states.
+/// What the stepping of a project run did.
+struct Stepped {
+    wall: Duration,
+    cpu: Duration,
+    pushed: u64,
+    checked: u64,
+    digest: u64,
+}
+
+/// Steps a project run to its end and closes TraCI.
 fn step_project(
     process: &mut SumoProcess,
     cfg: &RunConfig,
     driven: &mut Driven,
     steps: u64,
     bar: &indicatif::ProgressBar,
-) -> Result<(Duration, u64, u64, u64), SumoError> {
+) -> Result<Stepped, SumoError> {
     let mut client = process.connect()?;
     let gets = LoopGets::new(&driven.loop_ids, &driven.reads)?;
     let mut queues = Vec::with_capacity(driven.feeds.len());
@@ -391,7 +430,7 @@ fn step_project(
     let mut readings: Vec<LampReading> = Vec::new();
     let mut changed: Vec<usize> = Vec::with_capacity(driven.lights.len());
     let (mut pushed, mut checked, mut digest) = (0u64, 0u64, 0xcbf2_9ce4_8422_2325_u64);
-    let started = WallClock::now();
+    let clock = SteppingClock::start(process);
     for k in 0..steps {
         let now = Instant(u32::try_from(k).unwrap_or(u32::MAX));
         driven.pass_downstream(&mut queues);
@@ -424,9 +463,9 @@ fn step_project(
             bar.set_position(k);
         }
     }
-    let wall = started.elapsed();
+    let (wall, cpu) = clock.read(process);
     client.close()?;
-    Ok((wall, pushed, checked, digest))
+    Ok(Stepped { wall, cpu, pushed, checked, digest })
 }
 
 fn run_sumo_own(
@@ -437,21 +476,22 @@ fn run_sumo_own(
     bar: &indicatif::ProgressBar,
 ) -> Result<RunReport, SumoError> {
     let mut process = SumoProcess::start(sumo, &sumo_args(cfg, additional), &cfg.out.join("sumo.log"))?;
-    let wall = step_sumo_own(&mut process, cfg, steps, bar).map_err(|e| process.explain(e))?;
+    let (wall, cpu) = step_sumo_own(&mut process, cfg, steps, bar).map_err(|e| process.explain(e))?;
     process.wait()?;
     let metrics = read_outputs(cfg)?;
-    Ok(RunReport { metrics, steps, wall, lights: 0, pushed: 0, checked: 0, digest: 0, events: 0 })
+    Ok(RunReport { metrics, steps, wall, cpu, lights: 0, pushed: 0, checked: 0, digest: 0, events: 0 })
 }
 
-/// Steps a run of SUMO's own controllers a simulated minute per exchange, and closes TraCI.
+/// Steps a run of SUMO's own controllers a simulated minute per exchange, and closes TraCI:
+/// the wall-clock and CPU time of the stepping.
 fn step_sumo_own(
     process: &mut SumoProcess,
     cfg: &RunConfig,
     steps: u64,
     bar: &indicatif::ProgressBar,
-) -> Result<Duration, SumoError> {
+) -> Result<(Duration, Duration), SumoError> {
     let mut client = process.connect()?;
-    let started = WallClock::now();
+    let clock = SteppingClock::start(process);
     let chunk = (60_000 / u64::from(cfg.step_ms)).max(1);
     let mut k = 0;
     while k < steps {
@@ -461,9 +501,9 @@ fn step_sumo_own(
         client.step_to(target)?;
         bar.set_position(k);
     }
-    let wall = started.elapsed();
+    let times = clock.read(process);
     client.close()?;
-    Ok(wall)
+    Ok(times)
 }
 
 fn read_outputs(cfg: &RunConfig) -> Result<Metrics, SumoError> {

@@ -22,11 +22,12 @@
 //!   SUMO's own controllers (actuated, delay_based, sotl_*) need;
 //! - [`node_event_log`], [`run_event_log`]: each light's hi-resolution event log, kept by its
 //!   node, and the ATSPM CSV files of a run;
-//! - [`cosim`]: one run; [`outputs`], [`results`], [`figures`]: SUMO's outputs turned into the
+//! - [`cosim`]: one run, [`cpu_time`] its processes' CPU time for the benchmark; [`outputs`], [`results`], [`figures`]: SUMO's outputs turned into the
 //!   comparison's rows, tables and figures.
 
 pub mod controller_link;
 pub mod cosim;
+pub mod cpu_time;
 pub mod error;
 pub mod exit_layout;
 pub mod figures;

@@ -6,6 +6,7 @@ use anyhow::{Context, bail};
 use clap::{Parser, Subcommand};
 use sotl_sumo::controller_link::BusChoice;
 use sotl_sumo::cosim::{self, ControllerChoice, RunConfig};
+use sotl_sumo::cpu_time;
 use sotl_sumo::figures;
 use sotl_sumo::network::Network;
 use sotl_sumo::one_way_grid::OneWayGrid;
@@ -178,17 +179,6 @@ fn step_ms(step: &str) -> anyhow::Result<u32> {
     }
 }
 
-/// CPU seconds used so far by this process and its waited-for children (SUMO), from
-/// `/proc/self/stat` (0 where it cannot be read).
-fn cpu_seconds() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let after = stat.rsplit_once(')').map_or("", |(_, rest)| rest);
-    let fields: Vec<f64> = after.split_whitespace().map(|f| f.parse().unwrap_or(0.0)).collect();
-    // utime, stime, cutime, cstime: fields 14..=17 of stat(5), 12..=15 after the command name.
-    let ticks: f64 = fields.get(11..15).map_or(0.0, |f| f.iter().sum());
-    ticks / 100.0
-}
-
 fn network_name(net: &Path) -> String {
     let name = net.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     name.strip_suffix(".net.xml").unwrap_or(&name).to_owned()
@@ -306,23 +296,24 @@ fn main() -> anyhow::Result<()> {
         Command::Summary { .. } | Command::Figures { .. } => {}
         Command::Bench { window, controllers } => {
             println!(
-                "| network | controller | steps | steps per wall second of stepping | CPU s (both processes, whole run) |"
+                "| network | controller | steps | steps per wall second of stepping | steps per CPU second of stepping (both processes) | CPU s (both processes, whole run) |"
             );
-            println!("|---|---|---|---|---|");
+            println!("|---|---|---|---|---|---|");
             for c in &controllers {
                 let c = ControllerChoice::parse(c)?;
                 let out = window.out.join(cosim::file_safe(&c.name()));
                 let mut cfg = config(&window, c, 1, out)?;
                 cfg.progress = false;
-                let before = cpu_seconds();
+                let before = cpu_time::of_process(None, true);
                 let report = cosim::run(&sumo, &cfg)?;
-                let cpu = cpu_seconds() - before;
+                let cpu = cpu_time::of_process(None, true).saturating_sub(before).as_secs_f64();
                 println!(
-                    "| {} | {} | {} | {:.0} | {cpu:.2} |",
+                    "| {} | {} | {} | {:.0} | {:.0} | {cpu:.2} |",
                     network_name(&window.net),
                     c.name(),
                     report.steps,
-                    report.steps_per_second()
+                    report.steps_per_second(),
+                    report.steps_per_cpu_second()
                 );
             }
         }

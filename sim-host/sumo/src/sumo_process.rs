@@ -90,6 +90,12 @@ impl SumoProcess {
         }
     }
 
+    /// CPU time SUMO has used so far (zero where `/proc` cannot be read).
+    #[must_use]
+    pub fn cpu(&self) -> Duration {
+        self.child.as_ref().map_or(Duration::ZERO, |c| crate::cpu_time::of_process(Some(c.id()), false))
+    }
+
     /// Waits for SUMO to exit after a TraCI close; kills it after a minute.
     ///
     /// # Errors
