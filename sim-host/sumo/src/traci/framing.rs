@@ -72,8 +72,16 @@ impl Request {
     /// # Errors
     /// [`TraciError::TooLarge`] past `i32::MAX` bytes.
     pub fn write_to(&self, out: &mut Vec<u8>) -> Result<(), TraciError> {
-        let len = i32::try_from(self.body.len() + 4).map_err(|_| TraciError::TooLarge(self.body.len()))?;
         out.clear();
+        self.append_to(out)
+    }
+
+    /// Appends the whole message, its length in front, to `out` (messages sent in one write).
+    ///
+    /// # Errors
+    /// [`TraciError::TooLarge`] past `i32::MAX` bytes.
+    pub fn append_to(&self, out: &mut Vec<u8>) -> Result<(), TraciError> {
+        let len = i32::try_from(self.body.len() + 4).map_err(|_| TraciError::TooLarge(self.body.len()))?;
         out.extend_from_slice(&len.to_be_bytes());
         out.extend_from_slice(&self.body);
         Ok(())

@@ -43,6 +43,12 @@ impl<'a> Reader<'a> {
         Ok(slice)
     }
 
+    /// True when the bytes left start with `bytes` (nothing is read).
+    #[must_use]
+    pub fn starts_with(&self, bytes: &[u8]) -> bool {
+        self.bytes.get(self.pos..).is_some_and(|rest| rest.starts_with(bytes))
+    }
+
     fn array<const N: usize>(&mut self, what: &'static str) -> Result<[u8; N], TraciError> {
         let mut out = [0; N];
         out.copy_from_slice(self.take(N, what)?);
@@ -120,6 +126,16 @@ mod tests {
     fn a_negative_length_is_refused() {
         let mut r = Reader::new(&[0xff, 0xff, 0xff, 0xfe]);
         assert!(matches!(r.count("links"), Err(TraciError::NegativeLength { value: -2, .. })));
+    }
+
+    #[test]
+    fn a_prefix_is_compared_without_reading_it() {
+        let mut r = Reader::new(&[1, 2, 3]);
+        assert_eq!(r.u8("first").ok(), Some(1));
+        assert!(r.starts_with(&[2, 3]));
+        assert!(!r.starts_with(&[2, 3, 4]), "longer than what is left");
+        assert!(!r.starts_with(&[3]));
+        assert_eq!(r.position(), 1);
     }
 
     #[test]

@@ -55,6 +55,31 @@ impl LoopRead {
             LoopRead::Standing => types::DOUBLE,
         }
     }
+
+    /// The bytes of that value.
+    const fn value_len(self) -> usize {
+        match self {
+            LoopRead::Presence => 4,
+            LoopRead::Standing => 8,
+        }
+    }
+
+    /// The bit of a value of this reading's variable.
+    fn bit(self, value: &mut Reader<'_>) -> Result<bool, TraciError> {
+        match self {
+            LoopRead::Presence => {
+                let vehicles = value.i32("loop vehicle number")?;
+                if vehicles < 0 {
+                    return Err(TraciError::NegativeLength { what: "loop vehicle number", value: vehicles });
+                }
+                Ok(vehicles > 0)
+            }
+            LoopRead::Standing => {
+                let speed = value.f64("loop mean speed")?;
+                Ok((0.0..STANDING_SPEED).contains(&speed))
+            }
+        }
+    }
 }
 
 /// The gets of every loop's one variable, encoded once as the message sent after each step's.
@@ -63,6 +88,11 @@ pub struct LoopGets {
     gets: Request,
     ids: Vec<String>,
     reads: Vec<LoopRead>,
+    /// Every loop's expected answer up to its value (the get's status, then the response
+    /// command's header, variable, id and type), one after the other; `answer_ends[k]` ends
+    /// the `k`-th.
+    answers: Vec<u8>,
+    answer_ends: Vec<usize>,
 }
 
 impl LoopGets {
@@ -79,13 +109,23 @@ impl LoopGets {
             });
         }
         let (mut gets, mut content) = (Request::new(), Vec::new());
+        let (mut answers, mut answer_ends) = (Vec::new(), Vec::with_capacity(ids.len()));
         for (id, read) in ids.iter().zip(reads) {
             content.clear();
             content.push(read.variable());
             emit_string(id, &mut content)?;
             gets.push(CMD_GET, &content)?;
+            expected_answer(id, *read, &mut answers)?;
+            answer_ends.push(answers.len());
         }
-        Ok(LoopGets { gets, ids: ids.to_vec(), reads: reads.to_vec() })
+        Ok(LoopGets { gets, ids: ids.to_vec(), reads: reads.to_vec(), answers, answer_ends })
+    }
+
+    /// The `k`-th loop's expected answer up to its value.
+    fn answer(&self, k: usize) -> &[u8] {
+        let start = k.checked_sub(1).and_then(|j| self.answer_ends.get(j)).copied().unwrap_or(0);
+        let end = self.answer_ends.get(k).copied().unwrap_or(start);
+        self.answers.get(start..end).unwrap_or_default()
     }
 
     /// The loops, in the order their bits are read.
@@ -99,6 +139,28 @@ impl LoopGets {
     pub fn request(&self) -> &Request {
         &self.gets
     }
+}
+
+/// Appends SUMO's answer to the get of `read`'s variable of loop `id`, up to the value: the
+/// status (0, no message), then the response command's length (one byte, or 0 and four when
+/// longer than 255 bytes), id, variable, loop id and value type.
+fn expected_answer(id: &str, read: LoopRead, out: &mut Vec<u8>) -> Result<(), TraciError> {
+    out.extend_from_slice(&[7, CMD_GET, 0, 0, 0, 0, 0]);
+    let mut content = vec![read.variable()];
+    emit_string(id, &mut content)?;
+    content.push(read.value_type());
+    let len = content.len() + read.value_len() + 2;
+    match u8::try_from(len) {
+        Ok(short) => out.push(short),
+        Err(_) => {
+            let long = i32::try_from(len + 4).map_err(|_| TraciError::TooLarge(len))?;
+            out.push(0);
+            out.extend_from_slice(&long.to_be_bytes());
+        }
+    }
+    out.push(CMD_GET.wrapping_add(0x10));
+    out.extend_from_slice(&content);
+    Ok(())
 }
 
 /// Queues set red-yellow-green state `state` of light `light`, building its content in
@@ -155,13 +217,20 @@ pub fn read_loop_bits(r: &mut Reader<'_>, gets: &LoopGets, presence: &mut [bool]
             detail: format!("{} bits for {} loops", presence.len(), gets.ids.len()),
         });
     }
-    for ((id, cell), read) in gets.ids.iter().zip(presence.iter_mut()).zip(&gets.reads) {
-        *cell = read_loop_bit(r, id, *read)?;
+    for (k, ((id, cell), read)) in gets.ids.iter().zip(presence.iter_mut()).zip(&gets.reads).enumerate() {
+        let expected = gets.answer(k);
+        *cell = if r.starts_with(expected) {
+            r.take(expected.len(), "loop get answer")?;
+            read.bit(&mut Reader::new(r.take(read.value_len(), "loop value")?))?
+        } else {
+            read_loop_bit(r, id, *read)?
+        };
     }
     Ok(())
 }
 
-/// Reads the status and the answer of one loop's get: its bit.
+/// Reads the status and the answer of one loop's get field by field: its bit, or the error
+/// naming what differs from the answer expected.
 fn read_loop_bit(r: &mut Reader<'_>, id: &str, read: LoopRead) -> Result<bool, TraciError> {
     read_status(r, CMD_GET)?;
     let mut cmd = read_command(r)?;
@@ -187,19 +256,7 @@ fn read_loop_bit(r: &mut Reader<'_>, id: &str, read: LoopRead) -> Result<bool, T
             ),
         });
     }
-    let bit = match read {
-        LoopRead::Presence => {
-            let vehicles = cmd.content.i32("loop vehicle number")?;
-            if vehicles < 0 {
-                return Err(TraciError::NegativeLength { what: "loop vehicle number", value: vehicles });
-            }
-            vehicles > 0
-        }
-        LoopRead::Standing => {
-            let speed = cmd.content.f64("loop mean speed")?;
-            (0.0..STANDING_SPEED).contains(&speed)
-        }
-    };
+    let bit = read.bit(&mut cmd.content)?;
     if cmd.content.remaining() != 0 {
         return Err(TraciError::LengthMismatch {
             what: "loop get answer",
@@ -305,6 +362,32 @@ mod tests {
         let read = read_loop_bits(&mut Reader::new(&bytes), &gets, &mut presence);
         assert!(read.is_ok(), "{read:?}");
         assert_eq!(presence, [true, false]);
+    }
+
+    #[test]
+    fn the_expected_answer_is_what_sumo_sends_up_to_the_value() {
+        let gets = gets(&["a", "exit"], &[LoopRead::Presence, LoopRead::Standing]);
+        let sent = vehicles("a", 3);
+        assert_eq!(gets.answer(0), &sent[..sent.len() - 4]);
+        let sent = speed("exit", 2.0);
+        assert_eq!(gets.answer(1), &sent[..sent.len() - 8]);
+        assert!(gets.answer(2).is_empty());
+    }
+
+    #[test]
+    fn an_answer_in_another_valid_form_is_read_field_by_field() {
+        let gets = gets(&["a", "b"], &[LoopRead::Presence; 2]);
+        // A status with a message, and a response in the long length form.
+        let mut first = vec![9, CMD_GET, 0, 0, 0, 0, 2, b'o', b'k'];
+        first.extend_from_slice(&vehicles("a", 1)[7..]);
+        let short = vehicles("b", 1);
+        let mut second = short[..7].to_vec();
+        second.extend_from_slice(&[0, 0, 0, 0, short[7] + 4]);
+        second.extend_from_slice(&short[8..]);
+        let mut bits = [false; 2];
+        let read = read_loop_bits(&mut Reader::new(&reply(&[first, second])), &gets, &mut bits);
+        assert!(read.is_ok(), "{read:?}");
+        assert_eq!(bits, [true, true]);
     }
 
     #[test]

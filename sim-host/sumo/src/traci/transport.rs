@@ -18,7 +18,6 @@ pub struct Transport {
     /// The messages being sent and the last replies, reused from exchange to exchange.
     message: Vec<u8>,
     reply: Vec<u8>,
-    second_message: Vec<u8>,
     second_reply: Vec<u8>,
 }
 
@@ -38,7 +37,6 @@ impl Transport {
                         stream,
                         message: Vec::new(),
                         reply: Vec::new(),
-                        second_message: Vec::new(),
                         second_reply: Vec::new(),
                     });
                 }
@@ -56,8 +54,8 @@ impl Transport {
     pub fn exchange(&mut self, req: &Request) -> Result<&[u8], TraciError> {
         req.write_to(&mut self.message)?;
         self.stream.write_all(&self.message)?;
-        read_reply(&mut self.stream, &mut self.reply)?;
-        message_body(&self.reply)
+        let n = read_reply(&mut self.stream, &mut self.reply)?;
+        message_body(self.reply.get(..n).unwrap_or_default())
     }
 
     /// Sends `first` and `second` in one write and returns both replies' bodies: SUMO reads
@@ -68,27 +66,33 @@ impl Transport {
     /// As [`exchange`](Self::exchange).
     pub fn exchange_two(&mut self, first: &Request, second: &Request) -> Result<(&[u8], &[u8]), TraciError> {
         first.write_to(&mut self.message)?;
-        second.write_to(&mut self.second_message)?;
-        self.message.extend_from_slice(&self.second_message);
+        second.append_to(&mut self.message)?;
         self.stream.write_all(&self.message)?;
-        read_reply(&mut self.stream, &mut self.reply)?;
-        read_reply(&mut self.stream, &mut self.second_reply)?;
-        Ok((message_body(&self.reply)?, message_body(&self.second_reply)?))
+        let n = read_reply(&mut self.stream, &mut self.reply)?;
+        let m = read_reply(&mut self.stream, &mut self.second_reply)?;
+        Ok((
+            message_body(self.reply.get(..n).unwrap_or_default())?,
+            message_body(self.second_reply.get(..m).unwrap_or_default())?,
+        ))
     }
 }
 
-/// Reads one whole reply message, its length prefix included, into `reply` (grown once to the
-/// largest reply and reused).
-fn read_reply(stream: &mut TcpStream, reply: &mut Vec<u8>) -> Result<(), TraciError> {
+/// Reads one whole reply message, its length prefix included, into the start of `reply`, and
+/// returns its length. `reply` grows to the largest reply and is reused as it is (bytes past
+/// the reply are left from earlier ones, never zeroed again).
+fn read_reply(stream: &mut TcpStream, reply: &mut Vec<u8>) -> Result<usize, TraciError> {
     let mut len = [0u8; 4];
     stream.read_exact(&mut len)?;
     let declared = i32::from_be_bytes(len);
     let total = usize::try_from(declared).ok().filter(|n| (4..=MAX_REPLY).contains(n)).ok_or_else(|| {
         TraciError::LengthMismatch { what: "reply message", declared: declared.max(0) as usize, actual: 4 }
     })?;
-    reply.clear();
-    reply.extend_from_slice(&len);
-    reply.resize(total, 0);
-    stream.read_exact(reply.get_mut(4..).unwrap_or_default())?;
-    Ok(())
+    if reply.len() < total {
+        reply.resize(total, 0);
+    }
+    if let Some(prefix) = reply.get_mut(..4) {
+        prefix.copy_from_slice(&len);
+    }
+    stream.read_exact(reply.get_mut(4..total).unwrap_or_default())?;
+    Ok(total)
 }
