@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Benchmark (run by hand; not a timed test): simulation steps per second with every light
-# driven by the project's sotl-platoon over TraCI (direct and over the virtual CAN bus), max-pressure
-# (with its exit loops) and the fixed-time marching (which subscribes no loop) directly, against
-# SUMO running its own static and actuated programs (stepped a simulated minute per TraCI
-# exchange), on RESCO's grid4x4 and on its largest network, ingolstadt21 (21 lights), seed 1.
-# Two figures per run: steps per wall-clock second of the stepping, and CPU seconds of the whole
-# run (both processes, start-up and output included), which a loaded machine disturbs less.
+# driven by the project's sotl-platoon over TraCI (direct and over the virtual CAN bus), and
+# sotl-2012 and max-pressure (with their exit loops), actuated and the fixed-time marching
+# (which reads no loop) directly, against SUMO running its own static and actuated programs
+# (stepped a simulated minute per TraCI exchange), on RESCO's grid4x4 and on its largest
+# network, ingolstadt21 (21 lights), seed 1. Three figures per run: steps per wall-clock second
+# of the stepping, steps per CPU second of the stepping (SUMO's and sotl-sumo's CPU together),
+# and CPU seconds of the whole run (both processes, start-ups and outputs included); the CPU
+# figures move less with the machine's load.
 #
 #   sim-host/sumo/bench.sh [OUT] [STEPS]
 set -euo pipefail
@@ -22,7 +24,7 @@ for spec in grid4x4:grid4x4_1:0 ingolstadt21:ingolstadt21:57600; do
     IFS=: read -r net routes begin <<<"$spec"
     for bus in direct virtual; do
         controllers=sotl-platoon
-        [ "$bus" = direct ] && controllers=sotl-platoon,max-pressure,marching,sumo:static,sumo:actuated
+        [ "$bus" = direct ] && controllers=sotl-platoon,sotl-2012,max-pressure,actuated,marching,sumo:static,sumo:actuated
         "$bin" --python "$PY" bench --net "$resco/$net/$net.net.xml" --routes "$resco/$net/$routes.rou.xml" \
             --begin "$begin" --end $((begin + steps)) --bus "$bus" --controllers "$controllers" --out "$out/$net-$bus" \
             | sed "s/| sotl-platoon |/| sotl-platoon ($bus) |/"
