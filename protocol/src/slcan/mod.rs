@@ -50,9 +50,19 @@ impl Line {
         }
     }
 
+    /// Appends the low `digits` hex digits of `value`, most significant first.
     fn push_hex(&mut self, value: u32, digits: u32) {
         for i in (0..digits).rev() {
-            self.push(HEX.get(((value >> (4 * i)) & 0xF) as usize).copied().unwrap_or(b'0'));
+            self.push(hex_digit(value >> (4 * i)));
+        }
+    }
+
+    /// Appends a byte's two hex digits.
+    fn push_byte(&mut self, b: u8) {
+        let at = usize::from(self.len);
+        if let Some([high, low]) = self.bytes.get_mut(at..at + 2) {
+            (*high, *low) = (hex_digit(u32::from(b >> 4)), hex_digit(u32::from(b)));
+            self.len += 2;
         }
     }
 
@@ -70,6 +80,11 @@ impl AsRef<[u8]> for Line {
 }
 
 const HEX: &[u8; 16] = b"0123456789ABCDEF";
+
+/// The upper-case hex digit of `value`'s low four bits.
+fn hex_digit(value: u32) -> u8 {
+    HEX.get((value & 0xF) as usize).copied().unwrap_or(b'0')
+}
 
 /// SLCAN bit rates (`S0`..`S8`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -218,7 +233,7 @@ fn encode_with(frame: &impl Frame, timestamp: Option<u16>) -> Line {
         let data = frame.data().get(..frame.data().len().min(8)).unwrap_or(&[]);
         line.push_hex(data.len() as u32, 1);
         for &b in data {
-            line.push_hex(u32::from(b), 2);
+            line.push_byte(b);
         }
     }
     if let Some(ts) = timestamp {
