@@ -29,13 +29,17 @@ impl GroupSet {
     /// The set with `group` added; a group at or beyond [`GroupSet::CAPACITY`] is `None`.
     #[must_use]
     pub const fn with(self, group: GroupId) -> Option<GroupSet> {
-        if group.index() < GroupSet::CAPACITY { Some(GroupSet(self.0 | 1 << group.0)) } else { None }
+        if group.index() < GroupSet::CAPACITY { Some(GroupSet(self.0 | bit(group.0))) } else { None }
     }
 
     /// True when `group` is in the set.
     #[must_use]
     pub const fn contains(self, group: GroupId) -> bool {
-        group.index() < GroupSet::CAPACITY && self.0 & (1 << group.0) != 0
+        if group.0 < 32 {
+            (self.0 as u32) >> group.0 & 1 != 0
+        } else {
+            group.index() < GroupSet::CAPACITY && ((self.0 >> 32) as u32) >> (group.0 - 32) & 1 != 0
+        }
     }
 
     /// True when the set holds no group.
@@ -57,6 +61,13 @@ impl GroupSet {
     }
 }
 
+/// Bit `i` (below 64) as a mask, shifted within the 32-bit word that holds it: a 64-bit shift
+/// by a variable amount costs a branchy sequence on a 32-bit core, a 32-bit one a single
+/// instruction.
+const fn bit(i: u8) -> u64 {
+    if i < 32 { (1u32 << i) as u64 } else { ((1u32 << (i & 31)) as u64) << 32 }
+}
+
 /// The groups of a [`GroupSet`], lowest index first: [`GroupSet::iter`].
 #[derive(Clone, Copy, Debug)]
 pub struct Groups(u64);
@@ -68,10 +79,12 @@ impl Iterator for Groups {
         if self.0 == 0 {
             return None;
         }
-        // At most 63: the set is not empty.
-        let lowest = self.0.trailing_zeros() as u8;
+        // At most 63: the set is not empty. The low word first, as a 32-bit core counts it.
+        let low = self.0 as u32;
+        let lowest =
+            if low != 0 { low.trailing_zeros() } else { 32 + ((self.0 >> 32) as u32).trailing_zeros() };
         self.0 &= self.0 - 1;
-        Some(GroupId(lowest))
+        Some(GroupId(lowest as u8))
     }
 
     fn size_hint(&self) -> (usize, Option<usize>) {
