@@ -21,6 +21,10 @@ impl FaultIntegrator {
         if fault {
             self.fault_ticks = self.fault_ticks.saturating_add(1);
             self.clear_run = 0;
+        } else if self.fault_ticks == 0 {
+            // Nothing to forget: the clear run only counts while fault ticks stand (a fault
+            // restarts it), so a clean channel costs a compare per tick.
+            return false;
         } else {
             self.clear_run = self.clear_run.saturating_add(1);
             if self.clear_run >= at_least_one(timing.forget.get()) {

@@ -186,6 +186,12 @@ impl<const G: usize> MonitorProgram<G> {
         true
     }
 
+    /// The groups that may light red and yellow together.
+    #[must_use]
+    pub const fn red_yellow(&self) -> GroupSet {
+        self.red_yellow
+    }
+
     /// True when `group` may light red and yellow together.
     #[must_use]
     pub const fn allows_red_yellow(&self, group: GroupId) -> bool {

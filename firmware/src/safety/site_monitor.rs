@@ -255,12 +255,18 @@ impl<const G: usize> SiteMonitor<G> {
     fn check(&mut self, readings: &[LampReading]) -> Option<SiteMonitorFault> {
         let n = usize::from(self.program.groups()).min(G);
         let reading = |g: usize| readings.get(g).copied().unwrap_or_default();
-        // Bit `g`: channel `g` lets traffic in on this tick (a missing reading is dark).
-        let mut letting_in = 0u64;
-        for (g, r) in readings.iter().take(n).enumerate() {
+        // Bit `g`: channel `g` lets traffic in, and shows green, on this tick (a missing
+        // reading is dark). One pass, the bit shifted along (a 64-bit shift by a variable
+        // amount is a branchy sequence on a 32-bit core).
+        let (mut letting_in, mut green_bits, mut bit) = (0u64, 0u64, 1u64);
+        for r in readings.iter().take(n) {
             if lets_traffic_in(*r) {
-                letting_in |= 1u64.checked_shl(u32::try_from(g).unwrap_or(u32::MAX)).unwrap_or(0);
+                letting_in |= bit;
             }
+            if r.green {
+                green_bits |= bit;
+            }
+            bit <<= 1;
         }
         let letting_in = GroupSet::from_bits(letting_in);
         let conflicting = self.conflicting_pair(letting_in);
@@ -269,8 +275,14 @@ impl<const G: usize> SiteMonitor<G> {
         {
             return Some(SiteMonitorFault::Conflict { a, b });
         }
-        for g in 0..n {
-            if let Some(fault) = self.observe_channel(g, reading(g)) {
+        let timing = self.timing;
+        // Bit 0 is channel `g`'s as it goes.
+        let mut red_yellow = self.program.red_yellow().bits();
+        for (g, track) in self.channels.iter_mut().enumerate().take(n) {
+            let id = group(g);
+            let channel = Channel::of(reading(g), red_yellow & 1 == 1);
+            red_yellow >>= 1;
+            if let Some(fault) = observe_channel(track, id, channel, self.program.min_yellow(id), timing) {
                 return Some(fault);
             }
         }
@@ -289,12 +301,7 @@ impl<const G: usize> SiteMonitor<G> {
         // One pass: judge each entry's clearance once it has lasted the trip time, then count
         // this tick into the channel (bit 0 of the shifted masks is channel `to`'s).
         let mut fault = None;
-        let (mut now_in_bits, mut green_bits) = (letting_in.bits(), 0u64);
-        for (g, r) in readings.iter().take(n).enumerate() {
-            if r.green {
-                green_bits |= 1u64.checked_shl(u32::try_from(g).unwrap_or(u32::MAX)).unwrap_or(0);
-            }
-        }
+        let mut now_in_bits = letting_in.bits();
         let trip = self.timing.trip.get();
         for (to, track) in self.channels.iter_mut().enumerate().take(n) {
             let (now_in, green) = (now_in_bits & 1 == 1, green_bits & 1 == 1);
@@ -336,65 +343,6 @@ impl<const G: usize> SiteMonitor<G> {
             }
         }
         None
-    }
-
-    /// Red fail, multiple indications and short yellow of channel `g`.
-    fn observe_channel(&mut self, g: usize, reading: LampReading) -> Option<SiteMonitorFault> {
-        let id = group(g);
-        let channel = Channel::of(reading, self.program.allows_red_yellow(id));
-        let min_yellow = self.program.min_yellow(id);
-        let timing = self.timing;
-        let track = self.channels.get_mut(g)?;
-        if track.dark.observe(channel == Channel::Dark, timing) {
-            return Some(SiteMonitorFault::RedFail { group: id });
-        }
-        if track.multiple.observe(channel == Channel::Multiple, timing) {
-            return Some(SiteMonitorFault::MultipleIndications { group: id });
-        }
-        if matches!(channel, Channel::Dark | Channel::Multiple) {
-            return None;
-        }
-        // A go shorter than the trip time that falls back to red is a transient, left to the
-        // conflict rule (which adds transients up); in the paper profile no go is that short.
-        let transient = track.go_whole && count(track.go_run) < timing.trip.get();
-        let fault = match (track.last, channel) {
-            _ if transient => None,
-            (Some(Channel::Green), Channel::Red) if min_yellow.get() > 0 => {
-                Some(SiteMonitorFault::ShortYellow { group: id, yellow: Ticks::ZERO, min: min_yellow })
-            }
-            (Some(Channel::Yellow), Channel::Red)
-                if track.yellow_whole && count(track.yellow_run) < min_yellow.get() =>
-            {
-                Some(SiteMonitorFault::ShortYellow {
-                    group: id,
-                    yellow: Ticks(count(track.yellow_run)),
-                    min: min_yellow,
-                })
-            }
-            _ => None,
-        };
-        if matches!(channel, Channel::Green | Channel::Yellow) {
-            if !matches!(track.last, Some(Channel::Green | Channel::Yellow)) {
-                track.go_whole = track.last.is_some();
-                track.go_run = 0;
-            }
-            track.go_run = track.go_run.saturating_add(1);
-        } else {
-            track.go_run = 0;
-            track.go_whole = false;
-        }
-        if channel == Channel::Yellow {
-            if track.last != Some(Channel::Yellow) {
-                track.yellow_whole = track.last.is_some();
-                track.yellow_run = 0;
-            }
-            track.yellow_run = track.yellow_run.saturating_add(1);
-        } else {
-            track.yellow_run = 0;
-            track.yellow_whole = false;
-        }
-        track.last = Some(channel);
-        fault
     }
 
     /// Group `to` starting to let traffic in (this tick) before a conflicting group's clearance
@@ -443,6 +391,67 @@ impl<const G: usize> SiteMonitor<G> {
         self.started = false;
         self.tripped = None;
     }
+}
+
+/// Red fail, multiple indications and short yellow of channel `id`, tracked by `track`, showing
+/// `channel` on this tick.
+fn observe_channel(
+    track: &mut ChannelTrack,
+    id: GroupId,
+    channel: Channel,
+    min_yellow: Ticks,
+    timing: MonitorTiming,
+) -> Option<SiteMonitorFault> {
+    if track.dark.observe(channel == Channel::Dark, timing) {
+        return Some(SiteMonitorFault::RedFail { group: id });
+    }
+    if track.multiple.observe(channel == Channel::Multiple, timing) {
+        return Some(SiteMonitorFault::MultipleIndications { group: id });
+    }
+    if matches!(channel, Channel::Dark | Channel::Multiple) {
+        return None;
+    }
+    // A go shorter than the trip time that falls back to red is a transient, left to the
+    // conflict rule (which adds transients up); in the paper profile no go is that short.
+    let transient = track.go_whole && count(track.go_run) < timing.trip.get();
+    let fault = match (track.last, channel) {
+        _ if transient => None,
+        (Some(Channel::Green), Channel::Red) if min_yellow.get() > 0 => {
+            Some(SiteMonitorFault::ShortYellow { group: id, yellow: Ticks::ZERO, min: min_yellow })
+        }
+        (Some(Channel::Yellow), Channel::Red)
+            if track.yellow_whole && count(track.yellow_run) < min_yellow.get() =>
+        {
+            Some(SiteMonitorFault::ShortYellow {
+                group: id,
+                yellow: Ticks(count(track.yellow_run)),
+                min: min_yellow,
+            })
+        }
+        _ => None,
+    };
+    if matches!(channel, Channel::Green | Channel::Yellow) {
+        if !matches!(track.last, Some(Channel::Green | Channel::Yellow)) {
+            track.go_whole = track.last.is_some();
+            track.go_run = 0;
+        }
+        track.go_run = track.go_run.saturating_add(1);
+    } else {
+        track.go_run = 0;
+        track.go_whole = false;
+    }
+    if channel == Channel::Yellow {
+        if track.last != Some(Channel::Yellow) {
+            track.yellow_whole = track.last.is_some();
+            track.yellow_run = 0;
+        }
+        track.yellow_run = track.yellow_run.saturating_add(1);
+    } else {
+        track.yellow_run = 0;
+        track.yellow_whole = false;
+    }
+    track.last = Some(channel);
+    fault
 }
 
 #[cfg(feature = "defmt")]

@@ -50,22 +50,6 @@ impl Line {
         }
     }
 
-    /// Appends the low `digits` hex digits of `value`, most significant first.
-    fn push_hex(&mut self, value: u32, digits: u32) {
-        for i in (0..digits).rev() {
-            self.push(hex_digit(value >> (4 * i)));
-        }
-    }
-
-    /// Appends a byte's two hex digits.
-    fn push_byte(&mut self, b: u8) {
-        let at = usize::from(self.len);
-        if let Some([high, low]) = self.bytes.get_mut(at..at + 2) {
-            (*high, *low) = (hex_digit(u32::from(b >> 4)), hex_digit(u32::from(b)));
-            self.len += 2;
-        }
-    }
-
     /// The line's bytes, ending in CR (or a lone BEL for [`nack`]).
     #[must_use]
     pub fn as_bytes(&self) -> &[u8] {
@@ -215,32 +199,64 @@ pub fn encode_with_timestamp(frame: &impl Frame, timestamp: u16) -> Line {
 }
 
 fn encode_with(frame: &impl Frame, timestamp: Option<u16>) -> Line {
-    let mut line = Line::empty();
+    // Written through a local cursor and moved into the line at the end, so that the length
+    // stays in a register rather than going back to memory after every digit.
+    let mut out = Cursor { bytes: [0; MAX_LINE], len: 0 };
     let remote = frame.is_remote_frame();
     match frame.id() {
         Id::Standard(id) => {
-            line.push(if remote { b'r' } else { b't' });
-            line.push_hex(u32::from(id.as_raw()), 3);
+            out.push(if remote { b'r' } else { b't' });
+            out.push_hex(u32::from(id.as_raw()), 3);
         }
         Id::Extended(id) => {
-            line.push(if remote { b'R' } else { b'T' });
-            line.push_hex(id.as_raw(), 8);
+            out.push(if remote { b'R' } else { b'T' });
+            out.push_hex(id.as_raw(), 8);
         }
     }
     if remote {
-        line.push_hex(frame.dlc().min(8) as u32, 1);
+        out.push_hex(frame.dlc().min(8) as u32, 1);
     } else {
         let data = frame.data().get(..frame.data().len().min(8)).unwrap_or(&[]);
-        line.push_hex(data.len() as u32, 1);
+        out.push_hex(data.len() as u32, 1);
         for &b in data {
-            line.push_byte(b);
+            out.push_byte(b);
         }
     }
     if let Some(ts) = timestamp {
-        line.push_hex(u32::from(ts), 4);
+        out.push_hex(u32::from(ts), 4);
     }
-    line.push(CR);
-    line
+    out.push(CR);
+    Line { bytes: out.bytes, len: u8::try_from(out.len).unwrap_or(0) }
+}
+
+/// A line being written: its bytes and the count written so far.
+struct Cursor {
+    bytes: [u8; MAX_LINE],
+    len: usize,
+}
+
+impl Cursor {
+    fn push(&mut self, b: u8) {
+        if let Some(slot) = self.bytes.get_mut(self.len) {
+            *slot = b;
+            self.len += 1;
+        }
+    }
+
+    /// Appends the low `digits` hex digits of `value`, most significant first.
+    fn push_hex(&mut self, value: u32, digits: u32) {
+        for i in (0..digits).rev() {
+            self.push(hex_digit(value >> (4 * i)));
+        }
+    }
+
+    /// Appends a byte's two hex digits.
+    fn push_byte(&mut self, b: u8) {
+        if let Some([high, low]) = self.bytes.get_mut(self.len..self.len + 2) {
+            (*high, *low) = (hex_digit(u32::from(b >> 4)), hex_digit(u32::from(b)));
+            self.len += 2;
+        }
+    }
 }
 
 mod decoder;
