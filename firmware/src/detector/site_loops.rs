@@ -145,6 +145,14 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
     /// one over the detectors for the standing queues, one over the groups; the zone counts
     /// are written into the demand in place.
     pub fn sample(&mut self, presence: u64, fault: u64, card_fault: bool) -> SiteDemand<G> {
+        let mut demand = SiteDemand::<G>::NONE;
+        self.sample_into(presence, fault, card_fault, &mut demand);
+        demand
+    }
+
+    /// [`sample`](Self::sample) written into `demand` in place (whatever it held is replaced),
+    /// for a caller that keeps one demand across ticks rather than copying one out per tick.
+    pub fn sample_into(&mut self, presence: u64, fault: u64, card_fault: bool, demand: &mut SiteDemand<G>) {
         // Bit `k` for each detector read (at most 64).
         let read = u64::MAX.checked_shr(64 - u32::try_from(self.inputs.len()).unwrap_or(64)).unwrap_or(0);
         let present = presence & read;
@@ -154,7 +162,7 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
                 failed |= input.group_bit.bits();
             }
         }
-        let mut demand = SiteDemand::<G>::NONE;
+        *demand = SiteDemand::<G>::NONE;
         let mut occupied = 0u64;
         let mut calls = 0u64;
         // Only a detector occupied now or on the last tick has anything to count; the others'
@@ -235,7 +243,6 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
         let failed = GroupSet::from_bits(failed);
         demand.calls = GroupSet::from_bits(calls | (failed.bits() & self.pedestrians.bits()));
         self.failed = failed;
-        demand
     }
 
     /// The groups whose detection failed on the last sample (on recall).

@@ -5,7 +5,7 @@
 //! step the same code on the same samples.
 
 use sotl_firmware::detector::SiteLoops;
-use sotl_firmware::phase_control::PhaseLamps;
+use sotl_firmware::phase_control::{PhaseLamps, SiteDemand};
 use sotl_firmware::safety::{MonitorProgram, SiteSupervisor};
 use sotl_firmware::site::Intersection;
 use sotl_firmware::{Instant, PhaseController};
@@ -19,6 +19,8 @@ use crate::rng::SplitMix64;
 pub struct SiteCore<const G: usize = 32, const P: usize = 16, const L: usize = 64> {
     supervisor: SiteSupervisor<G, P>,
     loops: SiteLoops<G, L>,
+    /// The demand of the last sample, written in place each tick.
+    demand: SiteDemand<G>,
 }
 
 impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
@@ -46,14 +48,14 @@ impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
         let supervisor =
             SiteSupervisor::new(controller, site, card, config.profile, config.startup, config.source)
                 .map_err(SiteNodeError::Supervisor)?;
-        Ok(SiteCore { supervisor, loops: SiteLoops::new(site, config.loops) })
+        Ok(SiteCore { supervisor, loops: SiteLoops::new(site, config.loops), demand: SiteDemand::NONE })
     }
 
     /// One control step at `now` on a sample: bit `k` of `presence` and `fault` for detector
     /// `k`, `card_fault` for the whole card (every group on recall).
     pub fn tick(&mut self, now: Instant, presence: u64, fault: u64, card_fault: bool) -> PhaseLamps<G> {
-        let demand = self.loops.sample(presence, fault, card_fault);
-        self.supervisor.step(now, &demand)
+        self.loops.sample_into(presence, fault, card_fault, &mut self.demand);
+        self.supervisor.step(now, &self.demand)
     }
 
     /// The supervisor.
