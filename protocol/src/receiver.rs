@@ -124,10 +124,8 @@ impl RxStats {
     pub fn record(&mut self, outcome: &Result<Received, RxError>) {
         let slot = match outcome {
             Ok(Received { freshness, .. }) => {
-                if let Freshness::InSequence { lost } = freshness {
-                    self.lost = self.lost.wrapping_add(u32::from(*lost));
-                }
-                &mut self.accepted
+                self.record_accepted(*freshness);
+                return;
             }
             Err(RxError::Decode(e)) => match e {
                 DecodeError::UnknownId { .. } | DecodeError::WrongFunction { .. } => &mut self.unknown_id,
@@ -140,6 +138,15 @@ impl RxStats {
             Err(RxError::Stale { .. }) => &mut self.stale,
         };
         *slot = slot.wrapping_add(1);
+    }
+
+    /// Counts one accepted frame of `freshness`, as [`record`](Self::record) does for an
+    /// `Ok`, for a receiver that has no [`Received`] to hand (no copy of the message made).
+    pub fn record_accepted(&mut self, freshness: Freshness) {
+        if let Freshness::InSequence { lost } = freshness {
+            self.lost = self.lost.wrapping_add(u32::from(lost));
+        }
+        self.accepted = self.accepted.wrapping_add(1);
     }
 
     /// Frames dropped as repeated or stale.

@@ -9,8 +9,7 @@ use embedded_can::Frame;
 use sotl_protocol::frames::site_detectors::{self, DETECTORS_PER_PAGE};
 use sotl_protocol::frames::sync;
 use sotl_protocol::{
-    E2eChecker, E2eConfig, Freshness, Message, NodeId, PageSet, Received, RxError, RxStats, SequenceError,
-    TickEcho,
+    E2eChecker, E2eConfig, Freshness, Message, NodeId, PageSet, RxError, RxStats, SequenceError, TickEcho,
 };
 
 /// A checked input meant for this node.
@@ -96,7 +95,7 @@ impl SiteRx {
                 return None;
             }
         }
-        self.stats.record(&Ok(Received { message, freshness: Freshness::Unprotected }));
+        self.stats.record_accepted(Freshness::Unprotected);
         match message {
             Message::Sync(s) => Some(SiteAccepted::Sync(s)),
             Message::SiteDetectors(d) => self.page(&d),
