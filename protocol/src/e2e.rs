@@ -13,7 +13,8 @@
 //! The data id is `0x1000 | id` (protocol revision 1 in the top nibble, then the 11-bit CAN id):
 //! it is never sent, but a frame built for another id, or by another protocol revision, fails
 //! the CRC. The CRC is CRC-8/AUTOSAR (polynomial 0x2F, init 0xFF, xor-out 0xFF, the CRC of E2E
-//! profile 2) from the `crc` crate; over our 64-bit codeword it detects every error of up to 3
+//! profile 2), table-driven (a 256-byte table in flash, one lookup per byte; the tests check it
+//! against the `crc` crate); over our 64-bit codeword it detects every error of up to 3
 //! bits (Hamming distance 4, checked exhaustively in the tests), where SAE J1850's 0x1D (profile
 //! 1) misses some 3-bit errors.
 //!
@@ -28,7 +29,38 @@ use crate::id::{Function, NodeId};
 /// The protocol revision, mixed into every data id.
 pub const PROTOCOL_REVISION: u16 = 1;
 
-const CRC8: crc::Crc<u8> = crc::Crc::<u8>::new(&crc::CRC_8_AUTOSAR);
+/// CRC-8/AUTOSAR as the `crc` crate's catalogue states it (polynomial 0x2F MSB first, initial
+/// value 0xFF, final xor 0xFF, no reflection).
+const CRC8_ALGORITHM: &crc::Algorithm<u8> = &crc::CRC_8_AUTOSAR;
+const CRC8_POLY: u8 = CRC8_ALGORITHM.poly;
+const CRC8_INIT: u8 = CRC8_ALGORITHM.init;
+const CRC8_XOR_OUT: u8 = CRC8_ALGORITHM.xorout;
+
+/// The CRC register after shifting byte `i` through it from 0: entry `i` of the table.
+const CRC8_TABLE: [u8; 256] = {
+    let mut table = [0u8; 256];
+    let mut i = 0;
+    while i < 256 {
+        let mut crc = i as u8;
+        let mut bit = 0;
+        while bit < 8 {
+            crc = if crc & 0x80 != 0 { (crc << 1) ^ CRC8_POLY } else { crc << 1 };
+            bit += 1;
+        }
+        table[i] = crc;
+        i += 1;
+    }
+    table
+};
+
+/// `crc` after the bytes of `data`, one table lookup per byte.
+fn crc8_update(mut crc: u8, data: &[u8]) -> u8 {
+    for &b in data {
+        // An index of a u8: always inside the 256 entries.
+        crc = CRC8_TABLE.get(usize::from(crc ^ b)).copied().unwrap_or(0);
+    }
+    crc
+}
 
 /// The E2E data id of a stream: `PROTOCOL_REVISION << 12 | id`.
 #[must_use]
@@ -40,10 +72,8 @@ pub fn data_id(id: StandardId) -> u16 {
 /// payload).
 #[must_use]
 pub fn crc8(data_id: u16, protected: &[u8]) -> u8 {
-    let mut digest = CRC8.digest();
-    digest.update(&data_id.to_le_bytes());
-    digest.update(protected);
-    digest.finalize()
+    let crc = crc8_update(CRC8_INIT, &data_id.to_le_bytes());
+    crc8_update(crc, protected) ^ CRC8_XOR_OUT
 }
 
 /// The 4-bit alive counter of a protected stream, `0..=15`, incremented (mod 16) by the sender
@@ -256,7 +286,26 @@ mod tests {
     #[test]
     fn the_crc8_has_the_autosar_check_value() {
         // The catalogue check value of CRC-8/AUTOSAR over "123456789".
-        assert_eq!(CRC8.checksum(b"123456789"), 0xDF);
+        assert!(!CRC8_ALGORITHM.refin && !CRC8_ALGORITHM.refout, "the table is MSB first");
+        assert_eq!(crc8_update(CRC8_INIT, b"123456789") ^ CRC8_XOR_OUT, 0xDF);
+        assert_eq!(CRC8_ALGORITHM.check, 0xDF);
+    }
+
+    #[test]
+    fn the_table_driven_crc8_matches_the_crc_crate_on_every_data_id_and_many_payloads() {
+        let reference = crc::Crc::<u8>::new(&crc::CRC_8_AUTOSAR);
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        for id in 0..=0x1FFFu16 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let payload = x.to_le_bytes();
+            let protected = &payload[..1 + usize::from(id % 7)];
+            let mut digest = reference.digest();
+            digest.update(&id.to_le_bytes());
+            digest.update(protected);
+            assert_eq!(crc8(id, protected), digest.finalize(), "data id {id:#x}");
+        }
     }
 
     #[test]
