@@ -272,7 +272,7 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
 
     /// [`handle_frame`](Self::handle_frame) for a frame [`Message::parse`] already decoded.
     pub fn handle_message(&mut self, now: Millis, message: Message) {
-        if let Some(accepted) = self.rx.message(message) {
+        if let Some(accepted) = self.rx.message(&message) {
             self.on_accepted(now, accepted);
         }
     }

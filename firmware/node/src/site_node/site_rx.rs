@@ -65,7 +65,7 @@ impl SiteRx {
     /// Decodes and checks `frame`.
     pub(super) fn frame(&mut self, frame: &impl Frame) -> Option<SiteAccepted> {
         match Message::parse(frame) {
-            Ok(message) => self.message(message),
+            Ok(message) => self.message(&message),
             Err(e) => {
                 self.stats.record(&Err(RxError::Decode(e)));
                 None
@@ -74,7 +74,7 @@ impl SiteRx {
     }
 
     /// Checks a decoded message: whom it is for, its stream's alive counter, its page.
-    pub(super) fn message(&mut self, message: Message) -> Option<SiteAccepted> {
+    pub(super) fn message(&mut self, message: &Message) -> Option<SiteAccepted> {
         let (checker, function, node) = match message {
             Message::Sync(_) => (&mut self.sync_rx, message.function(), message.node()),
             Message::SiteDetectors(d) if d.node == self.node && self.listens_to_detectors => {
@@ -97,8 +97,8 @@ impl SiteRx {
         }
         self.stats.record_accepted(Freshness::Unprotected);
         match message {
-            Message::Sync(s) => Some(SiteAccepted::Sync(s)),
-            Message::SiteDetectors(d) => self.page(&d),
+            Message::Sync(s) => Some(SiteAccepted::Sync(*s)),
+            Message::SiteDetectors(d) => self.page(d),
             _ => None,
         }
     }
