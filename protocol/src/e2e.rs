@@ -37,6 +37,8 @@ const CRC8_INIT: u8 = CRC8_ALGORITHM.init;
 const CRC8_XOR_OUT: u8 = CRC8_ALGORITHM.xorout;
 
 /// The CRC register after shifting byte `i` through it from 0: entry `i` of the table.
+// Evaluated at compile time: an index out of range fails the build, it never runs.
+#[allow(clippy::indexing_slicing)]
 const CRC8_TABLE: [u8; 256] = {
     let mut table = [0u8; 256];
     let mut i = 0;

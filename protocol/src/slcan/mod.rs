@@ -65,6 +65,20 @@ impl AsRef<[u8]> for Line {
 
 const HEX: &[u8; 16] = b"0123456789ABCDEF";
 
+/// Every byte's two upper-case hex digits, most significant first (512 bytes in flash: a data
+/// byte is one lookup rather than two shifts, masks and lookups).
+// Evaluated at compile time: an index out of range fails the build, it never runs.
+#[allow(clippy::indexing_slicing)]
+const HEX_PAIRS: [[u8; 2]; 256] = {
+    let mut pairs = [[0u8; 2]; 256];
+    let mut b = 0;
+    while b < 256 {
+        pairs[b] = [HEX[b >> 4], HEX[b & 0xF]];
+        b += 1;
+    }
+    pairs
+};
+
 /// The upper-case hex digit of `value`'s low four bits.
 fn hex_digit(value: u32) -> u8 {
     HEX.get((value & 0xF) as usize).copied().unwrap_or(b'0')
@@ -250,10 +264,12 @@ impl Cursor {
         }
     }
 
-    /// Appends a byte's two hex digits.
+    /// Appends a byte's two hex digits (one lookup in [`HEX_PAIRS`]).
     fn push_byte(&mut self, b: u8) {
-        if let Some([high, low]) = self.bytes.get_mut(self.len..self.len + 2) {
-            (*high, *low) = (hex_digit(u32::from(b >> 4)), hex_digit(u32::from(b)));
+        if let (Some(out), Some(pair)) =
+            (self.bytes.get_mut(self.len..self.len + 2), HEX_PAIRS.get(usize::from(b)))
+        {
+            out.copy_from_slice(pair);
             self.len += 2;
         }
     }
