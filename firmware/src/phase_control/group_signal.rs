@@ -79,6 +79,7 @@ impl GroupSignal {
 
     /// One tick on: a clearance ends into the stop indication after its time, a red-yellow into
     /// green after its time; everything else stays.
+    #[inline]
     pub const fn advance(&mut self, times: &GroupTimes) {
         let run = self.run.saturating_add(1);
         if !matches!(self.stage(), Stage::Go) {
