@@ -275,19 +275,9 @@ impl<const G: usize> SiteMonitor<G> {
         {
             return Some(SiteMonitorFault::Conflict { a, b });
         }
-        let timing = self.timing;
-        // Bit 0 is channel `g`'s as it goes.
-        let mut red_yellow = self.program.red_yellow().bits();
-        for (g, track) in self.channels.iter_mut().enumerate().take(n) {
-            let id = group(g);
-            let channel = Channel::of(reading(g), red_yellow & 1 == 1);
-            red_yellow >>= 1;
-            if let Some(fault) = observe_channel(track, id, channel, self.program.min_yellow(id), timing) {
-                return Some(fault);
-            }
-        }
         // A group starting to let traffic in: the clearance it started with, against every
-        // other group's ticks since green as they stood before this tick.
+        // other group's ticks since green as they stood before this tick (nothing below has
+        // counted this tick in yet).
         if self.started {
             for to in letting_in.iter() {
                 if self.channels.get(to.index()).is_some_and(|track| track.in_run == 0) {
@@ -298,26 +288,30 @@ impl<const G: usize> SiteMonitor<G> {
                 }
             }
         }
-        // One pass: judge each entry's clearance once it has lasted the trip time, then count
-        // this tick into the channel (bit 0 of the shifted masks is channel `to`'s).
+        // One pass over the channels (bit 0 of the shifted masks is channel `g`'s): red fail,
+        // multiple indications and short yellow, whose faults come before any short clearance;
+        // then each entry's clearance judged once it has lasted the trip time, and this tick
+        // counted into the channel.
+        let timing = self.timing;
+        let trip = timing.trip.get();
         let mut fault = None;
-        let mut now_in_bits = letting_in.bits();
-        let trip = self.timing.trip.get();
-        for (to, track) in self.channels.iter_mut().enumerate().take(n) {
+        let (mut red_yellow, mut now_in_bits) = (self.program.red_yellow().bits(), letting_in.bits());
+        let mut shown = readings.iter().copied();
+        for (g, track) in self.channels.iter_mut().enumerate().take(n) {
+            let id = group(g);
+            let channel = Channel::of(shown.next().unwrap_or_default(), red_yellow & 1 == 1);
             let (now_in, green) = (now_in_bits & 1 == 1, green_bits & 1 == 1);
-            (now_in_bits, green_bits) = (now_in_bits >> 1, green_bits >> 1);
+            (red_yellow, now_in_bits, green_bits) = (red_yellow >> 1, now_in_bits >> 1, green_bits >> 1);
+            if let Some(fault) = observe_channel(track, id, channel, self.program.min_yellow(id), timing) {
+                return Some(fault);
+            }
             if now_in {
                 if count(track.in_run).saturating_add(1) >= trip
                     && let Some((from, clearance)) = track.pending_clearance
                 {
-                    let min = self.program.min_clearance(from, group(to));
+                    let min = self.program.min_clearance(from, id);
                     let clearance = Ticks(count(clearance));
-                    fault = fault.or(Some(SiteMonitorFault::ShortClearance {
-                        from,
-                        to: group(to),
-                        clearance,
-                        min,
-                    }));
+                    fault = fault.or(Some(SiteMonitorFault::ShortClearance { from, to: id, clearance, min }));
                 }
                 track.in_run = track.in_run.saturating_add(1);
             } else {
