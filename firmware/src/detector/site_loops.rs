@@ -218,25 +218,30 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
             }
         }
         let clearance = self.config.zone_clearance.get();
-        // The groups' bits, shifted along with the groups (bit 0 is group `g`'s).
-        let (mut occupied_g, mut failed_g, mut pedestrian_g) = (occupied, failed, self.pedestrians.bits());
-        for ((zone, idle), counts) in
-            self.in_zone.iter_mut().zip(self.idle.iter_mut()).zip(demand.groups.iter_mut())
-        {
-            let (is_occupied, is_failed, is_pedestrian) =
-                (occupied_g & 1 == 1, failed_g & 1 == 1, pedestrian_g & 1 == 1);
-            (occupied_g, failed_g, pedestrian_g) = (occupied_g >> 1, failed_g >> 1, pedestrian_g >> 1);
-            *idle = if is_occupied { 0 } else { idle.saturating_add(1) };
-            if (clearance > 0 && *idle >= clearance) || is_failed {
-                *zone = 0;
-            }
-            if is_pedestrian {
-                // A pedestrian group's demand is its call alone.
-                *counts = ApproachDemand::NONE;
-            } else if is_failed {
-                *counts = self.config.recall;
-            } else {
-                counts.approaching = *zone;
+        // The groups 32 at a time, each word's bits shifted along with its groups (bit 0 is
+        // group `g`'s): 32-bit shifts, one instruction each on a 32-bit core.
+        let word = |mask: u64, w: u32| mask.checked_shr(32 * w).unwrap_or(0) as u32;
+        let groups =
+            self.in_zone.chunks_mut(32).zip(self.idle.chunks_mut(32)).zip(demand.groups.chunks_mut(32));
+        for (((zones, idles), all_counts), w) in groups.zip(0u32..) {
+            let (mut occupied_g, mut failed_g, mut pedestrian_g) =
+                (word(occupied, w), word(failed, w), word(self.pedestrians.bits(), w));
+            for ((zone, idle), counts) in zones.iter_mut().zip(idles.iter_mut()).zip(all_counts.iter_mut()) {
+                let (is_occupied, is_failed, is_pedestrian) =
+                    (occupied_g & 1 == 1, failed_g & 1 == 1, pedestrian_g & 1 == 1);
+                (occupied_g, failed_g, pedestrian_g) = (occupied_g >> 1, failed_g >> 1, pedestrian_g >> 1);
+                *idle = if is_occupied { 0 } else { idle.saturating_add(1) };
+                if (clearance > 0 && *idle >= clearance) || is_failed {
+                    *zone = 0;
+                }
+                if is_pedestrian {
+                    // A pedestrian group's demand is its call alone.
+                    *counts = ApproachDemand::NONE;
+                } else if is_failed {
+                    *counts = self.config.recall;
+                } else {
+                    counts.approaching = *zone;
+                }
             }
         }
         // A failed pedestrian group is on recall: a call every tick.
