@@ -50,12 +50,6 @@ impl Line {
         }
     }
 
-    fn push_hex(&mut self, value: u32, digits: u32) {
-        for i in (0..digits).rev() {
-            self.push(HEX.get(((value >> (4 * i)) & 0xF) as usize).copied().unwrap_or(b'0'));
-        }
-    }
-
     /// The line's bytes, ending in CR (or a lone BEL for [`nack`]).
     #[must_use]
     pub fn as_bytes(&self) -> &[u8] {
@@ -70,6 +64,25 @@ impl AsRef<[u8]> for Line {
 }
 
 const HEX: &[u8; 16] = b"0123456789ABCDEF";
+
+/// Every byte's two upper-case hex digits, most significant first (512 bytes in flash: a data
+/// byte is one lookup rather than two shifts, masks and lookups).
+// Evaluated at compile time: an index out of range fails the build, it never runs.
+#[allow(clippy::indexing_slicing)]
+const HEX_PAIRS: [[u8; 2]; 256] = {
+    let mut pairs = [[0u8; 2]; 256];
+    let mut b = 0;
+    while b < 256 {
+        pairs[b] = [HEX[b >> 4], HEX[b & 0xF]];
+        b += 1;
+    }
+    pairs
+};
+
+/// The upper-case hex digit of `value`'s low four bits.
+fn hex_digit(value: u32) -> u8 {
+    HEX.get((value & 0xF) as usize).copied().unwrap_or(b'0')
+}
 
 /// SLCAN bit rates (`S0`..`S8`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -200,32 +213,66 @@ pub fn encode_with_timestamp(frame: &impl Frame, timestamp: u16) -> Line {
 }
 
 fn encode_with(frame: &impl Frame, timestamp: Option<u16>) -> Line {
-    let mut line = Line::empty();
+    // Written through a local cursor and moved into the line at the end, so that the length
+    // stays in a register rather than going back to memory after every digit.
+    let mut out = Cursor { bytes: [0; MAX_LINE], len: 0 };
     let remote = frame.is_remote_frame();
     match frame.id() {
         Id::Standard(id) => {
-            line.push(if remote { b'r' } else { b't' });
-            line.push_hex(u32::from(id.as_raw()), 3);
+            out.push(if remote { b'r' } else { b't' });
+            out.push_hex(u32::from(id.as_raw()), 3);
         }
         Id::Extended(id) => {
-            line.push(if remote { b'R' } else { b'T' });
-            line.push_hex(id.as_raw(), 8);
+            out.push(if remote { b'R' } else { b'T' });
+            out.push_hex(id.as_raw(), 8);
         }
     }
     if remote {
-        line.push_hex(frame.dlc().min(8) as u32, 1);
+        out.push_hex(frame.dlc().min(8) as u32, 1);
     } else {
         let data = frame.data().get(..frame.data().len().min(8)).unwrap_or(&[]);
-        line.push_hex(data.len() as u32, 1);
+        out.push_hex(data.len() as u32, 1);
         for &b in data {
-            line.push_hex(u32::from(b), 2);
+            out.push_byte(b);
         }
     }
     if let Some(ts) = timestamp {
-        line.push_hex(u32::from(ts), 4);
+        out.push_hex(u32::from(ts), 4);
     }
-    line.push(CR);
-    line
+    out.push(CR);
+    Line { bytes: out.bytes, len: u8::try_from(out.len).unwrap_or(0) }
+}
+
+/// A line being written: its bytes and the count written so far.
+struct Cursor {
+    bytes: [u8; MAX_LINE],
+    len: usize,
+}
+
+impl Cursor {
+    fn push(&mut self, b: u8) {
+        if let Some(slot) = self.bytes.get_mut(self.len) {
+            *slot = b;
+            self.len += 1;
+        }
+    }
+
+    /// Appends the low `digits` hex digits of `value`, most significant first.
+    fn push_hex(&mut self, value: u32, digits: u32) {
+        for i in (0..digits).rev() {
+            self.push(hex_digit(value >> (4 * i)));
+        }
+    }
+
+    /// Appends a byte's two hex digits (one lookup in [`HEX_PAIRS`]).
+    fn push_byte(&mut self, b: u8) {
+        if let (Some(out), Some(pair)) =
+            (self.bytes.get_mut(self.len..self.len + 2), HEX_PAIRS.get(usize::from(b)))
+        {
+            out.copy_from_slice(pair);
+            self.len += 2;
+        }
+    }
 }
 
 mod decoder;
