@@ -7,11 +7,11 @@
 
 mod support;
 
+use sotl_firmware::FixedRng;
 use sotl_firmware::phase_control::PhaseCycle;
 use sotl_firmware::site::{GroupId, Indication, Intersection};
 use sotl_firmware::{Instant, Method, Params, PhaseController, Site, SiteDemand, Ticks};
 use support::sites::shipped_sites;
-use support::timeline::Fixed;
 
 /// The paper's parameters scaled to `site`'s tick, as a field cabinet runs them.
 fn field_params(site: &Intersection) -> Params {
@@ -34,9 +34,15 @@ fn no_fixed_plan_holds_a_green_past_its_phases_maximum_green() {
     for (name, file) in shipped_sites() {
         let site = &file.intersection;
         let params = field_params(site);
-        let c: PhaseController =
-            PhaseController::new(Method::Marching, params, site, Site::default(), Instant(0), &mut Fixed(0))
-                .unwrap();
+        let c: PhaseController = PhaseController::new(
+            Method::Marching,
+            params,
+            site,
+            Site::default(),
+            Instant(0),
+            &mut FixedRng(0),
+        )
+        .unwrap();
         let program = c.timing().program();
         let splits = PhaseCycle::paper_splits(program, &params);
         for (k, (split, phase)) in splits.iter().zip(program.phases()).enumerate() {
@@ -70,9 +76,15 @@ fn every_called_pedestrian_group_walks_within_one_fixed_time_cycle() {
             .collect();
         for method in [Method::Marching, Method::Optim, Method::NoCorr] {
             for seed in [0u32, 0x4000_0000, 0x8000_0000, 0xC000_0000, 0xFFFF_FFFF] {
-                let mut c: PhaseController =
-                    PhaseController::new(method, params, site, Site::default(), Instant(0), &mut Fixed(seed))
-                        .unwrap();
+                let mut c: PhaseController = PhaseController::new(
+                    method,
+                    params,
+                    site,
+                    Site::default(),
+                    Instant(0),
+                    &mut FixedRng(seed),
+                )
+                .unwrap();
                 let program = c.timing().program();
                 let splits = PhaseCycle::paper_splits(program, &params);
                 let cycle: u32 = splits.iter().map(|s| s.get()).sum();
