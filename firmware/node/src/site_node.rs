@@ -40,8 +40,9 @@ pub mod site_core;
 mod site_rx;
 pub mod site_wire;
 
+use core::mem::MaybeUninit;
 use heapless::Deque;
-#[allow(unused_imports)] // `SiteLoops` is named by the docs.
+
 use sotl_firmware::detector::SiteLoops;
 use sotl_firmware::detector::SiteLoopsConfig;
 use sotl_firmware::phase_control::PhaseLamps;
@@ -237,7 +238,33 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
         card: MonitorProgram<G>,
     ) -> Result<SiteNode<G, P, L>, SiteNodeError> {
         let core = SiteCore::new(config, site, card)?;
-        Ok(SiteNode {
+        Ok(Self::with_core(config, core))
+    }
+
+    /// [`new`](Self::new) built in `slot` (a board's static: the node never sits on the stack,
+    /// nor does a copy of it in a `Result`); returns the node in it.
+    ///
+    /// The node itself never sits on the stack nor in a `Result` (the supervisor's construction
+    /// does: the controller's and monitor's tables are still built by value and moved).
+    ///
+    /// # Errors
+    /// As [`new`](Self::new); the slot is left as it was (uninitialised).
+    pub fn new_in<'s, const SL: usize>(
+        slot: &'s mut MaybeUninit<SiteNode<G, P, L>>,
+        config: &SiteNodeConfig,
+        site: &Intersection<G, P, SL>,
+        card: MonitorProgram<G>,
+    ) -> Result<&'s mut SiteNode<G, P, L>, SiteNodeError> {
+        let supervisor = SiteCore::<G, P, L>::supervisor_for(config, site, card)?;
+        let core = SiteCore::from_parts(supervisor, SiteLoops::new(site, config.loops));
+        Ok(slot.write(Self::with_core(config, core)))
+    }
+
+    /// The node of `core` as it is before any frame (inlined: in `new_in` it is built in the
+    /// slot itself).
+    #[inline(always)]
+    fn with_core(config: &SiteNodeConfig, core: SiteCore<G, P, L>) -> SiteNode<G, P, L> {
+        SiteNode {
             config: *config,
             core,
             rx: SiteRx::new(config.node, config.detectors == SiteDetectorSource::Frames),
@@ -260,7 +287,7 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
             refused_resets: 0,
             tx_overflows: 0,
             ended: false,
-        })
+        }
     }
 
     /// A frame received at `now`: decoded, checked, acted on.
@@ -272,7 +299,7 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
 
     /// [`handle_frame`](Self::handle_frame) for a frame [`Message::parse`] already decoded.
     pub fn handle_message(&mut self, now: Millis, message: Message) {
-        if let Some(accepted) = self.rx.message(message) {
+        if let Some(accepted) = self.rx.message(&message) {
             self.on_accepted(now, accepted);
         }
     }

@@ -17,6 +17,15 @@ pub enum SumoError {
         /// What failed.
         detail: String,
     },
+    /// The project's virtual environment's interpreter could not be started.
+    #[error("no SUMO in the project's virtual environment ({python}): run tools/python-env.sh ({source})")]
+    NoPython {
+        /// The interpreter asked.
+        python: PathBuf,
+        /// Why it did not start.
+        #[source]
+        source: std::io::Error,
+    },
     /// A SUMO tool could not be started or failed.
     #[error("`{command}` failed: {detail}")]
     Tool {
@@ -111,7 +120,7 @@ pub enum SumoError {
     },
     /// The virtual CAN bus between the co-simulation and the controllers failed.
     #[error("virtual CAN bus: {0}")]
-    Bus(String),
+    Bus(#[from] crate::link_error::LinkError),
     /// Controller parameters refused by the firmware.
     #[error("controller parameters: {0}")]
     Params(#[from] sotl_firmware::ParamsError),
@@ -131,12 +140,20 @@ pub enum SumoError {
         fault: sotl_firmware::safety::SiteMonitorFault,
     },
     /// A figure could not be drawn.
-    #[error("{path}: drawing failed: {detail}")]
+    #[error("{path}: drawing failed: {source}")]
     Plot {
         /// The figure.
         path: PathBuf,
-        /// The plotting backend's message.
-        detail: String,
+        /// The plotting backend's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// The font embedded for the figures does not parse (plotters' `InvalidFont` carries no
+    /// detail and is no `Error`).
+    #[error("{path}: the embedded font does not parse")]
+    BadFont {
+        /// The font file the binary embeds.
+        path: PathBuf,
     },
     /// `--controller` names no controller.
     #[error("unknown controller `{name}`: one of {known}")]

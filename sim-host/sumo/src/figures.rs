@@ -22,12 +22,8 @@ static REGISTER: Once = Once::new();
 fn register_font() -> Result<(), SumoError> {
     let mut result = Ok(());
     REGISTER.call_once(|| {
-        result = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT).map_err(|_| {
-            SumoError::Plot {
-                path: PathBuf::from("sim-host/assets/DejaVuSans.ttf"),
-                detail: "the embedded font does not parse".into(),
-            }
-        });
+        result = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+            .map_err(|_| SumoError::BadFont { path: PathBuf::from("sim-host/assets/DejaVuSans.ttf") });
     });
     result
 }
@@ -53,14 +49,40 @@ impl Bars {
     }
 }
 
+/// A `results.csv` line that is not what [`crate::results`] writes; `line` counts from 1.
+#[derive(Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ResultsCsvError {
+    /// The first line is not [`crate::results::HEADER`].
+    #[error("line 1: not the header of results.csv")]
+    NotHeader,
+    /// A row without the network, controller or loss column.
+    #[error("line {line}: too few fields")]
+    TooFewFields {
+        /// The line.
+        line: usize,
+    },
+    /// A loss that is not a number.
+    #[error("line {line}: `{value}` is not a number")]
+    NotANumber {
+        /// The line.
+        line: usize,
+        /// The field.
+        value: String,
+        /// The parser's refusal.
+        #[source]
+        source: std::num::ParseFloatError,
+    },
+}
+
 /// Reads the mean time loss of each network, controller and seed of `csv`, in first-seen order.
 ///
 /// # Errors
-/// A message naming the line that is not a row of [`crate::results::HEADER`].
-pub fn read(csv: &str) -> Result<Vec<Bars>, String> {
+/// [`ResultsCsvError`] naming the line that is not a row of [`crate::results::HEADER`].
+pub fn read(csv: &str) -> Result<Vec<Bars>, ResultsCsvError> {
     let mut lines = csv.lines();
     if lines.next() != Some(crate::results::HEADER) {
-        return Err("line 1: not the header of results.csv".into());
+        return Err(ResultsCsvError::NotHeader);
     }
     let loss_column = crate::results::HEADER.split(',').position(|c| c == "mean_time_loss").unwrap_or(5);
     let mut out: Vec<Bars> = Vec::new();
@@ -69,9 +91,13 @@ pub fn read(csv: &str) -> Result<Vec<Bars>, String> {
         let (Some(network), Some(controller), Some(loss)) =
             (fields.first(), fields.get(1), fields.get(loss_column))
         else {
-            return Err(format!("line {}: too few fields", n + 2));
+            return Err(ResultsCsvError::TooFewFields { line: n + 2 });
         };
-        let loss: f64 = loss.parse().map_err(|_| format!("line {}: `{loss}` is not a number", n + 2))?;
+        let loss: f64 = loss.parse().map_err(|source| ResultsCsvError::NotANumber {
+            line: n + 2,
+            value: (*loss).to_owned(),
+            source,
+        })?;
         match out.iter_mut().find(|b| b.network == *network && b.controller == *controller) {
             Some(b) => b.losses.push(loss),
             None => out.push(Bars {
@@ -101,11 +127,8 @@ pub fn draw_all(dir: &Path, bars: &[Bars]) -> Result<Vec<PathBuf>, SumoError> {
     for network in &networks {
         let of: Vec<&Bars> = bars.iter().filter(|b| b.network == *network).collect();
         let stem = dir.join(format!("time_loss_{}", crate::cosim::file_safe(network)));
-        let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
         let title = format!("{network}: mean time loss per trip (bar: mean of seeds, whisker: range)");
-        draw_bars(BitMapBackend::new(&png, (1400, 520)).into_drawing_area(), &png, &title, &of)?;
-        draw_bars(SVGBackend::new(&svg, (1400, 520)).into_drawing_area(), &svg, &title, &of)?;
-        written.extend([png, svg]);
+        written.extend(draw_png_and_svg(&stem, (1400, 520), &title, &Figure::Bars(&of))?);
     }
     let mut bases: Vec<&str> = Vec::new();
     for n in &networks {
@@ -118,13 +141,47 @@ pub fn draw_all(dir: &Path, bars: &[Bars]) -> Result<Vec<PathBuf>, SumoError> {
     for base in bases {
         let lines = demand_lines(bars, base);
         let stem = dir.join(format!("time_loss_vs_demand_{}", crate::cosim::file_safe(base)));
-        let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
         let title = format!("{base}: mean time loss per trip against demand (mean of seeds)");
-        draw_lines(BitMapBackend::new(&png, (1000, 600)).into_drawing_area(), &png, &title, &lines)?;
-        draw_lines(SVGBackend::new(&svg, (1000, 600)).into_drawing_area(), &svg, &title, &lines)?;
-        written.extend([png, svg]);
+        written.extend(draw_png_and_svg(&stem, (1000, 600), &title, &Figure::Lines(&lines))?);
     }
     Ok(written)
+}
+
+/// One of the comparison's figures.
+enum Figure<'a> {
+    /// The bars of one network.
+    Bars(&'a [&'a Bars]),
+    /// Each controller's time loss against demand.
+    Lines(&'a [(String, Vec<(f64, f64)>)]),
+}
+
+/// Writes `figure` of `size` pixels titled `title` as `stem.png` and `stem.svg`; returns the two
+/// files.
+fn draw_png_and_svg(
+    stem: &Path,
+    size: (u32, u32),
+    title: &str,
+    figure: &Figure,
+) -> Result<[PathBuf; 2], SumoError> {
+    let (png, svg) = (stem.with_extension("png"), stem.with_extension("svg"));
+    draw(BitMapBackend::new(&png, size).into_drawing_area(), &png, title, figure)?;
+    draw(SVGBackend::new(&svg, size).into_drawing_area(), &svg, title, figure)?;
+    Ok([png, svg])
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    path: &Path,
+    title: &str,
+    figure: &Figure,
+) -> Result<(), SumoError>
+where
+    DB::ErrorType: 'static,
+{
+    match figure {
+        Figure::Bars(bars) => draw_bars(root, path, title, bars),
+        Figure::Lines(lines) => draw_lines(root, path, title, lines),
+    }
 }
 
 /// Per controller, `(demand, mean time loss)` over the networks `<base>@<demand>`, by demand.
@@ -150,6 +207,24 @@ fn demand_lines(bars: &[Bars], base: &str) -> Vec<(String, Vec<(f64, f64)>)> {
     lines
 }
 
+/// Hands out the colours in first-seen order: the project's controllers from one set, SUMO's
+/// (`sumo:`) from the other.
+#[derive(Default)]
+struct Palette {
+    project: usize,
+    sumo: usize,
+}
+
+impl Palette {
+    /// The next colour for `controller`, and whether it is one of SUMO's.
+    fn next(&mut self, controller: &str) -> (RGBColor, bool) {
+        let is_sumo = controller.starts_with("sumo:");
+        let seen = if is_sumo { &mut self.sumo } else { &mut self.project };
+        *seen += 1;
+        (color(*seen - 1, is_sumo), is_sumo)
+    }
+}
+
 fn color(i: usize, sumo: bool) -> RGBColor {
     const PROJECT: [RGBColor; 10] = [
         RGBColor(31, 119, 180),
@@ -171,7 +246,7 @@ fn color(i: usize, sumo: bool) -> RGBColor {
 fn plot_error<E: std::error::Error + Send + Sync + 'static>(
     path: &Path,
 ) -> impl Fn(DrawingAreaErrorKind<E>) -> SumoError + '_ {
-    move |e| SumoError::Plot { path: path.to_owned(), detail: e.to_string() }
+    move |e| SumoError::Plot { path: path.to_owned(), source: Box::new(e) }
 }
 
 fn draw_bars<DB: DrawingBackend>(
@@ -209,16 +284,9 @@ where
         .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(&err)?;
-    let (mut project, mut sumo) = (0, 0);
+    let mut palette = Palette::default();
     for (i, b) in (0u32..).zip(bars) {
-        let is_sumo = b.controller.starts_with("sumo:");
-        let c = if is_sumo {
-            sumo += 1;
-            color(sumo - 1, true)
-        } else {
-            project += 1;
-            color(project - 1, false)
-        };
+        let (c, _) = palette.next(&b.controller);
         let bar = Rectangle::new(
             [(SegmentValue::Exact(i), 0.0), (SegmentValue::Exact(i + 1), b.mean())],
             c.filled(),
@@ -269,16 +337,9 @@ where
         .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(&err)?;
-    let (mut project, mut sumo) = (0, 0);
+    let mut palette = Palette::default();
     for (controller, points) in lines {
-        let is_sumo = controller.starts_with("sumo:");
-        let c = if is_sumo {
-            sumo += 1;
-            color(sumo - 1, true)
-        } else {
-            project += 1;
-            color(project - 1, false)
-        };
+        let (c, is_sumo) = palette.next(controller);
         let style = if is_sumo { c.stroke_width(3) } else { c.stroke_width(2) };
         chart
             .draw_series(LineSeries::new(points.iter().copied(), style))
@@ -326,7 +387,9 @@ mod tests {
         assert_eq!(bars.len(), 3);
         assert_eq!(bars[0].losses, [10.0, 20.0]);
         assert_eq!((bars[0].mean(), bars[0].range()), (15.0, (10.0, 20.0)));
-        assert_eq!(read("x\n"), Err("line 1: not the header of results.csv".into()));
+        assert_eq!(read("x\n"), Err(ResultsCsvError::NotHeader));
+        let bad = format!("{}\ng,optim,1,10,3,x\n", crate::results::HEADER);
+        assert!(matches!(read(&bad), Err(ResultsCsvError::NotANumber { line: 2, .. })), "{:?}", read(&bad));
     }
 
     #[test]

@@ -32,7 +32,8 @@ impl SumoHome {
     /// Asks `python` for its SUMO.
     ///
     /// # Errors
-    /// [`SumoError::NoSumo`] when the interpreter or its `sumo` package is missing.
+    /// [`SumoError::NoPython`] when the interpreter does not start, [`SumoError::NoSumo`] when it
+    /// or its `sumo` package is missing.
     pub fn locate(python: &Path) -> Result<SumoHome, SumoError> {
         let home = python_print(python, "import sumo; print(sumo.SUMO_HOME)")?;
         let home = PathBuf::from(home);
@@ -68,6 +69,25 @@ impl SumoHome {
         c
     }
 
+    /// `netgenerate` for a `size` × `size` grid of `block`-metre blocks (the fringe roads as
+    /// long), the arguments both generated grids start with; the caller adds its own.
+    ///
+    /// # Errors
+    /// [`SumoError::GridSize`] for a size outside 2..=26.
+    pub fn grid_command(&self, size: u8, block: f64) -> Result<Command, SumoError> {
+        if !(2..=26).contains(&size) {
+            return Err(SumoError::GridSize(size));
+        }
+        let mut cmd = self.command("netgenerate");
+        cmd.args(["--grid", "--grid.number", &size.to_string()]).args([
+            "--grid.length",
+            &block.to_string(),
+            "--grid.attach-length",
+            &block.to_string(),
+        ]);
+        Ok(cmd)
+    }
+
     /// The networks PyPI's `sumo-rl` ships as data (`sumo_rl/nets`), found without importing
     /// the package (its dependencies are not installed).
     ///
@@ -84,7 +104,10 @@ impl SumoHome {
 
 fn python_print(python: &Path, code: &str) -> Result<String, SumoError> {
     let no_sumo = |detail: String| SumoError::NoSumo { python: python.to_owned(), detail };
-    let out = Command::new(python).args(["-c", code]).output().map_err(|e| no_sumo(e.to_string()))?;
+    let out = Command::new(python)
+        .args(["-c", code])
+        .output()
+        .map_err(|source| SumoError::NoPython { python: python.to_owned(), source })?;
     if !out.status.success() {
         let err = String::from_utf8_lossy(&out.stderr);
         return Err(no_sumo(err.lines().last().unwrap_or("").to_owned()));
@@ -107,4 +130,21 @@ pub fn run_tool(cmd: &mut Command) -> Result<(), SumoError> {
     let tail: Vec<&str> = err.lines().rev().take(5).collect();
     let tail: Vec<&str> = tail.into_iter().rev().collect();
     Err(SumoError::Tool { command, detail: format!("{}: {}", out.status, tail.join(" | ")) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_grid_command_starts_with_the_grid_arguments_and_refuses_a_size_outside_2_to_26() {
+        let sumo = SumoHome { python: PathBuf::from("python3"), home: PathBuf::from("/sumo") };
+        let cmd = sumo.grid_command(3, 150.0).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(cmd.get_program(), Path::new("/sumo/bin/netgenerate"));
+        let args: Vec<&std::ffi::OsStr> = cmd.get_args().collect();
+        let want = ["--grid", "--grid.number", "3", "--grid.length", "150", "--grid.attach-length", "150"];
+        assert_eq!(args, want);
+        assert!(matches!(sumo.grid_command(1, 150.0), Err(SumoError::GridSize(1))));
+        assert!(matches!(sumo.grid_command(27, 150.0), Err(SumoError::GridSize(27))));
+    }
 }

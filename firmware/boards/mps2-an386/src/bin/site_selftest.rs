@@ -3,12 +3,15 @@
 //! tick). Every lamp state the node hands out is judged by the site's lamp-sequence rule set
 //! (`LampRules::for_site`), its lamp pages must carry exactly those lamps, every pedestrian group
 //! must get a walk, and the monitor must never trip. Exits 0 when all hold, 1 otherwise.
-//! First, with the stack painted, every method's node runs alone (site, card and node on the
-//! stack as in the STM32F405 site_controller): its peak stack is the figure
-//! tools/board-size.sh holds against the real board's 16 KiB RAM.
+//! First, with the stack painted, every method's node runs alone, built as the STM32F405
+//! site_controller builds it (the site and the node each in a `cortex_m::singleton!` static,
+//! the node built there by `SiteNode::new_in`): that peak stack plus the real board's static
+//! RAM is the figure tools/board-size.sh holds against the board's 16 KiB.
 #![no_std]
 #![no_main]
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
+
+use core::mem::MaybeUninit;
 
 use sotl_board_mps2_an386::exit::{ExitCode, exit, exit_with};
 use sotl_board_mps2_an386::site;
@@ -28,47 +31,67 @@ const G: usize = site::GROUPS;
 const P: usize = site::PHASES;
 const L: usize = site::DETECTORS;
 
+/// The master's side of the site's frames: the node it addresses, the number of detector pages
+/// of the site, and the alive counters of its sync and detector streams.
+struct Master {
+    node: NodeId,
+    pages: u8,
+    sync: AliveCounter,
+    detectors: AliveCounter,
+}
+
+impl Master {
+    fn new(node: NodeId, site: &Intersection<G, P, L>) -> Master {
+        let pages = Page::count_for(site.detectors().len(), DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
+        Master { node, pages, sync: AliveCounter::ZERO, detectors: AliveCounter::ZERO }
+    }
+
+    /// Tick `t` at `now` as the master sends it to `node`: the sync, then the site's `presence`
+    /// bits as its detector pages, sixteen detectors a page.
+    fn send_tick(&mut self, node: &mut SiteNode<G, P, L>, now: Millis, t: u32, presence: u64) {
+        self.sync = self.sync.next();
+        node.handle_message(
+            now,
+            Message::Sync(sync::Repr { counter: self.sync, tick: t, ..Default::default() }),
+        );
+        for p in 0..self.pages {
+            self.detectors = self.detectors.next();
+            let page = site_detectors::Repr::page_of_word(
+                self.node,
+                self.detectors,
+                (p, self.pages),
+                presence,
+                TickEcho::of(t),
+            );
+            node.handle_frame(now, &page.emit());
+        }
+    }
+}
+
 // Not inlined: its rule set stays out of `main`'s frame, under the node-alone measurement.
 #[inline(never)]
-fn check_method(site: &Intersection<G, P, L>, method: Method) -> bool {
+fn check_method(site: &Intersection<G, P, L>, slot: &mut NodeSlot, method: Method) -> bool {
     let node_id = NodeId::new(7).unwrap_or(NodeId::MAX);
     let config = SiteNodeConfig::field(node_id, method, site.tick());
     let Ok(safety) = site.safety_program() else { return false };
     let Ok(card) = MonitorProgram::from_site(&safety) else { return false };
-    let Ok(mut node) = SiteNode::<G, P, L>::new(&config, site, card) else {
+    let Ok(node) = SiteNode::new_in(slot, &config, site, card) else {
         defmt::error!("site_selftest: {=str}: the node refused the site", method.name());
         return false;
     };
     let mut rules = LampRules::<G>::for_site(site);
     let ticks = 300 * (1000 / site.tick().millis().max(1));
-    let pages = Page::count_for(site.detectors().len(), DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
-    let (mut sc, mut dc) = (AliveCounter::ZERO, AliveCounter::ZERO);
+    let mut master = Master::new(node_id, site);
     let mut rng = SplitMix64::new(0x5173);
     let mut walked = 0u64;
     let mut presence = 0u64;
     for t in 0..ticks {
         let now = Millis::new(t.wrapping_mul(100));
-        sc = sc.next();
-        node.handle_message(now, Message::Sync(sync::Repr { counter: sc, tick: t, ..Default::default() }));
         // Every second a new sample: each detector on with probability 1/4.
         if t % 10 == 0 {
             presence = rng.next() & rng.next();
         }
-        for p in 0..pages {
-            dc = dc.next();
-            let shift = u32::from(p) * 16;
-            let page = site_detectors::Repr {
-                node: node_id,
-                counter: dc,
-                page: Page::from_bits(p),
-                last: p + 1 == pages,
-                card_fault: false,
-                presence: (presence.checked_shr(shift).unwrap_or(0) & 0xFFFF) as u16,
-                fault: 0,
-                tick: TickEcho::of(t),
-            };
-            node.handle_frame(now, &page.emit());
-        }
+        master.send_tick(node, now, t, presence);
         let mut lamps = None;
         while let Some(l) = node.poll_lamps() {
             lamps = Some(l);
@@ -129,46 +152,28 @@ fn check_method(site: &Intersection<G, P, L>, method: Method) -> bool {
     ok
 }
 
+/// The node's storage, in a static as the STM32F405 site_controller keeps it.
+type NodeSlot = MaybeUninit<SiteNode<G, P, L>>;
+
 /// Every method's node through 60 s of the site's pages with nothing else on the stack: the
-/// site, its monitor card and its node are locals, as in the STM32F405 site_controller's `main`.
-/// Returns whether every node stepped every tick.
+/// node built in `slot` (a static) with the monitor card `card`, as in the STM32F405
+/// site_controller's `main`. Returns whether every node stepped every tick.
 #[inline(never)]
-fn run_node_alone(site: &Intersection<G, P, L>) -> bool {
+fn run_node_alone(site: &Intersection<G, P, L>, card: MonitorProgram<G>, slot: &mut NodeSlot) -> bool {
     let node_id = NodeId::new(7).unwrap_or(NodeId::MAX);
-    let pages = Page::count_for(site.detectors().len(), DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
     let mut stepped = true;
     for method in Method::ALL {
         let config = SiteNodeConfig::field(node_id, method, site.tick());
-        let Ok(safety) = site.safety_program() else { return false };
-        let Ok(card) = MonitorProgram::from_site(&safety) else { return false };
-        let Ok(mut node) = SiteNode::<G, P, L>::new(&config, site, card) else { return false };
-        let (mut sc, mut dc) = (AliveCounter::ZERO, AliveCounter::ZERO);
+        let Ok(node) = SiteNode::new_in(slot, &config, site, card) else { return false };
+        let mut master = Master::new(node_id, site);
         let mut rng = SplitMix64::new(0x5174);
         let mut presence = 0u64;
         for t in 0..60 * (1000 / site.tick().millis().max(1)) {
             let now = Millis::new(t.wrapping_mul(site.tick().millis()));
-            sc = sc.next();
-            node.handle_message(
-                now,
-                Message::Sync(sync::Repr { counter: sc, tick: t, ..Default::default() }),
-            );
             if t % 10 == 0 {
                 presence = rng.next() & rng.next();
             }
-            for p in 0..pages {
-                dc = dc.next();
-                let page = site_detectors::Repr {
-                    node: node_id,
-                    counter: dc,
-                    page: Page::from_bits(p),
-                    last: p + 1 == pages,
-                    card_fault: false,
-                    presence: (presence.checked_shr(u32::from(p) * 16).unwrap_or(0) & 0xFFFF) as u16,
-                    fault: 0,
-                    tick: TickEcho::of(t),
-                };
-                node.handle_frame(now, &page.emit());
-            }
+            master.send_tick(node, now, t, presence);
             let mut any = false;
             while node.poll_lamps().is_some() {
                 any = true;
@@ -185,13 +190,19 @@ fn main() -> ! {
     // Stack painting first: the node alone (as the STM32F405 site_controller runs it), then
     // the judged runs; tools/board-size.sh reads the node's figure.
     sotl_board_mps2_an386::stack::paint();
-    let Ok(site) = site::site::<G, P, L>() else {
-        defmt::error!("site_selftest: the compiled-in site does not validate");
+    let (Some(site_slot), Some(slot)) = (
+        cortex_m::singleton!(: MaybeUninit<Intersection<G, P, L>> = MaybeUninit::uninit()),
+        cortex_m::singleton!(: NodeSlot = MaybeUninit::uninit()),
+    ) else {
         exit(ExitCode::Fault)
     };
-    let alone = run_node_alone(&site);
+    let Some((site, card)) = site::load(site_slot) else {
+        defmt::error!("site_selftest: the compiled-in site or its monitor card does not validate");
+        exit(ExitCode::Fault)
+    };
+    let alone = run_node_alone(site, card, slot);
     defmt::info!(
-        "site_selftest: peak stack {=usize} bytes on {=str}: the site, its card and its node, every method for 60 s{=str}",
+        "site_selftest: peak stack {=usize} bytes on {=str}: the site, its card and its node's start (the node in a static), every method for 60 s{=str}",
         sotl_board_mps2_an386::stack::peak(),
         site::NAME,
         if alone { "" } else { " (a tick was NOT stepped)" }
@@ -201,7 +212,7 @@ fn main() -> ! {
     }
     let mut ok = true;
     for method in Method::ALL {
-        ok &= check_method(&site, method);
+        ok &= check_method(site, slot, method);
     }
     defmt::info!(
         "site_selftest: peak stack with the judging rule set {=usize} bytes (the selftest's alone)",
