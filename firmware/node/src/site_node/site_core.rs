@@ -6,7 +6,7 @@
 
 use sotl_firmware::Instant;
 use sotl_firmware::detector::SiteLoops;
-use sotl_firmware::phase_control::PhaseLamps;
+use sotl_firmware::phase_control::{PhaseLamps, SiteDemand};
 use sotl_firmware::safety::{MonitorProgram, SiteSupervisor, SiteSupervisorError};
 use sotl_firmware::site::Intersection;
 use sotl_protocol::frames::{site_detectors, site_lamp_state};
@@ -19,6 +19,8 @@ use crate::rng::SplitMix64;
 pub struct SiteCore<const G: usize = 32, const P: usize = 16, const L: usize = 64> {
     supervisor: SiteSupervisor<G, P>,
     loops: SiteLoops<G, L>,
+    /// The demand of the last sample, written in place each tick.
+    demand: SiteDemand<G>,
 }
 
 impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
@@ -47,7 +49,11 @@ impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
         site: &Intersection<G, P, SL>,
         config: &SiteNodeConfig,
     ) -> SiteCore<G, P, L> {
-        SiteCore { supervisor: SiteSupervisor::EMPTY, loops: SiteLoops::new(site, config.loops) }
+        SiteCore {
+            supervisor: SiteSupervisor::EMPTY,
+            loops: SiteLoops::new(site, config.loops),
+            demand: SiteDemand::NONE,
+        }
     }
 
     /// The supervisor of [`new`](Self::new), built in place: the size check, the controller
@@ -88,8 +94,8 @@ impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
     /// One control step at `now` on a sample: bit `k` of `presence` and `fault` for detector
     /// `k`, `card_fault` for the whole card (every group on recall).
     pub fn tick(&mut self, now: Instant, presence: u64, fault: u64, card_fault: bool) -> PhaseLamps<G> {
-        let demand = self.loops.sample(presence, fault, card_fault);
-        self.supervisor.step(now, &demand)
+        self.loops.sample_into(presence, fault, card_fault, &mut self.demand);
+        self.supervisor.step(now, &self.demand)
     }
 
     /// The supervisor.

@@ -9,8 +9,7 @@ use embedded_can::Frame;
 use sotl_protocol::frames::site_detectors::{self, DETECTORS_PER_PAGE};
 use sotl_protocol::frames::sync;
 use sotl_protocol::{
-    E2eChecker, E2eConfig, Freshness, Message, NodeId, PageSet, Received, RxError, RxStats, SequenceError,
-    TickEcho,
+    E2eChecker, E2eConfig, Freshness, Message, NodeId, PageSet, RxError, RxStats, SequenceError, TickEcho,
 };
 
 /// A checked input meant for this node.
@@ -66,7 +65,7 @@ impl SiteRx {
     /// Decodes and checks `frame`.
     pub(super) fn frame(&mut self, frame: &impl Frame) -> Option<SiteAccepted> {
         match Message::parse(frame) {
-            Ok(message) => self.message(message),
+            Ok(message) => self.message(&message),
             Err(e) => {
                 self.stats.record(&Err(RxError::Decode(e)));
                 None
@@ -75,7 +74,7 @@ impl SiteRx {
     }
 
     /// Checks a decoded message: whom it is for, its stream's alive counter, its page.
-    pub(super) fn message(&mut self, message: Message) -> Option<SiteAccepted> {
+    pub(super) fn message(&mut self, message: &Message) -> Option<SiteAccepted> {
         let (checker, function, node) = match message {
             Message::Sync(_) => (&mut self.sync_rx, message.function(), message.node()),
             Message::SiteDetectors(d) if d.node == self.node && self.listens_to_detectors => {
@@ -96,10 +95,10 @@ impl SiteRx {
                 return None;
             }
         }
-        self.stats.record(&Ok(Received { message, freshness: Freshness::Unprotected }));
+        self.stats.record_accepted(Freshness::Unprotected);
         match message {
-            Message::Sync(s) => Some(SiteAccepted::Sync(s)),
-            Message::SiteDetectors(d) => self.page(&d),
+            Message::Sync(s) => Some(SiteAccepted::Sync(*s)),
+            Message::SiteDetectors(d) => self.page(d),
             _ => None,
         }
     }

@@ -35,20 +35,18 @@ impl<'a> Reader<'a> {
     /// [`TraciError::ShortRead`] when fewer are left.
     pub fn take(&mut self, n: usize, what: &'static str) -> Result<&'a [u8], TraciError> {
         let left = self.remaining();
-        let end = self.pos.checked_add(n).filter(|_| n <= left).ok_or(TraciError::ShortRead {
-            what,
-            offset: self.pos,
-            needed: n,
-            left,
-        })?;
-        let slice = self.bytes.get(self.pos..end).ok_or(TraciError::ShortRead {
-            what,
-            offset: self.pos,
-            needed: n,
-            left,
-        })?;
+        // The error is built only on failure: a step reads every loop's answer through here.
+        let short = || TraciError::ShortRead { what, offset: self.pos, needed: n, left };
+        let end = self.pos.checked_add(n).filter(|_| n <= left).ok_or_else(short)?;
+        let slice = self.bytes.get(self.pos..end).ok_or_else(short)?;
         self.pos = end;
         Ok(slice)
+    }
+
+    /// True when the bytes left start with `bytes` (nothing is read).
+    #[must_use]
+    pub fn starts_with(&self, bytes: &[u8]) -> bool {
+        self.bytes.get(self.pos..).is_some_and(|rest| rest.starts_with(bytes))
     }
 
     fn array<const N: usize>(&mut self, what: &'static str) -> Result<[u8; N], TraciError> {
@@ -128,6 +126,16 @@ mod tests {
     fn a_negative_length_is_refused() {
         let mut r = Reader::new(&[0xff, 0xff, 0xff, 0xfe]);
         assert!(matches!(r.count("links"), Err(TraciError::NegativeLength { value: -2, .. })));
+    }
+
+    #[test]
+    fn a_prefix_is_compared_without_reading_it() {
+        let mut r = Reader::new(&[1, 2, 3]);
+        assert_eq!(r.u8("first").ok(), Some(1));
+        assert!(r.starts_with(&[2, 3]));
+        assert!(!r.starts_with(&[2, 3, 4]), "longer than what is left");
+        assert!(!r.starts_with(&[3]));
+        assert_eq!(r.position(), 1);
     }
 
     #[test]
