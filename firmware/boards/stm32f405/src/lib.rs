@@ -6,6 +6,7 @@
 //!
 //! ## Layers
 //! - [`config`]: build-time settings (node, method, tick, crystal) and the field timing profile.
+//! - [`clocks`]: the 168 MHz clock tree both controllers run on.
 //! - [`pins`]: the wiring, as code: which pin is which lamp and which loop.
 //! - [`site`]: the site compiled in from its TOML file by `build.rs` (`SOTL_SITE`), run by
 //!   `site_controller`.
@@ -21,6 +22,7 @@
 #![deny(clippy::unwrap_used, clippy::expect_used, clippy::panic, clippy::indexing_slicing)]
 
 pub mod can_bus;
+pub mod clocks;
 pub mod config;
 pub mod fault;
 pub mod pins;

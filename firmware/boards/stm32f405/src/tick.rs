@@ -27,6 +27,21 @@ static TIMER: critical_section::Mutex<core::cell::RefCell<Option<Counter<TIM2, T
 #[derive(Clone, Copy, Debug, PartialEq, Eq, defmt::Format)]
 pub struct TickTimerError;
 
+/// Starts both clocks of a controller: SysTick as the millisecond clock at the core clock
+/// `rcc` runs, and TIM2 as the control tick every `period_ms`.
+///
+/// # Errors
+/// [`TickTimerError`] when the timer cannot produce the period.
+pub fn start(
+    syst: &mut cortex_m::peripheral::SYST,
+    tim2: TIM2,
+    rcc: &mut Rcc,
+    period_ms: u32,
+) -> Result<(), TickTimerError> {
+    start_millis(syst, rcc.clocks.hclk().raw());
+    start_control_tick(tim2, rcc, period_ms)
+}
+
 /// Starts TIM2 with a `period_ms` update interrupt.
 ///
 /// # Errors

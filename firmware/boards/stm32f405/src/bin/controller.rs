@@ -15,7 +15,7 @@
 use sotl_board_stm32f405::config::{self, NODE, TICK_MS};
 use sotl_board_stm32f405::pins::{Board, LampPin, ReadbackInputs, SensePin};
 use sotl_board_stm32f405::watchdog::HealthWatchdog;
-use sotl_board_stm32f405::{can_bus, tick};
+use sotl_board_stm32f405::{can_bus, clocks, tick};
 use sotl_firmware::detector::LoopSample;
 use sotl_firmware::{Lamps, PerGroup};
 use sotl_firmware_node::loop_inputs::LoopInputs;
@@ -23,8 +23,6 @@ use sotl_firmware_node::node::Node;
 use sotl_firmware_node::signal_head::SignalHead;
 use sotl_protocol::{Function, NodeId};
 use stm32f4xx_hal::pac;
-use stm32f4xx_hal::prelude::*;
-use stm32f4xx_hal::rcc::Config;
 
 fn sample(loops: &mut LoopInputs<SensePin>) -> PerGroup<LoopSample> {
     match loops.sample() {
@@ -98,9 +96,7 @@ fn main() -> ! {
     let (Some(dp), Some(mut cp)) = (pac::Peripherals::take(), cortex_m::Peripherals::take()) else {
         defmt::panic!("peripherals taken twice")
     };
-    let mut rcc = dp.RCC.freeze(
-        Config::hse(config::HSE_HZ.Hz()).sysclk(168.MHz()).hclk(168.MHz()).pclk1(42.MHz()).pclk2(84.MHz()),
-    );
+    let mut rcc = clocks::freeze(dp.RCC);
     defmt::info!(
         "sotl controller: node {=u8}, {=str}, detectors {}, tick {=u32} ms, sysclk {=u32} Hz, pclk1 {=u32} Hz",
         NODE,
@@ -117,8 +113,7 @@ fn main() -> ! {
     };
     let mut board = Board::new(dp.GPIOA, dp.GPIOB, dp.GPIOC, &mut rcc);
     let mut can = can_bus::start(dp.CAN1, board.can, &mut rcc, accepted_ids(node_config.node));
-    tick::start_millis(&mut cp.SYST, rcc.clocks.hclk().raw());
-    if tick::start_control_tick(dp.TIM2, &mut rcc, TICK_MS).is_err() {
+    if tick::start(&mut cp.SYST, dp.TIM2, &mut rcc, TICK_MS).is_err() {
         defmt::panic!("TIM2 cannot tick every {=u32} ms", TICK_MS);
     }
     let mut watchdog = HealthWatchdog::start(dp.IWDG, &dp.DBGMCU, TICK_MS, 4);

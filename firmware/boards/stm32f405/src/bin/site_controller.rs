@@ -15,13 +15,11 @@ use core::mem::MaybeUninit;
 
 use sotl_board_stm32f405::config::{self, NODE};
 use sotl_board_stm32f405::watchdog::HealthWatchdog;
-use sotl_board_stm32f405::{can_bus, site, tick};
+use sotl_board_stm32f405::{can_bus, clocks, site, tick};
 use sotl_firmware::site::Intersection;
 use sotl_firmware_node::site_node::{SiteNode, SiteNodeConfig};
 use sotl_protocol::{Function, NodeId};
 use stm32f4xx_hal::pac;
-use stm32f4xx_hal::prelude::*;
-use stm32f4xx_hal::rcc::Config;
 
 const G: usize = site::GROUPS;
 const P: usize = site::PHASES;
@@ -45,9 +43,7 @@ fn main() -> ! {
     let (Some(dp), Some(mut cp)) = (pac::Peripherals::take(), cortex_m::Peripherals::take()) else {
         defmt::panic!("peripherals taken twice")
     };
-    let mut rcc = dp.RCC.freeze(
-        Config::hse(config::HSE_HZ.Hz()).sysclk(168.MHz()).hclk(168.MHz()).pclk1(42.MHz()).pclk2(84.MHz()),
-    );
+    let mut rcc = clocks::freeze(dp.RCC);
     // The site and the node live in statics (`.bss`), each built there: on `main`'s stack they
     // and their copies on the way in were most of the board's RAM. `cortex_m::singleton!`
     // because both boards already depend on cortex-m (its critical section is this single-core
@@ -79,8 +75,7 @@ fn main() -> ! {
     );
     let board = sotl_board_stm32f405::pins::Board::new(dp.GPIOA, dp.GPIOB, dp.GPIOC, &mut rcc);
     let mut can = can_bus::start(dp.CAN1, board.can, &mut rcc, accepted_ids(node_id));
-    tick::start_millis(&mut cp.SYST, rcc.clocks.hclk().raw());
-    if tick::start_control_tick(dp.TIM2, &mut rcc, tick_ms).is_err() {
+    if tick::start(&mut cp.SYST, dp.TIM2, &mut rcc, tick_ms).is_err() {
         defmt::panic!("TIM2 cannot tick every {=u32} ms", tick_ms);
     }
     let mut watchdog = HealthWatchdog::start(dp.IWDG, &dp.DBGMCU, tick_ms, 4);
