@@ -22,6 +22,8 @@ use sotl_protocol::bit_timing::{frame_bits, worst_case_bits};
 use sotl_protocol::frames::status::HEARTBEAT_PERIOD_TICKS;
 use std::path::{Path, PathBuf};
 
+mod support;
+
 use sotl_firmware::site::GroupKind;
 use sotl_protocol::frames::page::Page;
 use sotl_protocol::frames::site_detectors::DETECTORS_PER_PAGE;
@@ -33,20 +35,7 @@ use sotl_protocol::{
     AliveCounter, Aspect, Bank, CanFrame, FaultFlags, Function, LoopBits, MethodCode, Mode, NodeId,
     SiteAspect, TickEcho, U12, U24, ZoneCounts,
 };
-
-/// xorshift64*.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: u64) -> u16 {
-        (self.next() % n) as u16
-    }
-}
+use support::Rng;
 
 #[derive(Clone, Copy, PartialEq)]
 enum Detectors {
@@ -66,7 +55,7 @@ fn tick_frames(rng: &mut Rng, tick: u32, nodes: u8, det: Detectors, out: &mut Ve
         out.push(match det {
             Detectors::Counts => {
                 // The paper's grid: at most 16 vehicles per block, omega = 4.
-                let mut z = || ZoneCounts::saturating(rng.below(17), rng.below(5), rng.below(17));
+                let mut z = || ZoneCounts::saturating(rng.below_u16(17), rng.below_u16(5), rng.below_u16(17));
                 detector_counts::Repr {
                     node,
                     counter: c,
@@ -98,8 +87,8 @@ fn tick_frames(rng: &mut Rng, tick: u32, nodes: u8, det: Detectors, out: &mut Ve
                     Aspect::Red,
                 ],
                 tick: echo,
-                kappa: U12::saturating(u32::from(rng.below(200))),
-                phase: U12::saturating(u32::from(rng.below(100))),
+                kappa: U12::saturating(u32::from(rng.below_u16(200))),
+                phase: U12::saturating(u32::from(rng.below_u16(100))),
                 ..Default::default()
             }
             .emit(),
@@ -204,7 +193,7 @@ fn site_tick_frames(rng: &mut Rng, tick: u32, sites: u8, size: &SiteSize, out: &
             let mut aspects = [SiteAspect::Dark; GROUPS_PER_PAGE];
             for (slot, aspect) in aspects.iter_mut().enumerate() {
                 if GROUPS_PER_PAGE * usize::from(index) + slot < groups {
-                    *aspect = SiteAspect::ALL[usize::from(rng.below(SiteAspect::ALL.len() as u64))];
+                    *aspect = SiteAspect::ALL[usize::from(rng.below_u16(SiteAspect::ALL.len() as u64))];
                 }
             }
             let last = index + 1 == size.lamp_pages();

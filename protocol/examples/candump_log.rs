@@ -22,6 +22,8 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 
 use embedded_can::Frame;
+mod support;
+
 use sotl_protocol::frames::page::Page;
 use sotl_protocol::frames::site_detectors::DETECTORS_PER_PAGE;
 use sotl_protocol::frames::site_lamp_state::GROUPS_PER_PAGE;
@@ -33,24 +35,7 @@ use sotl_protocol::{
     AliveCounter, Aspect, Bank, CanFrame, FaultCode, FaultFlags, LoopBits, Message, MethodCode, Mode, NodeId,
     SiteAspect, TickEcho, U12, U24, ZoneCounts,
 };
-
-/// xorshift64*: a small seeded generator, enough to spread values over their ranges.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_F491_4F6C_DD1D)
-    }
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-    fn flag(&mut self) -> bool {
-        self.next() & 1 == 1
-    }
-}
+use support::Rng;
 
 struct Args {
     ticks: u32,
