@@ -16,7 +16,7 @@
 //! with its [`site_lamp_state`] pages for `t` (`ceil(groups / 8)`, the last flagged; every
 //! [`SiteNodeConfig::heartbeat_ticks`] ticks a [`status`] frame before them). A tick whose pages
 //! do not all come within [`SiteNodeConfig::detector_timeout_ms`] steps without them: every
-//! group is on recall ([`SiteLoops`]), the status says [`FaultFlags::DETECTOR_FRAMES_MISSING`].
+//! group is on recall ([`SiteLoops`](sotl_firmware::detector::SiteLoops)), the status says [`FaultFlags::DETECTOR_FRAMES_MISSING`].
 //! A sync's `reset` restarts the controller's rule behind the clearance of whatever is lit
 //! (never the monitor; refused outside normal running), `flash` flashes and then runs the
 //! all-red before the controller takes over from red, `end` ends the run ([`SiteNode::ended`]).
