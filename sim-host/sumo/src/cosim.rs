@@ -32,6 +32,7 @@ use crate::run_event_log;
 use crate::site_node::{NodeControl, SiteNode};
 use crate::sumo_home::SumoHome;
 use crate::sumo_process::SumoProcess;
+use crate::traci::quiet_lanes::{self, QuietLanes, WatchedLane};
 use crate::traci::step_presence::{LoopGets, LoopRead};
 
 pub use crate::light_sites::{BuiltSite, LightInfo, build_sites, field_params, inspect};
@@ -191,6 +192,9 @@ struct Driven {
     loop_ids: Vec<String>,
     /// What each detector's bit says, in `loop_ids` order.
     reads: Vec<LoopRead>,
+    /// The long approach lanes and their presence loops (indices into `loop_ids`): a step reads
+    /// them only when a vehicle may have been over them (`src/traci/quiet_lanes.rs`).
+    watched: Vec<WatchedLane>,
     /// max-pressure's downstream queues, from light to light.
     feeds: Vec<DownstreamFeed>,
 }
@@ -228,7 +232,7 @@ fn drive(
     );
     let mut rng = Pcg32::new(cfg.seed, 0x5eed_u64);
     let (mut nodes, mut driven, mut slots, mut loop_ids) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    let mut reads = Vec::new();
+    let (mut reads, mut watched) = (Vec::new(), Vec::new());
     let mut groups = 0;
     for (built, info) in sites.iter().zip(lights) {
         let position =
@@ -254,6 +258,7 @@ fn drive(
             group_count: node.groups(),
         });
         groups += node.groups();
+        watch_lanes(&mut watched, loop_ids.len(), &node, &built.loops, net, cfg.step_ms);
         loop_ids.extend(node.detectors().iter().cloned());
         reads.extend_from_slice(node.detector_reads());
         driven.push(DrivenLight {
@@ -278,7 +283,31 @@ fn drive(
         }
     }
     let link = ControllerLink::new(cfg.bus, nodes, &ids, cfg.step_ms)?;
-    Ok(Driven { lights: driven, slots, link, loop_ids, reads, feeds })
+    Ok(Driven { lights: driven, slots, link, loop_ids, reads, watched, feeds })
+}
+
+/// Adds to `watched` the long lanes of `node`'s presence loops (its detectors from `first` in
+/// the flat buffer), each lane once with all its loops.
+fn watch_lanes(
+    watched: &mut Vec<WatchedLane>,
+    first: usize,
+    node: &SiteNode,
+    loops: &[LoopSpec],
+    net: &Network,
+    step_ms: u32,
+) {
+    for (j, (id, read)) in node.detectors().iter().zip(node.detector_reads()).enumerate() {
+        let Some(spec) = loops.iter().find(|l| l.id == *id) else { continue };
+        let long =
+            net.lane(&spec.lane).is_ok_and(|lane| quiet_lanes::is_long(lane.length, lane.speed, step_ms));
+        if *read != LoopRead::Presence || !long {
+            continue;
+        }
+        match watched.iter_mut().find(|w| w.lane == spec.lane) {
+            Some(w) => w.loops.push(first + j),
+            None => watched.push(WatchedLane { lane: spec.lane.clone(), loops: vec![first + j] }),
+        }
+    }
 }
 
 /// The SUMO arguments every run shares: network, demand, seed, window, step and outputs.
@@ -423,6 +452,7 @@ fn step_project(
 ) -> Result<Stepped, SumoError> {
     let mut client = process.connect()?;
     let gets = LoopGets::new(&driven.loop_ids, &driven.reads)?;
+    let mut quiet = QuietLanes::new(driven.watched.clone(), driven.loop_ids.len())?;
     let mut queues = Vec::with_capacity(driven.feeds.len());
     let mut presence = vec![false; driven.loop_ids.len()];
     let groups = driven.slots.last().map_or(0, |s| s.groups + s.group_count);
@@ -458,7 +488,7 @@ fn step_project(
         pushed += changed.len() as u64;
         let lights = &driven.lights;
         let sets = changed.iter().filter_map(|&i| lights.get(i)).map(|l| (l.id.as_str(), l.shown.as_slice()));
-        client.set_states_and_step_presence(sets, &gets, &mut presence)?;
+        client.set_states_and_step_quiet(sets, &gets, &mut quiet, &mut presence)?;
         if k % 64 == 0 {
             bar.set_position(k);
         }

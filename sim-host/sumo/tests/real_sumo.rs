@@ -16,6 +16,7 @@ use sotl_sumo::site_from_program::LightSite;
 use sotl_sumo::sumo_home::SumoHome;
 use sotl_sumo::sumo_process::SumoProcess;
 use sotl_sumo::traci::TraciError;
+use sotl_sumo::traci::quiet_lanes::{self, QuietLanes, WatchedLane};
 use sotl_sumo::traci::step_presence::{LoopGets, LoopRead};
 use sotl_sumo::two_way_grid::TwoWayGrid;
 
@@ -181,6 +182,93 @@ fn sites_of(sumo: &SumoHome, net: &Path, dir: &Path) -> Vec<(LightSite, Vec<loop
         .into_iter()
         .map(|b| (b.site, b.loops))
         .collect()
+}
+
+/// SUMO on RESCO's grid4x4 (seed 1, its own static programs) with every approach and exit
+/// loop of max-pressure's layout declared; with each loop's id and what the co-simulation
+/// reads of it.
+fn grid4x4_loops_sumo(sumo: &SumoHome, dir: &Path) -> Option<(SumoProcess, Vec<String>, Vec<LoopRead>)> {
+    let nets = sumo.sumo_rl_nets().ok()?.join("RESCO/grid4x4");
+    let (net, routes) = (nets.join("grid4x4.net.xml"), nets.join("grid4x4_1.rou.xml"));
+    let network = Network::read(&net).unwrap_or_else(|e| panic!("{e}"));
+    let lights = cosim::inspect(sumo, &net, &dir.join("inspect.log")).unwrap_or_else(|e| panic!("{e}"));
+    let params = cosim::field_params(1000).unwrap_or_else(|e| panic!("{e}"));
+    let sites = cosim::build_sites(&lights, &network, 1000, &params, Some(Method::MaxPressure), dir)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let loops: Vec<loop_layout::LoopSpec> = sites.iter().flat_map(|b| b.loops.iter().cloned()).collect();
+    let add = dir.join("loops.add.xml");
+    std::fs::write(&add, loop_layout::additional_file(&loops)).unwrap_or_else(|e| panic!("{e}"));
+    let (mut ids, mut reads) = (Vec::new(), Vec::new());
+    for l in &loops {
+        if !ids.contains(&l.id) {
+            ids.push(l.id.clone());
+            reads.push(if l.kind == loop_layout::LoopKind::Exit {
+                LoopRead::Standing
+            } else {
+                LoopRead::Presence
+            });
+        }
+    }
+    let args: Vec<String> =
+        ["-n", &net.to_string_lossy(), "-r", &routes.to_string_lossy(), "-a", &add.to_string_lossy()]
+            .iter()
+            .map(|s| (*s).to_owned())
+            .chain(["--no-step-log", "true", "--seed", "1"].map(str::to_owned))
+            .collect();
+    Some((
+        SumoProcess::start(sumo, &args, &dir.join("sumo.log")).unwrap_or_else(|e| panic!("{e}")),
+        ids,
+        reads,
+    ))
+}
+
+#[test]
+fn reading_only_the_loops_of_lanes_not_known_empty_reads_every_loop_as_reading_them_all() {
+    let test = "reading_only_the_loops_of_lanes_not_known_empty_reads_every_loop_as_reading_them_all";
+    let Some(sumo) = sumo(test) else { return };
+    const STEPS: usize = 1800;
+    let dir = scratch("quiet");
+    let Some((mut process, ids, reads)) = grid4x4_loops_sumo(&sumo, &dir) else {
+        eprintln!("\n*** SKIPPED {test}: no sumo-rl networks ***\n");
+        return;
+    };
+    let nets = sumo.sumo_rl_nets().unwrap_or_else(|e| panic!("{e}"));
+    let network =
+        Network::read(&nets.join("RESCO/grid4x4/grid4x4.net.xml")).unwrap_or_else(|e| panic!("{e}"));
+    // The approach loops by lane (the lane is the id's middle: `light.lane.kind`).
+    let mut watched: Vec<WatchedLane> = Vec::new();
+    for (k, (id, read)) in ids.iter().zip(&reads).enumerate() {
+        let lane = id.split('.').nth(1).unwrap_or_default();
+        let long = network.lane(lane).is_ok_and(|l| quiet_lanes::is_long(l.length, l.speed, 1000));
+        if *read != LoopRead::Presence || !long {
+            continue;
+        }
+        match watched.iter_mut().find(|w| w.lane == lane) {
+            Some(w) => w.loops.push(k),
+            None => watched.push(WatchedLane { lane: lane.to_owned(), loops: vec![k] }),
+        }
+    }
+    assert_eq!(watched.len(), 192, "every approach lane of grid4x4 is long");
+    let gets = LoopGets::new(&ids, &reads).unwrap_or_else(|e| panic!("{e}"));
+    let mut quiet = QuietLanes::new(watched, ids.len()).unwrap_or_else(|e| panic!("{e}"));
+    let mut client = process.connect().unwrap_or_else(|e| panic!("{e}"));
+    let (mut presence, mut all) = (vec![false; ids.len()], vec![false; ids.len()]);
+    let (mut skipped, mut on) = (0usize, 0usize);
+    for step in 0..STEPS {
+        client
+            .set_states_and_step_quiet(std::iter::empty(), &gets, &mut quiet, &mut presence)
+            .unwrap_or_else(|e| panic!("step {step}: {e}"));
+        client.read_presence(&gets, &mut all).unwrap_or_else(|e| panic!("step {step}: {e}"));
+        assert_eq!(presence, all, "step {step}: every loop's bit as when every loop is read");
+        skipped += quiet.wanted().iter().filter(|w| !**w).count();
+        on += all.iter().filter(|b| **b).count();
+    }
+    client.close().unwrap_or_else(|e| panic!("{e}"));
+    process.wait().unwrap_or_else(|e| panic!("{e}"));
+    eprintln!("{skipped} of {} loop reads skipped; {on} bits set", STEPS * ids.len());
+    assert!(on > 10_000, "vehicles cross the loops: {on} bits set");
+    assert!(skipped > STEPS * 768 / 2, "most approach loops are on empty lanes: {skipped} reads skipped");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -8,6 +8,7 @@ use crate::traci::control;
 use crate::traci::error::TraciError;
 use crate::traci::framing::Request;
 use crate::traci::induction_loop::{self, LoopReading};
+use crate::traci::quiet_lanes::QuietLanes;
 use crate::traci::reader::Reader;
 use crate::traci::step_presence::{self, LoopGets};
 use crate::traci::subscription::{self, SubscriptionResult};
@@ -22,6 +23,8 @@ pub struct Client {
     transport: Transport,
     /// The step loop's request and command content, reused every step.
     step: Request,
+    /// A step's loop gets when only some loops are read, reused every step.
+    loops: Request,
     scratch: Vec<u8>,
 }
 
@@ -31,7 +34,12 @@ impl Client {
     /// # Errors
     /// [`TraciError::Io`].
     pub fn connect(addr: SocketAddr, wait: Duration) -> Result<Client, TraciError> {
-        Ok(Client { transport: Transport::connect(addr, wait)?, step: Request::new(), scratch: Vec::new() })
+        Ok(Client {
+            transport: Transport::connect(addr, wait)?,
+            step: Request::new(),
+            loops: Request::new(),
+            scratch: Vec::new(),
+        })
     }
 
     fn exchange<T>(
@@ -198,6 +206,54 @@ impl Client {
         let (step, loops) = self.transport.exchange_two(&self.step, gets.request())?;
         read_whole(step, |r| step_presence::read_step(r, sets))?;
         read_whole(loops, |r| step_presence::read_loop_bits(r, gets, presence))
+    }
+
+    /// As [`set_states_and_step_presence`](Self::set_states_and_step_presence), reading only the
+    /// loops `quiet` cannot tell free: the watched lanes' vehicle numbers go with the step (in
+    /// the same write), then the loops of the lanes not known empty in a third message; the
+    /// others' bits are "no vehicle" (`src/traci/quiet_lanes.rs`).
+    ///
+    /// # Errors
+    /// As [`set_states_and_step_presence`](Self::set_states_and_step_presence).
+    pub fn set_states_and_step_quiet<'a>(
+        &mut self,
+        states: impl Iterator<Item = (&'a str, &'a [u8])>,
+        gets: &LoopGets,
+        quiet: &mut QuietLanes,
+        presence: &mut [bool],
+    ) -> Result<(), TraciError> {
+        if quiet.is_empty() {
+            return self.set_states_and_step_presence(states, gets, presence);
+        }
+        self.step.clear();
+        let mut sets = 0;
+        for (light, state) in states {
+            step_presence::push_set_state(&mut self.step, &mut self.scratch, light, state)?;
+            sets += 1;
+        }
+        control::push_simulation_step(&mut self.step, 0.0)?;
+        let (step, lanes) = self.transport.exchange_two(&self.step, quiet.lane_gets().request())?;
+        read_whole(step, |r| step_presence::read_step(r, sets))?;
+        read_whole(lanes, |r| quiet.read_occupied(r))?;
+        let wanted = quiet.plan(presence);
+        self.loops.clear();
+        gets.push_selected(wanted, &mut self.loops)?;
+        if self.loops.is_empty() {
+            // SUMO sends no reply to an empty message: no loop to read.
+            return read_whole(&[], |r| step_presence::read_selected_bits(r, gets, wanted, presence));
+        }
+        let body = self.transport.exchange(&self.loops)?;
+        read_whole(body, |r| step_presence::read_selected_bits(r, gets, wanted, presence))
+    }
+
+    /// Reads every loop of `gets` (their bits of the step last run) into `presence`, without
+    /// stepping.
+    ///
+    /// # Errors
+    /// A refused loop or a malformed reply.
+    pub fn read_presence(&mut self, gets: &LoopGets, presence: &mut [bool]) -> Result<(), TraciError> {
+        let body = self.transport.exchange(gets.request())?;
+        read_whole(body, |r| step_presence::read_loop_bits(r, gets, presence))
     }
 
     /// Runs the simulation up to `target` seconds (several steps in one exchange), discarding

@@ -14,6 +14,8 @@ pub mod control;
 pub mod error;
 pub mod framing;
 pub mod induction_loop;
+pub mod lane;
+pub mod quiet_lanes;
 pub mod reader;
 pub mod step_presence;
 pub mod subscription;

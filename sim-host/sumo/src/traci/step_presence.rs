@@ -18,6 +18,7 @@ use crate::traci::control::CMD_SIMULATION_STEP;
 use crate::traci::error::TraciError;
 use crate::traci::framing::{Request, read_command, read_status};
 use crate::traci::induction_loop::{CMD_GET, VAR_LAST_STEP_MEAN_SPEED, VAR_LAST_STEP_VEHICLE_NUMBER};
+use crate::traci::lane::CMD_GET_LANE;
 use crate::traci::reader::Reader;
 use crate::traci::traffic_light::{CMD_SET, VAR_STATE};
 use crate::traci::value::{emit_string, type_byte as types};
@@ -85,7 +86,13 @@ impl LoopRead {
 /// The gets of every loop's one variable, encoded once as the message sent after each step's.
 #[derive(Clone, Debug)]
 pub struct LoopGets {
+    /// The get command: induction loops' ([`CMD_GET`]) or lanes' ([`CMD_GET_LANE`]).
+    command: u8,
     gets: Request,
+    /// Every get's content (variable and id), one after the other; `content_ends[k]` ends the
+    /// `k`-th: a step's subset of the gets is copied from it ([`LoopGets::push_selected`]).
+    contents: Vec<u8>,
+    content_ends: Vec<usize>,
     ids: Vec<String>,
     reads: Vec<LoopRead>,
     /// Every loop's expected answer up to its value (the get's status, then the response
@@ -102,6 +109,19 @@ impl LoopGets {
     /// [`TraciError::Shape`] when `ids` and `reads` differ in length, [`TraciError::TooLarge`]
     /// for an oversized id.
     pub fn new(ids: &[String], reads: &[LoopRead]) -> Result<LoopGets, TraciError> {
+        LoopGets::of(CMD_GET, ids, reads)
+    }
+
+    /// The gets of the vehicle number of each lane of `lanes` (its bit: a vehicle's front is on
+    /// the lane after the step), in that order.
+    ///
+    /// # Errors
+    /// [`TraciError::TooLarge`] for an oversized id.
+    pub fn lane_vehicles(lanes: &[String]) -> Result<LoopGets, TraciError> {
+        LoopGets::of(CMD_GET_LANE, lanes, &vec![LoopRead::Presence; lanes.len()])
+    }
+
+    fn of(command: u8, ids: &[String], reads: &[LoopRead]) -> Result<LoopGets, TraciError> {
         if ids.len() != reads.len() {
             return Err(TraciError::Shape {
                 what: "loop gets",
@@ -109,16 +129,51 @@ impl LoopGets {
             });
         }
         let (mut gets, mut content) = (Request::new(), Vec::new());
+        let (mut contents, mut content_ends) = (Vec::new(), Vec::with_capacity(ids.len()));
         let (mut answers, mut answer_ends) = (Vec::new(), Vec::with_capacity(ids.len()));
         for (id, read) in ids.iter().zip(reads) {
             content.clear();
             content.push(read.variable());
             emit_string(id, &mut content)?;
-            gets.push(CMD_GET, &content)?;
-            expected_answer(id, *read, &mut answers)?;
+            gets.push(command, &content)?;
+            contents.extend_from_slice(&content);
+            content_ends.push(contents.len());
+            expected_answer(command, id, *read, &mut answers)?;
             answer_ends.push(answers.len());
         }
-        Ok(LoopGets { gets, ids: ids.to_vec(), reads: reads.to_vec(), answers, answer_ends })
+        Ok(LoopGets {
+            command,
+            gets,
+            contents,
+            content_ends,
+            ids: ids.to_vec(),
+            reads: reads.to_vec(),
+            answers,
+            answer_ends,
+        })
+    }
+
+    /// Queues in `req` the gets of the loops whose entry of `wanted` is true, in order.
+    ///
+    /// # Errors
+    /// [`TraciError::Shape`] when `wanted` does not have one entry per loop.
+    pub fn push_selected(&self, wanted: &[bool], req: &mut Request) -> Result<(), TraciError> {
+        self.check_len("wanted loops", wanted.len())?;
+        let mut start = 0;
+        for (&end, &want) in self.content_ends.iter().zip(wanted) {
+            if want {
+                req.push(self.command, self.contents.get(start..end).unwrap_or_default())?;
+            }
+            start = end;
+        }
+        Ok(())
+    }
+
+    fn check_len(&self, what: &'static str, n: usize) -> Result<(), TraciError> {
+        if n == self.ids.len() {
+            return Ok(());
+        }
+        Err(TraciError::Shape { what, detail: format!("{n} entries for {} loops", self.ids.len()) })
     }
 
     /// The `k`-th loop's expected answer up to its value.
@@ -144,8 +199,8 @@ impl LoopGets {
 /// Appends SUMO's answer to the get of `read`'s variable of loop `id`, up to the value: the
 /// status (0, no message), then the response command's length (one byte, or 0 and four when
 /// longer than 255 bytes), id, variable, loop id and value type.
-fn expected_answer(id: &str, read: LoopRead, out: &mut Vec<u8>) -> Result<(), TraciError> {
-    out.extend_from_slice(&[7, CMD_GET, 0, 0, 0, 0, 0]);
+fn expected_answer(command: u8, id: &str, read: LoopRead, out: &mut Vec<u8>) -> Result<(), TraciError> {
+    out.extend_from_slice(&[7, command, 0, 0, 0, 0, 0]);
     let mut content = vec![read.variable()];
     emit_string(id, &mut content)?;
     content.push(read.value_type());
@@ -158,7 +213,7 @@ fn expected_answer(id: &str, read: LoopRead, out: &mut Vec<u8>) -> Result<(), Tr
             out.extend_from_slice(&long.to_be_bytes());
         }
     }
-    out.push(CMD_GET.wrapping_add(0x10));
+    out.push(command.wrapping_add(0x10));
     out.extend_from_slice(&content);
     Ok(())
 }
@@ -211,30 +266,53 @@ pub fn read_step(r: &mut Reader<'_>, sets: usize) -> Result<(), TraciError> {
 /// A refusal, an answer out of order or for another variable, a negative count, or a malformed
 /// reply.
 pub fn read_loop_bits(r: &mut Reader<'_>, gets: &LoopGets, presence: &mut [bool]) -> Result<(), TraciError> {
-    if presence.len() != gets.ids.len() {
-        return Err(TraciError::Shape {
-            what: "loop bits",
-            detail: format!("{} bits for {} loops", presence.len(), gets.ids.len()),
-        });
-    }
-    for (k, ((id, cell), read)) in gets.ids.iter().zip(presence.iter_mut()).zip(&gets.reads).enumerate() {
-        let expected = gets.answer(k);
-        *cell = if r.starts_with(expected) {
-            r.take(expected.len(), "loop get answer")?;
-            read.bit(&mut Reader::new(r.take(read.value_len(), "loop value")?))?
-        } else {
-            read_loop_bit(r, id, *read)?
-        };
+    gets.check_len("loop bits", presence.len())?;
+    for (k, cell) in presence.iter_mut().enumerate() {
+        *cell = read_answer(r, gets, k)?;
     }
     Ok(())
 }
 
+/// Reads the reply to the gets [`LoopGets::push_selected`] queued for `wanted`: the bit of
+/// each wanted loop into `presence`, and no vehicle for the others.
+///
+/// # Errors
+/// As [`read_loop_bits`].
+pub fn read_selected_bits(
+    r: &mut Reader<'_>,
+    gets: &LoopGets,
+    wanted: &[bool],
+    presence: &mut [bool],
+) -> Result<(), TraciError> {
+    gets.check_len("wanted loops", wanted.len())?;
+    gets.check_len("loop bits", presence.len())?;
+    for (k, (cell, &want)) in presence.iter_mut().zip(wanted).enumerate() {
+        *cell = want && read_answer(r, gets, k)?;
+    }
+    Ok(())
+}
+
+/// Reads the `k`-th get's answer: compared with its expected bytes in one go, else field by
+/// field.
+fn read_answer(r: &mut Reader<'_>, gets: &LoopGets, k: usize) -> Result<bool, TraciError> {
+    let (Some(id), Some(read)) = (gets.ids.get(k), gets.reads.get(k)) else {
+        return Err(TraciError::Shape { what: "loop bits", detail: format!("no loop {k}") });
+    };
+    let expected = gets.answer(k);
+    if r.starts_with(expected) {
+        r.take(expected.len(), "loop get answer")?;
+        read.bit(&mut Reader::new(r.take(read.value_len(), "loop value")?))
+    } else {
+        read_loop_bit(r, gets.command, id, *read)
+    }
+}
+
 /// Reads the status and the answer of one loop's get field by field: its bit, or the error
 /// naming what differs from the answer expected.
-fn read_loop_bit(r: &mut Reader<'_>, id: &str, read: LoopRead) -> Result<bool, TraciError> {
-    read_status(r, CMD_GET)?;
+fn read_loop_bit(r: &mut Reader<'_>, command: u8, id: &str, read: LoopRead) -> Result<bool, TraciError> {
+    read_status(r, command)?;
     let mut cmd = read_command(r)?;
-    let expected = CMD_GET.wrapping_add(0x10);
+    let expected = command.wrapping_add(0x10);
     if cmd.id != expected {
         return Err(TraciError::WrongCommand { expected, got: cmd.id });
     }

@@ -1,0 +1,188 @@
+//! Which loops a step must read: a long lane that held no vehicle after the step before and
+//! holds none after this one, and none of whose loops saw a vehicle in the step before, has no
+//! vehicle on any of its loops in this step, so its loops read "no vehicle" without a get.
+//!
+//! Why that is exact: a vehicle over one of the lane's loops during the step was, after the
+//! step before, either on the lane (its front there: the lane's vehicle number was not 0), or
+//! partly on it with its front past the lane's end (then it stood over every loop behind its
+//! front and ahead of its back: a loop it could still reach read it in the step before), or not
+//! on it. One not on it got there during the step, and SUMO inserts vehicles (departures and
+//! the ends of teleports, anywhere on a lane) after it moves them, so an inserted vehicle is
+//! still there after the step; one that drove in cannot also have driven out of a lane longer
+//! than a vehicle at four times its speed limit covers in a step ([`is_long`]). Either way the lane's vehicle
+//! number after the step is not 0. Lane changes move a vehicle's front from lane to lane, so
+//! they are covered the same way.
+//!
+//! The lanes' vehicle numbers are read with the step (a second message in the same write, as
+//! the loops' were); the loops of the other lanes are then read in a third message. A test
+//! against real SUMO (`tests/real_sumo.rs`) checks every loop's bit against reading every loop.
+
+use crate::traci::error::TraciError;
+use crate::traci::reader::Reader;
+use crate::traci::step_presence::{LoopGets, read_loop_bits};
+
+/// One watched lane: its loops, as indices into the flat presence buffer.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct WatchedLane {
+    /// The SUMO lane id.
+    pub lane: String,
+    /// Its loops.
+    pub loops: Vec<usize>,
+}
+
+/// True when a lane of `length` metres and speed limit `speed` m/s may be watched at step
+/// length `step_ms`: a vehicle at four times the limit (SUMO's default speed factors stay under
+/// two) cannot cross it in one step.
+#[must_use]
+pub fn is_long(length: f64, speed: f64, step_ms: u32) -> bool {
+    length > 4.0 * speed * f64::from(step_ms) / 1000.0
+}
+
+/// The lanes watched, and per step which loops to read.
+#[derive(Clone, Debug)]
+pub struct QuietLanes {
+    lanes: Vec<WatchedLane>,
+    /// The gets of the lanes' vehicle numbers.
+    gets: LoopGets,
+    /// Per lane: a vehicle's front was on it after the step before (true before the first
+    /// step: nothing is known yet).
+    occupied_before: Vec<bool>,
+    /// Per lane: a vehicle's front is on it after this step.
+    occupied: Vec<bool>,
+    /// Per loop of the flat buffer: read it this step.
+    wanted: Vec<bool>,
+}
+
+impl QuietLanes {
+    /// Watches `lanes` among `loops` loops (every loop of the flat buffer; one not on a watched
+    /// lane is read every step).
+    ///
+    /// # Errors
+    /// [`TraciError::TooLarge`] for an oversized lane id.
+    pub fn new(lanes: Vec<WatchedLane>, loops: usize) -> Result<QuietLanes, TraciError> {
+        let n = lanes.len();
+        let ids: Vec<String> = lanes.iter().map(|l| l.lane.clone()).collect();
+        Ok(QuietLanes {
+            gets: LoopGets::lane_vehicles(&ids)?,
+            lanes,
+            occupied_before: vec![true; n],
+            occupied: vec![false; n],
+            wanted: vec![true; loops],
+        })
+    }
+
+    /// True without a watched lane.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.lanes.is_empty()
+    }
+
+    /// The gets of the watched lanes' vehicle numbers, sent with each step.
+    #[must_use]
+    pub fn lane_gets(&self) -> &LoopGets {
+        &self.gets
+    }
+
+    /// Reads the reply to [`lane_gets`](Self::lane_gets): this step's lane bits.
+    ///
+    /// # Errors
+    /// As [`read_loop_bits`].
+    pub fn read_occupied(&mut self, r: &mut Reader<'_>) -> Result<(), TraciError> {
+        read_loop_bits(r, &self.gets, &mut self.occupied)
+    }
+
+    /// The watched lanes, in the order their vehicle numbers are read.
+    #[must_use]
+    pub fn lanes(&self) -> &[WatchedLane] {
+        &self.lanes
+    }
+
+    /// The buffer for this step's lane bits (a vehicle's front on the lane after the step), in
+    /// [`lanes`](Self::lanes) order.
+    pub fn occupied_mut(&mut self) -> &mut [bool] {
+        &mut self.occupied
+    }
+
+    /// The loops read this step, as the last [`plan`](Self::plan) chose.
+    #[must_use]
+    pub fn wanted(&self) -> &[bool] {
+        &self.wanted
+    }
+
+    /// Decides which loops this step reads from this step's lane bits and `before`, every
+    /// loop's bit of the step before, and moves this step's lane bits to "before". Returns the
+    /// loops to read (the others read no vehicle).
+    pub fn plan(&mut self, before: &[bool]) -> &[bool] {
+        self.wanted.iter_mut().for_each(|w| *w = true);
+        for (k, lane) in self.lanes.iter().enumerate() {
+            let was = self.occupied_before.get(k).copied().unwrap_or(true);
+            let is = self.occupied.get(k).copied().unwrap_or(true);
+            let seen = lane.loops.iter().any(|&d| before.get(d).copied().unwrap_or(true));
+            if !(was || is || seen) {
+                for &d in &lane.loops {
+                    if let Some(w) = self.wanted.get_mut(d) {
+                        *w = false;
+                    }
+                }
+            }
+        }
+        self.occupied_before.copy_from_slice(&self.occupied);
+        &self.wanted
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_lanes() -> QuietLanes {
+        let lanes = vec![
+            WatchedLane { lane: "a".into(), loops: vec![0, 1] },
+            WatchedLane { lane: "b".into(), loops: vec![2, 3] },
+        ];
+        QuietLanes::new(lanes, 5).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn the_first_step_reads_every_loop() {
+        let mut q = two_lanes();
+        assert_eq!(q.plan(&[false; 5]), &[true; 5]);
+    }
+
+    #[test]
+    fn a_lane_empty_after_both_steps_with_no_loop_seeing_a_vehicle_is_not_read() {
+        let mut q = two_lanes();
+        q.plan(&[false; 5]);
+        q.occupied_mut().copy_from_slice(&[false, true]);
+        assert_eq!(
+            q.plan(&[false; 5]),
+            &[false, false, true, true, true],
+            "lane b holds a vehicle; loop 4 is not watched"
+        );
+    }
+
+    #[test]
+    fn a_lane_left_during_the_step_is_read() {
+        let mut q = two_lanes();
+        q.occupied_mut().copy_from_slice(&[true, false]);
+        q.plan(&[false; 5]);
+        q.occupied_mut().copy_from_slice(&[false, false]);
+        assert_eq!(q.plan(&[false; 5]), &[true, true, false, false, true], "a's vehicle left in this step");
+    }
+
+    #[test]
+    fn a_vehicle_partly_past_the_lane_end_keeps_its_lane_read() {
+        let mut q = two_lanes();
+        q.occupied_mut().copy_from_slice(&[false, false]);
+        q.plan(&[false; 5]);
+        let before = [false, true, false, false, false];
+        assert_eq!(q.plan(&before), &[true, true, false, false, true], "a's stop-line loop saw a vehicle");
+    }
+
+    #[test]
+    fn a_lane_is_long_when_four_times_its_limit_takes_more_than_a_step() {
+        assert!(is_long(272.8, 13.89, 1000));
+        assert!(!is_long(50.0, 13.89, 1000));
+        assert!(is_long(50.0, 13.89, 100));
+    }
+}
