@@ -283,6 +283,7 @@ fn drive(
         }
     }
     let link = ControllerLink::new(cfg.bus, nodes, &ids, cfg.step_ms)?;
+    let watched = quiet_lanes::with_edge_mates(watched, net.lanes.keys().map(String::as_str));
     Ok(Driven { lights: driven, slots, link, loop_ids, reads, watched, feeds })
 }
 
@@ -298,14 +299,23 @@ fn watch_lanes(
 ) {
     for (j, (id, read)) in node.detectors().iter().zip(node.detector_reads()).enumerate() {
         let Some(spec) = loops.iter().find(|l| l.id == *id) else { continue };
-        let long =
-            net.lane(&spec.lane).is_ok_and(|lane| quiet_lanes::is_long(lane.length, lane.speed, step_ms));
-        if *read != LoopRead::Presence || !long {
+        let Ok(lane) = net.lane(&spec.lane) else { continue };
+        if *read != LoopRead::Presence || !quiet_lanes::is_long(lane.length, lane.speed, step_ms) {
             continue;
         }
-        match watched.iter_mut().find(|w| w.lane == spec.lane) {
-            Some(w) => w.loops.push(first + j),
-            None => watched.push(WatchedLane { lane: spec.lane.clone(), loops: vec![first + j] }),
+        let w = match watched.iter().position(|w| w.lane == spec.lane) {
+            Some(i) => i,
+            None => {
+                watched.push(WatchedLane { lane: spec.lane.clone(), ..WatchedLane::default() });
+                watched.len() - 1
+            }
+        };
+        if let Some(w) = watched.get_mut(w) {
+            if quiet_lanes::reachable_on_entry(spec.pos, lane.speed, step_ms) {
+                w.start_loops.push(first + j);
+            } else {
+                w.loops.push(first + j);
+            }
         }
     }
 }

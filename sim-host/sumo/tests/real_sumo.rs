@@ -226,7 +226,7 @@ fn grid4x4_loops_sumo(sumo: &SumoHome, dir: &Path) -> Option<(SumoProcess, Vec<S
 fn reading_only_the_loops_of_lanes_not_known_empty_reads_every_loop_as_reading_them_all() {
     let test = "reading_only_the_loops_of_lanes_not_known_empty_reads_every_loop_as_reading_them_all";
     let Some(sumo) = sumo(test) else { return };
-    const STEPS: usize = 1800;
+    const STEPS: usize = 3600;
     let dir = scratch("quiet");
     let Some((mut process, ids, reads)) = grid4x4_loops_sumo(&sumo, &dir) else {
         eprintln!("\n*** SKIPPED {test}: no sumo-rl networks ***\n");
@@ -238,17 +238,24 @@ fn reading_only_the_loops_of_lanes_not_known_empty_reads_every_loop_as_reading_t
     // The approach loops by lane (the lane is the id's middle: `light.lane.kind`).
     let mut watched: Vec<WatchedLane> = Vec::new();
     for (k, (id, read)) in ids.iter().zip(&reads).enumerate() {
-        let lane = id.split('.').nth(1).unwrap_or_default();
-        let long = network.lane(lane).is_ok_and(|l| quiet_lanes::is_long(l.length, l.speed, 1000));
-        if *read != LoopRead::Presence || !long {
+        let lane_id = id.split('.').nth(1).unwrap_or_default();
+        let Ok(lane) = network.lane(lane_id) else { continue };
+        if *read != LoopRead::Presence || !quiet_lanes::is_long(lane.length, lane.speed, 1000) {
             continue;
         }
-        match watched.iter_mut().find(|w| w.lane == lane) {
-            Some(w) => w.loops.push(k),
-            None => watched.push(WatchedLane { lane: lane.to_owned(), loops: vec![k] }),
+        if !watched.iter().any(|w| w.lane == lane_id) {
+            watched.push(WatchedLane { lane: lane_id.to_owned(), ..WatchedLane::default() });
+        }
+        let w = watched.iter_mut().find(|w| w.lane == lane_id).unwrap_or_else(|| panic!("{lane_id}"));
+        if id.ends_with(".entry") {
+            w.start_loops.push(k);
+        } else {
+            w.loops.push(k);
         }
     }
     assert_eq!(watched.len(), 192, "every approach lane of grid4x4 is long");
+    let watched = quiet_lanes::with_edge_mates(watched, network.lanes.keys().map(String::as_str));
+    assert_eq!(watched.len(), 192, "and every lane of their edges is one");
     let gets = LoopGets::new(&ids, &reads).unwrap_or_else(|e| panic!("{e}"));
     let mut quiet = QuietLanes::new(watched, ids.len()).unwrap_or_else(|e| panic!("{e}"));
     let mut client = process.connect().unwrap_or_else(|e| panic!("{e}"));

@@ -1,6 +1,8 @@
 //! Which loops a step must read: a long lane that held no vehicle after the step before and
-//! holds none after this one, and none of whose loops saw a vehicle in the step before, has no
-//! vehicle on any of its loops in this step, so its loops read "no vehicle" without a get.
+//! holds none after this one, and none of whose loops saw a vehicle in the step before, has had
+//! no vehicle on any of its loops in this step, but for those a vehicle driving in could reach
+//! within the step (its entry loop), which need no vehicle on the other lanes of its edge
+//! either: those loops read "no vehicle" without a get.
 //!
 //! Why that is exact: a vehicle over one of the lane's loops during the step was, after the
 //! step before, either on the lane (its front there: the lane's vehicle number was not 0), or
@@ -9,25 +11,61 @@
 //! on it. One not on it got there during the step, and SUMO inserts vehicles (departures and
 //! the ends of teleports, anywhere on a lane) after it moves them, so an inserted vehicle is
 //! still there after the step; one that drove in cannot also have driven out of a lane longer
-//! than a vehicle at four times its speed limit covers in a step ([`is_long`]). Either way the lane's vehicle
-//! number after the step is not 0. Lane changes move a vehicle's front from lane to lane, so
-//! they are covered the same way.
+//! than a vehicle at four times its speed limit covers in a step ([`is_long`]), and it can
+//! only have reached the loops that close to the lane's start ([`reachable_on_entry`]). SUMO
+//! changes lanes after the moves of the same step, so such a vehicle may end the step on another
+//! lane, but of the same edge. Either way the lane, or for a loop near its start a lane of its
+//! edge, holds a vehicle after the step.
 //!
-//! The lanes' vehicle numbers are read with the step (a second message in the same write, as
-//! the loops' were); the loops of the other lanes are then read in a third message. A test
-//! against real SUMO (`tests/real_sumo.rs`) checks every loop's bit against reading every loop.
+//! The vehicle numbers of the watched lanes and of the other lanes of their edges are read
+//! with the step (a second message in the same write, as the loops' were); the loops of the
+//! other lanes are then read in a third message. A test against real SUMO
+//! (`tests/real_sumo.rs`) checks every loop's bit against reading every loop.
 
 use crate::traci::error::TraciError;
 use crate::traci::reader::Reader;
 use crate::traci::step_presence::{LoopGets, read_loop_bits};
 
-/// One watched lane: its loops, as indices into the flat presence buffer.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// One watched lane: its loops, as indices into the flat presence buffer (none for a lane
+/// counted only because it shares an edge with a watched one).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct WatchedLane {
     /// The SUMO lane id.
     pub lane: String,
-    /// Its loops.
+    /// Its loops a vehicle driving in cannot reach within the step.
     pub loops: Vec<usize>,
+    /// Its loops a vehicle driving in can reach within the step ([`reachable_on_entry`]).
+    pub start_loops: Vec<usize>,
+}
+
+/// True when a loop `pos` metres from the start of a lane with speed limit `speed` m/s may be
+/// reached within one step of `step_ms` by a vehicle entering the lane in that step (at four
+/// times the limit, as [`is_long`]).
+#[must_use]
+pub fn reachable_on_entry(pos: f64, speed: f64, step_ms: u32) -> bool {
+    pos <= 4.0 * speed * f64::from(step_ms) / 1000.0
+}
+
+/// The edge of SUMO lane `lane` (its id up to the last `_`).
+#[must_use]
+pub fn edge_of(lane: &str) -> &str {
+    lane.rsplit_once('_').map_or(lane, |(edge, _)| edge)
+}
+
+/// `watched` with every other lane of their edges among `lanes` (the network's), without loops.
+#[must_use]
+pub fn with_edge_mates<'a>(
+    mut watched: Vec<WatchedLane>,
+    lanes: impl Iterator<Item = &'a str>,
+) -> Vec<WatchedLane> {
+    let edges: std::collections::BTreeSet<String> =
+        watched.iter().map(|w| edge_of(&w.lane).to_owned()).collect();
+    for lane in lanes {
+        if edges.contains(edge_of(lane)) && !watched.iter().any(|w| w.lane == lane) {
+            watched.push(WatchedLane { lane: lane.to_owned(), ..WatchedLane::default() });
+        }
+    }
+    watched
 }
 
 /// True when a lane of `length` metres and speed limit `speed` m/s may be watched at step
@@ -42,6 +80,10 @@ pub fn is_long(length: f64, speed: f64, step_ms: u32) -> bool {
 #[derive(Clone, Debug)]
 pub struct QuietLanes {
     lanes: Vec<WatchedLane>,
+    /// Per lane: its edge, an index into `edge_occupied`.
+    edges: Vec<usize>,
+    /// Per edge: a vehicle's front is on one of its lanes after this step.
+    edge_occupied: Vec<bool>,
     /// The gets of the lanes' vehicle numbers.
     gets: LoopGets,
     /// Per lane: a vehicle's front was on it after the step before (true before the first
@@ -62,9 +104,21 @@ impl QuietLanes {
     pub fn new(lanes: Vec<WatchedLane>, loops: usize) -> Result<QuietLanes, TraciError> {
         let n = lanes.len();
         let ids: Vec<String> = lanes.iter().map(|l| l.lane.clone()).collect();
+        let mut names: Vec<&str> = Vec::new();
+        let mut edges = Vec::with_capacity(n);
+        for lane in &ids {
+            let edge = edge_of(lane);
+            edges.push(names.iter().position(|e| *e == edge).unwrap_or_else(|| {
+                names.push(edge);
+                names.len() - 1
+            }));
+        }
+        let edge_occupied = vec![true; names.len()];
         Ok(QuietLanes {
             gets: LoopGets::lane_vehicles(&ids)?,
             lanes,
+            edges,
+            edge_occupied,
             occupied_before: vec![true; n],
             occupied: vec![false; n],
             wanted: vec![true; loops],
@@ -109,20 +163,32 @@ impl QuietLanes {
         &self.wanted
     }
 
-    /// Decides which loops this step reads from this step's lane bits and `before`, every
-    /// loop's bit of the step before, and moves this step's lane bits to "before". Returns the
-    /// loops to read (the others read no vehicle).
+    /// Decides which loops this step reads from this step's lane bits (and so their edges'),
+    /// and `before`, every loop's bit of the step before, and moves this step's lane bits to
+    /// "before". Returns the loops to read (the others read no vehicle).
     pub fn plan(&mut self, before: &[bool]) -> &[bool] {
         self.wanted.iter_mut().for_each(|w| *w = true);
+        self.edge_occupied.iter_mut().for_each(|e| *e = false);
+        for (&edge, &occupied) in self.edges.iter().zip(&self.occupied) {
+            if let Some(e) = self.edge_occupied.get_mut(edge) {
+                *e |= occupied;
+            }
+        }
         for (k, lane) in self.lanes.iter().enumerate() {
             let was = self.occupied_before.get(k).copied().unwrap_or(true);
             let is = self.occupied.get(k).copied().unwrap_or(true);
-            let seen = lane.loops.iter().any(|&d| before.get(d).copied().unwrap_or(true));
-            if !(was || is || seen) {
-                for &d in &lane.loops {
-                    if let Some(w) = self.wanted.get_mut(d) {
-                        *w = false;
-                    }
+            let edge = self.edges.get(k).and_then(|&e| self.edge_occupied.get(e)).copied().unwrap_or(true);
+            let seen =
+                lane.loops.iter().chain(&lane.start_loops).any(|&d| before.get(d).copied().unwrap_or(true));
+            if was || is || seen {
+                continue;
+            }
+            // A vehicle on another lane of the edge may have driven in over a start loop and
+            // changed lanes.
+            let start: &[usize] = if edge { &[] } else { &lane.start_loops };
+            for &d in lane.loops.iter().chain(start) {
+                if let Some(w) = self.wanted.get_mut(d) {
+                    *w = false;
                 }
             }
         }
@@ -137,8 +203,8 @@ mod tests {
 
     fn two_lanes() -> QuietLanes {
         let lanes = vec![
-            WatchedLane { lane: "a".into(), loops: vec![0, 1] },
-            WatchedLane { lane: "b".into(), loops: vec![2, 3] },
+            WatchedLane { lane: "a_0".into(), loops: vec![1], start_loops: vec![0] },
+            WatchedLane { lane: "b_0".into(), loops: vec![2, 3], start_loops: vec![] },
         ];
         QuietLanes::new(lanes, 5).unwrap_or_else(|e| panic!("{e}"))
     }
@@ -177,6 +243,28 @@ mod tests {
         q.plan(&[false; 5]);
         let before = [false, true, false, false, false];
         assert_eq!(q.plan(&before), &[true, true, false, false, true], "a's stop-line loop saw a vehicle");
+    }
+
+    #[test]
+    fn a_vehicle_on_another_lane_of_the_edge_keeps_the_lane_read() {
+        // It may have driven over a's loops and changed lanes in the same step.
+        let lanes = vec![WatchedLane { lane: "a_0".into(), loops: vec![1], start_loops: vec![0] }];
+        let lanes = with_edge_mates(lanes, ["a_0", "a_1", "b_0"].into_iter());
+        assert_eq!(lanes.iter().map(|l| l.lane.as_str()).collect::<Vec<_>>(), ["a_0", "a_1"]);
+        let mut q = QuietLanes::new(lanes, 2).unwrap_or_else(|e| panic!("{e}"));
+        q.occupied_mut().copy_from_slice(&[false, false]);
+        q.plan(&[false; 2]);
+        q.occupied_mut().copy_from_slice(&[false, true]);
+        assert_eq!(q.plan(&[false; 2]), &[true, false], "only the loop near a_0's start could be reached");
+        q.occupied_mut().copy_from_slice(&[false, false]);
+        assert_eq!(q.plan(&[false; 2]), &[false, false], "a_1's vehicle was never on a_0");
+        assert_eq!(edge_of("C2B2_1"), "C2B2");
+    }
+
+    #[test]
+    fn only_a_loop_near_the_start_is_reachable_on_entry() {
+        assert!(reachable_on_entry(1.0, 13.89, 1000));
+        assert!(!reachable_on_entry(247.8, 13.89, 1000));
     }
 
     #[test]
