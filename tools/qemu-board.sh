@@ -9,11 +9,14 @@
 #   tools/qemu-board.sh site-selftest  the compiled-in site's node (four-phase by default) through
 #                                   random detector pages, every lamp state judged (exit 0)
 #   tools/qemu-board.sh site-step-cost instructions per site node tick, under -icount shift=0
+#   tools/qemu-board.sh site-digest digests of the site node's lamps and SLCAN bytes on the
+#                                   site-step-cost ticks, per method (same digests: same output)
 #   tools/qemu-board.sh smoke       boots `node` with UART0 on a unix socket and runs the host
 #                                   smoke client (hil/board-smoke) against it
 #   tools/qemu-board.sh node [ARG...]  boots `node` on SOTL_SLCAN_SOCK (default /tmp/sotl-node.sock)
 #                                   and waits for a client (ARGs: see the board README)
-#   tools/qemu-board.sh all         selftest, step-cost, smoke (what CI runs)
+#   tools/qemu-board.sh all         selftest, step-cost, site-selftest, site-step-cost,
+#                                   site-digest, smoke (what CI runs)
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BOARD=$ROOT/firmware/boards/mps2-an386
@@ -52,6 +55,10 @@ site_step_cost() {
   expect_exit 0 "site_step_cost" env SOTL_QEMU_TIMEOUT=120 SOTL_QEMU_ICOUNT=shift=0 "$RUN" "$ELF_DIR/site_step_cost"
 }
 
+site_digest() {
+  expect_exit 0 "site_digest" env SOTL_QEMU_TIMEOUT=120 "$RUN" "$ELF_DIR/site_digest"
+}
+
 step_cost() {
   expect_exit 0 "step_cost" env SOTL_QEMU_TIMEOUT=60 SOTL_QEMU_ICOUNT=shift=0 "$RUN" "$ELF_DIR/step_cost"
 }
@@ -82,10 +89,11 @@ case $cmd in
   step-cost) step_cost ;;
   site-selftest) site_selftest ;;
   site-step-cost) site_step_cost ;;
+  site-digest) site_digest ;;
   smoke) smoke ;;
   node) SOTL_QEMU_TIMEOUT=${SOTL_QEMU_TIMEOUT:-600} SOTL_SLCAN_SOCK=${SOTL_SLCAN_SOCK:-/tmp/sotl-node.sock} \
           exec "$RUN" "$ELF_DIR/node" "$@" ;;
-  all) selftest; step_cost; site_selftest; site_step_cost; smoke ;;
-  *) echo "usage: tools/qemu-board.sh selftest|step-cost|site-selftest|site-step-cost|smoke|node [ARG...]|all" >&2; exit 2 ;;
+  all) selftest; step_cost; site_selftest; site_step_cost; site_digest; smoke ;;
+  *) echo "usage: tools/qemu-board.sh selftest|step-cost|site-selftest|site-step-cost|site-digest|smoke|node [ARG...]|all" >&2; exit 2 ;;
 esac
 echo "qemu-board: $cmd done in $(( $(date +%s) - t0 )) s"

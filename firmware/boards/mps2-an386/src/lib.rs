@@ -34,6 +34,7 @@ mod interrupts;
 pub mod node_args;
 pub mod site;
 pub mod site_story_args;
+pub mod site_ticks;
 pub mod stack;
 pub mod uart;
 

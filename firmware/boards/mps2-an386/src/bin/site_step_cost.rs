@@ -6,8 +6,8 @@
 //! sync and the site detector pages, assemble the pages, run the site's loop front end, the
 //! phase controller and the site monitor, emit the site lamp pages (and every 10th tick the
 //! status), SLCAN-encode what goes out; minus the same loop reading its inputs only. Inputs are
-//! pseudo-random detector presence, a new sample every second of the site (each detector on with
-//! probability 1/4), so phases change and every rule runs. Also the control step alone
+//! [`site_ticks`]' pseudo-random detector presence (`site_digest` checks the output of the
+//! same ticks). Also the control step alone
 //! (`SiteCore::tick`). Reports the worst method against the 5000-instruction target of the
 //! two-group node (the four-phase site's tick is above it today, and says so) and exits 1 only
 //! when a tick costs [`GUARD`] instructions or more (a regression guard), 2 without
@@ -23,28 +23,23 @@ use sotl_board_mps2_an386::clock::{CounterWrapped, CycleCounter};
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
 use sotl_board_mps2_an386::icount::{Calibration, Tenths};
 use sotl_board_mps2_an386::site;
+use sotl_board_mps2_an386::site_ticks::{self, EMPTY, FRAMES};
 use sotl_firmware::safety::MonitorProgram;
 use sotl_firmware::{Instant, Method};
 use sotl_firmware_node::clock::Millis;
-use sotl_firmware_node::rng::SplitMix64;
 use sotl_firmware_node::site_node::{SiteCore, SiteNode, SiteNodeConfig};
-use sotl_protocol::frames::site_detectors::{self, DETECTORS_PER_PAGE};
-use sotl_protocol::frames::sync;
-use sotl_protocol::{AliveCounter, CanFrame, NodeId, Page, TickEcho};
+use sotl_protocol::{CanFrame, NodeId};
 
 const G: usize = site::GROUPS;
 const P: usize = site::PHASES;
 const L: usize = site::DETECTORS;
 /// Ticks per measurement.
 const N: usize = 512;
-/// The master's frames of a tick: the sync and up to four detector pages.
-const FRAMES: usize = 1 + Page::COUNT as usize;
 /// The target of one control tick, instructions (the two-group node's).
 const TARGET: u64 = 5000;
 /// A tick at or above this fails the run: about 1.5 times the four-phase site's figure today.
 const GUARD: u64 = 20_000;
 
-const EMPTY: CanFrame = CanFrame::from_array(embedded_can::StandardId::ZERO, [0; 8]);
 static mut TICKS: [[CanFrame; FRAMES]; N] = [[EMPTY; FRAMES]; N];
 
 fn run() -> Result<bool, CounterWrapped> {
@@ -54,44 +49,16 @@ fn run() -> Result<bool, CounterWrapped> {
 
     let Ok(site) = site::site::<G, P, L>() else { exit(ExitCode::Fault) };
     let node_id = NodeId::new(7).unwrap_or(NodeId::MAX);
-    let pages = Page::count_for(site.detectors().len(), DETECTORS_PER_PAGE).unwrap_or(Page::COUNT);
     // SAFETY: the only access to TICKS; no interrupt touches it.
     let ticks: &mut [[CanFrame; FRAMES]; N] = unsafe { &mut *core::ptr::addr_of_mut!(TICKS) };
-    let (mut sc, mut dc) = (AliveCounter::ZERO, AliveCounter::ZERO);
-    let mut rng = SplitMix64::new(0x5175);
-    let mut presence = 0u64;
-    let per_second = 1000 / site.tick().millis().max(1);
-    for (t, frames) in (0u32..).zip(ticks.iter_mut()) {
-        if t % per_second == 0 {
-            presence = rng.next() & rng.next();
-        }
-        sc = sc.next();
-        if let Some(f) = frames.first_mut() {
-            *f = sync::Repr { counter: sc, tick: t, ..Default::default() }.emit();
-        }
-        for (p, f) in (0..pages).zip(frames.iter_mut().skip(1)) {
-            dc = dc.next();
-            *f =
-                site_detectors::Repr::page_of_word(node_id, dc, (p, pages), presence, TickEcho::of(t)).emit();
-        }
-    }
-    let ticks: &[[CanFrame; FRAMES]; N] = ticks;
-    // The same samples as plain bits, for the core-only figure.
     let mut samples = [0u64; N];
-    let mut rng = SplitMix64::new(0x5175);
-    let mut bits = 0u64;
-    for (t, s) in (0u32..).zip(samples.iter_mut()) {
-        if t % per_second == 0 {
-            bits = rng.next() & rng.next();
-        }
-        *s = bits;
-    }
+    let used = site_ticks::fill(&site, node_id, ticks, &mut samples);
+    let ticks: &[[CanFrame; FRAMES]; N] = ticks;
     let (base_samples, ()) = cc.measure(|| {
         for s in &samples {
             black_box(s);
         }
     })?;
-    let used = 1 + usize::from(pages);
     let (base, ()) = cc.measure(|| {
         for frames in ticks {
             for f in frames.iter().take(used) {
