@@ -1,43 +1,59 @@
 //! What the methods users compare against (sotl-2012, max-pressure, actuated) read of a site
 //! each tick: one [`MethodReadings`] row per phase, so each of their rules is written once for
 //! the two-group crossing and for any site.
+//!
+//! The controller keeps one table and rewrites its site's rows in place on each tick they are
+//! read (rows past the site's phases are never read): no table is built on the stack, cleared
+//! and copied out per tick.
 
-use crate::methods::readings::{MethodReadings, PhaseReading};
+use crate::methods::readings::{MethodReadings, PhaseReading, RedClock};
 use crate::phase_control::phase_controller::PhaseController;
+use crate::phase_control::phase_timing::PhaseTiming;
 use crate::phase_control::site_demand::SiteDemand;
 use crate::phase_control::waiting_demand::{WaitingDemand, phase};
 use crate::site::{GroupSet, PhaseId};
 
 impl<const G: usize, const P: usize> PhaseController<G, P> {
-    /// Every phase's readings for the methods users compare against, `green` resting (or
-    /// last rested) green: a waiting phase counts its groups that are not green now; exits and
-    /// pressure count every group of the phase.
-    pub(super) fn readings(&self, demand: &SiteDemand<G>, green: PhaseId) -> MethodReadings<P> {
-        let program = self.timing.program();
+    /// Rewrites `r`, the controller's table, with every phase's readings for the methods users
+    /// compare against, `green` resting (or last rested) green: a waiting phase counts its
+    /// groups that are not green now (with the pending `calls`); exits and pressure count every
+    /// group of the phase. Takes the controller's parts, so the caller may hold its program.
+    pub(super) fn fill_readings(
+        r: &mut MethodReadings<P>,
+        timing: &PhaseTiming<G, P>,
+        calls: GroupSet,
+        red_clock: &RedClock<P>,
+        demand: &SiteDemand<G>,
+        green: PhaseId,
+    ) {
+        let program = timing.program();
         let count = program.phase_count().min(P);
-        let waiting = WaitingDemand::new(program, demand, self.calls, green);
-        let mut r = MethodReadings::empty(count, green.index());
+        let waiting = WaitingDemand::new(program, demand, calls, green);
+        r.count = count;
+        r.green = green.index();
         for (k, cell) in r.phases.iter_mut().enumerate().take(count) {
             let id = phase(k);
             let all = program.phase(id).map_or(GroupSet::EMPTY, |p| p.groups);
             let counted = if id == green { all } else { waiting.waiting_groups(id) };
-            // One pass over the phase's groups: the waiting ones (`counted`, a subset) feed the
-            // approach, near, queue and call readings; every one the exits and the pressure.
-            let mut reading = PhaseReading { waited: self.red_clock.waited(k), ..PhaseReading::default() };
+            // One pass over the phase's groups, summed straight into the row: the waiting ones
+            // (`counted`, a subset) feed the approach, near, queue and call readings; every one
+            // the exits and the pressure.
+            let (mut approaching, mut near, mut stopped, mut exit_stopped, mut pressure, mut call) =
+                (0u32, 0u32, 0u32, 0u32, 0i32, false);
             for g in all.iter() {
                 let with_call = waiting.group(g);
                 let raw = demand.group(g);
-                reading.exit_stopped += u32::from(with_call.exit_stopped);
-                reading.pressure += i32::from(raw.approaching) - i32::from(raw.downstream);
+                exit_stopped += u32::from(with_call.exit_stopped);
+                pressure += i32::from(raw.approaching) - i32::from(raw.downstream);
                 if counted.contains(g) {
-                    reading.approaching += u32::from(with_call.approaching);
-                    reading.near += u32::from(with_call.near);
-                    reading.stopped = reading.stopped.max(u32::from(with_call.stopped));
-                    reading.call |= with_call.has_call();
+                    approaching += u32::from(with_call.approaching);
+                    near += u32::from(with_call.near);
+                    stopped = stopped.max(u32::from(with_call.stopped));
+                    call |= with_call.has_call();
                 }
             }
-            *cell = reading;
+            let waited = red_clock.waited(k);
+            *cell = PhaseReading { approaching, near, stopped, exit_stopped, pressure, call, waited };
         }
-        r
     }
 }

@@ -35,7 +35,7 @@ use crate::method::Method;
 use crate::methods::actuated::Actuated;
 use crate::methods::max_pressure;
 use crate::methods::optim::{self, Site};
-use crate::methods::readings::{Choice, RedClock};
+use crate::methods::readings::{Choice, MethodReadings, RedClock};
 use crate::methods::sotl::SotlVariant;
 use crate::methods::sotl_2012::Sotl2012;
 use crate::params::{Params, ParamsError};
@@ -128,6 +128,8 @@ pub struct PhaseController<const G: usize = 32, const P: usize = 16> {
     last_green: PhaseId,
     /// Ticks since each phase last rested green (bounded service).
     red_clock: RedClock<P>,
+    /// The compared methods' readings, rewritten in place on each tick they decide.
+    readings: MethodReadings<P>,
 }
 
 impl<const G: usize, const P: usize> PhaseController<G, P> {
@@ -168,6 +170,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         holding: false,
         last_green: PhaseId(0),
         red_clock: RedClock::new(),
+        readings: MethodReadings::empty(0, 0),
     };
 
     /// [`new`](Self::new) written in place: the program and timing are built in `self` (no
@@ -396,12 +399,19 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         if !self.timing.clear() {
             return None;
         }
-        let r = self.readings(demand, self.last_green);
+        Self::fill_readings(
+            &mut self.readings,
+            &self.timing,
+            self.calls,
+            &self.red_clock,
+            demand,
+            self.last_green,
+        );
         let PhaseRule::Sotl2012(rule) = &mut self.rule else {
             self.holding = false;
             return None;
         };
-        let k = rule.release(&self.params, &r)?;
+        let k = rule.release(&self.params, &self.readings)?;
         self.holding = false;
         Some(self.timing.bring_in_after_clear(phase(k)))
     }
@@ -499,11 +509,19 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                 .map(|next| (next, reason))
             }
             PhaseRule::Sotl2012(_) | PhaseRule::MaxPressure | PhaseRule::Actuated(_) => {
-                let r = self.readings(demand, green);
+                Self::fill_readings(
+                    &mut self.readings,
+                    &self.timing,
+                    self.calls,
+                    &self.red_clock,
+                    demand,
+                    green,
+                );
+                let r = &self.readings;
                 let choice = match &mut self.rule {
-                    PhaseRule::Sotl2012(rule) => rule.decide(&self.params, &r, phi, may_decide),
-                    PhaseRule::MaxPressure => max_pressure::decide(&self.params, &r, phi, may_decide),
-                    PhaseRule::Actuated(rule) => rule.decide(&self.params, &r, phi, may_decide),
+                    PhaseRule::Sotl2012(rule) => rule.decide(&self.params, r, phi, may_decide),
+                    PhaseRule::MaxPressure => max_pressure::decide(&self.params, r, phi, may_decide),
+                    PhaseRule::Actuated(rule) => rule.decide(&self.params, r, phi, may_decide),
                     PhaseRule::FixedTime(_) | PhaseRule::Sotl(_) | PhaseRule::CutOff => Choice::Hold,
                 };
                 let capped_next = || next_phase(order, green, count, |k| waiting.has_demand(k), |_| 0);
