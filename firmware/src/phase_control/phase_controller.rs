@@ -251,6 +251,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         self.holding = false;
         self.last_green = PhaseId(0);
         self.red_clock = RedClock::new();
+        self.readings = MethodReadings::empty(0, 0);
         self.take_over(start);
         Ok(())
     }
