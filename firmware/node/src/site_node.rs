@@ -39,9 +39,9 @@
 pub mod site_core;
 mod site_rx;
 pub mod site_wire;
+mod slot_queue;
 
 use core::mem::MaybeUninit;
-use heapless::Deque;
 
 use sotl_firmware::detector::SiteLoopsConfig;
 use sotl_firmware::phase_control::PhaseLamps;
@@ -60,6 +60,7 @@ use sotl_protocol::{
 
 pub use self::site_core::SiteCore;
 use self::site_rx::{SiteAccepted, SiteRx};
+use self::slot_queue::SlotQueue;
 use crate::clock::Millis;
 use crate::node::LocalStart;
 use crate::node::lock_step::{LockStep, Pending, Timeout};
@@ -209,8 +210,10 @@ pub struct SiteNode<const G: usize = 32, const P: usize = 16, const L: usize = 6
     core: SiteCore<G, P, L>,
     rx: SiteRx,
     lock_step: LockStep,
-    tx: Deque<CanFrame, SITE_TX_QUEUE>,
-    lamps: Deque<PhaseLamps<G>, SITE_LAMP_QUEUE>,
+    /// Frames to send, each written in its slot.
+    tx: SlotQueue<CanFrame, SITE_TX_QUEUE>,
+    /// Lamp states to drive, each written in its slot by the step.
+    lamps: SlotQueue<PhaseLamps<G>, SITE_LAMP_QUEUE>,
     /// The board's latest detector reading ([`SiteDetectorSource::Pins`]).
     pins: (u64, u64),
     next_tick: u32,
@@ -271,8 +274,8 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
                 config.detector_timeout_ms,
                 config.local_start,
             ),
-            tx: Deque::new(),
-            lamps: Deque::new(),
+            tx: SlotQueue::new(BLANK_FRAME),
+            lamps: SlotQueue::new(PhaseLamps::NONE),
             pins: (0, 0),
             next_tick: 0,
             lamp_counter: AliveCounter::ZERO,
@@ -337,12 +340,24 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
 
     /// The next frame to send, oldest first.
     pub fn poll_transmit(&mut self) -> Option<CanFrame> {
-        self.tx.pop_front()
+        self.tx.pop_with(|frame| *frame)
+    }
+
+    /// [`poll_transmit`](Self::poll_transmit) read in its queue slot: `send` gets the next
+    /// frame by reference (no copy of it out), then it leaves the queue; `None` when none waits.
+    pub fn poll_transmit_with<R>(&mut self, send: impl FnOnce(&CanFrame) -> R) -> Option<R> {
+        self.tx.pop_with(send)
     }
 
     /// The lamps of the next stepped tick to drive, oldest first.
     pub fn poll_lamps(&mut self) -> Option<PhaseLamps<G>> {
-        self.lamps.pop_front()
+        self.lamps.pop_with(|lamps| *lamps)
+    }
+
+    /// [`poll_lamps`](Self::poll_lamps) read in its queue slot: `drive` gets the next lamp
+    /// state by reference, then it leaves the queue; `None` when none waits.
+    pub fn poll_lamps_with<R>(&mut self, drive: impl FnOnce(&PhaseLamps<G>) -> R) -> Option<R> {
+        self.lamps.pop_with(drive)
     }
 
     /// The lamps read back from the drivers after driving a lamp state ([`MonitorSource::ReadBack`]),
@@ -351,7 +366,8 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
     pub fn observe_readback(&mut self, readings: &[LampReading]) -> Option<SiteMonitorFault> {
         let fault = self.core.supervisor_mut().observe_readback(readings)?;
         self.lamps.clear();
-        let _ = self.lamps.push_back(self.core.supervisor().flash_lamps());
+        let supervisor = self.core.supervisor();
+        let _ = self.lamps.push_with(|slot| supervisor.flash_lamps_into(slot));
         self.report_trip();
         Some(fault)
     }
@@ -479,11 +495,7 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
     }
 
     fn send(&mut self, frame: CanFrame) {
-        if self.tx.is_full() {
-            let _ = self.tx.pop_front();
-            self.tx_overflows = self.tx_overflows.wrapping_add(1);
-        }
-        let _ = self.tx.push_back(frame);
+        send(&mut self.tx, &mut self.tx_overflows, frame);
     }
 
     /// Steps `pending`'s tick and queues its lamps and frames; no step while the lamp queue is
@@ -497,14 +509,14 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
         if pending.flash {
             self.core.supervisor_mut().order_flash();
         }
-        let lamps = match input {
-            SiteInput::Sample { presence, fault, card_fault } => {
-                self.core.tick(Instant(pending.tick), presence, fault, card_fault)
-            }
+        let (presence, fault, card_fault) = match input {
+            SiteInput::Sample { presence, fault, card_fault } => (presence, fault, card_fault),
             // No detector data: a detector failure, every group on recall.
-            SiteInput::Missing => self.core.tick(Instant(pending.tick), 0, 0, true),
+            SiteInput::Missing => (0, 0, true),
         };
-        let _ = self.lamps.push_back(lamps);
+        // The lamps are written straight into their queue slot (not full: checked above).
+        let (core, now) = (&mut self.core, Instant(pending.tick));
+        let _ = self.lamps.push_with(|slot| core.tick_into(now, presence, fault, card_fault, slot));
         self.next_tick = pending.tick.wrapping_add(1);
         self.steps = self.steps.wrapping_add(1);
         if self.core.supervisor().fault().is_some() && !self.reported_trip {
@@ -516,19 +528,19 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
         }
         // The lamp pages go last: a master that has the last page has every frame of the step.
         let fail_safe = matches!(self.core.supervisor().mode(), SiteSupervisorMode::FailSafe(_));
-        let mut counter = self.lamp_counter;
+        let (tx, overflows) = (&mut self.tx, &mut self.tx_overflows);
+        let lamps = self.lamps.back().map_or(&[][..], PhaseLamps::as_slice);
         // Each page straight into the transmit queue (no staging copy).
         site_wire::lamp_pages(
             self.config.node,
-            &mut counter,
+            &mut self.lamp_counter,
             pending.tick,
             fail_safe,
-            lamps.as_slice(),
+            lamps,
             |r| {
-                self.send(r.emit());
+                send(tx, overflows, r.emit());
             },
         );
-        self.lamp_counter = counter;
         if pending.end {
             self.ended = true;
         }
@@ -561,4 +573,16 @@ impl<const G: usize, const P: usize, const L: usize> SiteNode<G, P, L> {
         };
         self.send(report.emit());
     }
+}
+
+/// An unused transmit slot.
+const BLANK_FRAME: CanFrame = CanFrame::from_array(embedded_can::StandardId::ZERO, [0; 8]);
+
+/// Queues `frame` in `tx`; a full queue drops its oldest frame first, counted in `overflows`.
+fn send(tx: &mut SlotQueue<CanFrame, SITE_TX_QUEUE>, overflows: &mut u32, frame: CanFrame) {
+    if tx.is_full() {
+        tx.pop_front();
+        *overflows = overflows.wrapping_add(1);
+    }
+    let _ = tx.push_with(|slot| *slot = frame);
 }

@@ -340,6 +340,14 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
 
     /// One control tick at `now` with this tick's detector `demand`; returns the lamps to show.
     pub fn step(&mut self, now: Instant, demand: &SiteDemand<G>) -> PhaseLamps<G> {
+        let mut lamps = PhaseLamps::NONE;
+        self.step_into(now, demand, &mut lamps);
+        lamps
+    }
+
+    /// [`step`](Self::step) with the lamps written into `lamps` in place (a board's lamp
+    /// queue slot), not returned.
+    pub fn step_into(&mut self, now: Instant, demand: &SiteDemand<G>, lamps: &mut PhaseLamps<G>) {
         self.ended = None;
         if self.clearing {
             if self.timing.resting().is_some() {
@@ -347,7 +355,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             }
             if !self.timing.clear() {
                 self.serve_calls(demand.calls);
-                return self.timing.lamps();
+                return self.timing.lamps_into(lamps);
             }
             self.rejoin(now);
         }
@@ -360,7 +368,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                 None => {
                     self.serve_calls(demand.calls);
                     self.red_clock.tick(None);
-                    return self.timing.lamps();
+                    return self.timing.lamps_into(lamps);
                 }
             }
         } else {
@@ -375,7 +383,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             if self.holding {
                 self.timing.clear();
                 self.ended = Some(Termination::MethodRule);
-                return self.timing.lamps();
+                return self.timing.lamps_into(lamps);
             }
             if let Some((next, reason)) = next
                 && self.timing.change_to(next)
@@ -389,7 +397,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                 }
             }
         }
-        self.timing.lamps()
+        self.timing.lamps_into(lamps);
     }
 
     /// One tick of sotl-2012's all-red hold: the clearance runs, then every group stays

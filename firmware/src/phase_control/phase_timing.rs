@@ -64,6 +64,9 @@ pub struct PhaseLamps<const G: usize = 32> {
 }
 
 impl<const G: usize> PhaseLamps<G> {
+    /// No group: storage for a lamp state written in place.
+    pub const NONE: PhaseLamps<G> = PhaseLamps { shown: [Indication::Dark; G], len: 0 };
+
     /// The first `len` indications of `shown` (at most `G`).
     #[must_use]
     pub fn of(shown: [Indication; G], len: u8) -> PhaseLamps<G> {
@@ -218,21 +221,29 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
     /// The lamps shown now.
     #[must_use]
     pub fn lamps(&self) -> PhaseLamps<G> {
-        let mut shown = [Indication::Dark; G];
+        let mut lamps = PhaseLamps::NONE;
+        self.lamps_into(&mut lamps);
+        lamps
+    }
+
+    /// [`lamps`](Self::lamps) written into `lamps` in place (the groups past the site's keep
+    /// what they held and are not shown).
+    pub fn lamps_into(&self, lamps: &mut PhaseLamps<G>) {
         let lit = self
             .signals
             .iter()
             .enumerate()
             .filter(|(_, s)| matches!(s.stage(), Stage::Go | Stage::Clearing))
             .fold(GroupSet::EMPTY, |set, (i, _)| set.with(group(i)).unwrap_or(set));
-        for (i, (cell, signal)) in shown.iter_mut().zip(&self.signals).enumerate() {
+        for (i, (cell, signal)) in lamps.shown.iter_mut().zip(&self.signals).enumerate() {
             *cell = if signal.stage() == Stage::Go && self.program.yields_in(group(i), lit) {
                 Indication::FlashingYellow
             } else {
                 signal.shown()
             };
         }
-        PhaseLamps { shown, len: u8::try_from(self.signals.len()).unwrap_or(u8::MAX) }
+        // At most `G` signals: the cast keeps the length.
+        lamps.len = u8::try_from(self.signals.len().min(G)).unwrap_or(u8::MAX);
     }
 
     /// True when `change_to(next)` would be taken now.

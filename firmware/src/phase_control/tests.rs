@@ -174,10 +174,7 @@ fn default_capacities_fit_a_board() {
     // group), and the compared methods' per-phase readings table (rewritten in place each
     // tick, so no such table is built on the stack while they decide): under a third of the
     // STM32F405 site controller's 16 KiB RAM budget.
-    assert!(
-        controller <= 5 * 1024,
-        "a PhaseController with default capacities takes {controller} bytes"
-    );
+    assert!(controller <= 5 * 1024, "a PhaseController with default capacities takes {controller} bytes");
     // Five zone counts of two bytes per group (approach, near, queue, exit, downstream).
     assert!(demand <= 32 * 10 + 16, "a SiteDemand takes {demand} bytes");
 }

@@ -235,6 +235,14 @@ impl<const G: usize, const P: usize> SiteSupervisor<G, P> {
 
     /// One control tick at `now` with this tick's `demand`: the lamps to drive.
     pub fn step(&mut self, now: Instant, demand: &SiteDemand<G>) -> PhaseLamps<G> {
+        let mut lamps = PhaseLamps::NONE;
+        self.step_into(now, demand, &mut lamps);
+        lamps
+    }
+
+    /// [`step`](Self::step) with the lamps to drive written into `lamps` in place (a board's
+    /// lamp queue slot), not returned; the monitor reads them there.
+    pub fn step_into(&mut self, now: Instant, demand: &SiteDemand<G>, lamps: &mut PhaseLamps<G>) {
         match self.mode {
             SiteSupervisorMode::StartupFlash { left } => {
                 self.mode = if left.get() > 1 {
@@ -243,7 +251,7 @@ impl<const G: usize, const P: usize> SiteSupervisor<G, P> {
                     SiteSupervisorMode::StartupAllRed { left: self.after_flash }
                 };
                 self.rejoin = true;
-                self.flash_lamps()
+                self.flash_lamps_into(lamps);
             }
             SiteSupervisorMode::StartupAllRed { left } => {
                 self.mode = if left.get() > 1 {
@@ -252,14 +260,14 @@ impl<const G: usize, const P: usize> SiteSupervisor<G, P> {
                     SiteSupervisorMode::Running
                 };
                 self.rejoin = true;
-                self.stop_lamps()
+                self.stop_lamps_into(lamps);
             }
             SiteSupervisorMode::Running => {
                 if self.rejoin {
                     self.rejoin = false;
                     self.controller.rejoin(now);
                 }
-                let lamps = self.controller.step(now, demand);
+                self.controller.step_into(now, demand, lamps);
                 if self.source == MonitorSource::Commanded {
                     let mut readings = [LampReading::default(); G];
                     for (r, shown) in readings.iter_mut().zip(lamps.as_slice()) {
@@ -269,12 +277,11 @@ impl<const G: usize, const P: usize> SiteSupervisor<G, P> {
                         self.monitor.observe(readings.get(..lamps.as_slice().len()).unwrap_or(&[]))
                     {
                         self.mode = SiteSupervisorMode::FailSafe(fault);
-                        return self.flash_lamps();
+                        self.flash_lamps_into(lamps);
                     }
                 }
-                lamps
             }
-            SiteSupervisorMode::FailSafe(_) => self.flash_lamps(),
+            SiteSupervisorMode::FailSafe(_) => self.flash_lamps_into(lamps),
         }
     }
 
@@ -351,6 +358,16 @@ impl<const G: usize, const P: usize> SiteSupervisor<G, P> {
     /// Every group at its stop indication (the all-red).
     pub fn stop_lamps(&self) -> PhaseLamps<G> {
         PhaseLamps::of(self.heads.stop, self.heads.len)
+    }
+
+    /// [`flash_lamps`](Self::flash_lamps) written into `lamps` in place.
+    pub fn flash_lamps_into(&self, lamps: &mut PhaseLamps<G>) {
+        *lamps = self.flash_lamps();
+    }
+
+    /// [`stop_lamps`](Self::stop_lamps) written into `lamps` in place.
+    pub fn stop_lamps_into(&self, lamps: &mut PhaseLamps<G>) {
+        *lamps = self.stop_lamps();
     }
 
     /// The mode.

@@ -31,15 +31,18 @@ pub const MAX_LINE: usize = 32;
 const CR: u8 = b'\r';
 const BEL: u8 = 0x07;
 
-/// An encoded line, CR included.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// An encoded line, CR included. Equal lines are those of equal bytes (a reused buffer's bytes
+/// past the line are not part of it).
+#[derive(Clone, Copy, Debug)]
 pub struct Line {
     bytes: [u8; MAX_LINE],
     len: u8,
 }
 
 impl Line {
-    const fn empty() -> Line {
+    /// No byte: a buffer for [`encode_into`].
+    #[must_use]
+    pub const fn empty() -> Line {
         Line { bytes: [0; MAX_LINE], len: 0 }
     }
 
@@ -54,6 +57,20 @@ impl Line {
     #[must_use]
     pub fn as_bytes(&self) -> &[u8] {
         self.bytes.get(..usize::from(self.len)).unwrap_or(&[])
+    }
+}
+
+impl PartialEq for Line {
+    fn eq(&self, other: &Line) -> bool {
+        self.as_bytes() == other.as_bytes()
+    }
+}
+
+impl Eq for Line {}
+
+impl core::hash::Hash for Line {
+    fn hash<H: core::hash::Hasher>(&self, state: &mut H) {
+        self.as_bytes().hash(state);
     }
 }
 
@@ -203,19 +220,29 @@ pub fn nack() -> Line {
 /// more than 8 data bytes are cut to 8.
 #[must_use]
 pub fn encode(frame: &impl Frame) -> Line {
-    encode_with(frame, None)
+    let mut line = Line::empty();
+    encode_with(frame, None, &mut line);
+    line
+}
+
+/// [`encode`] written into `line` in place (a sender's one line buffer, reused for every
+/// frame), whatever it held before.
+pub fn encode_into(frame: &impl Frame, line: &mut Line) {
+    encode_with(frame, None, line);
 }
 
 /// The line of a frame with a 16-bit timestamp (ms), as an adapter with `Z1` sends it.
 #[must_use]
 pub fn encode_with_timestamp(frame: &impl Frame, timestamp: u16) -> Line {
-    encode_with(frame, Some(timestamp))
+    let mut line = Line::empty();
+    encode_with(frame, Some(timestamp), &mut line);
+    line
 }
 
-fn encode_with(frame: &impl Frame, timestamp: Option<u16>) -> Line {
-    // Written through a local cursor and moved into the line at the end, so that the length
-    // stays in a register rather than going back to memory after every digit.
-    let mut out = Cursor { bytes: [0; MAX_LINE], len: 0 };
+fn encode_with(frame: &impl Frame, timestamp: Option<u16>, line: &mut Line) {
+    // Written through a cursor over the line's bytes whose count is stored at the end, so
+    // that the length stays in a register rather than going back to memory after every digit.
+    let mut out = Cursor { bytes: &mut line.bytes, len: 0 };
     let remote = frame.is_remote_frame();
     match frame.id() {
         Id::Standard(id) => {
@@ -240,16 +267,16 @@ fn encode_with(frame: &impl Frame, timestamp: Option<u16>) -> Line {
         out.push_hex(u32::from(ts), 4);
     }
     out.push(CR);
-    Line { bytes: out.bytes, len: u8::try_from(out.len).unwrap_or(0) }
+    line.len = u8::try_from(out.len).unwrap_or(0);
 }
 
 /// A line being written: its bytes and the count written so far.
-struct Cursor {
-    bytes: [u8; MAX_LINE],
+struct Cursor<'a> {
+    bytes: &'a mut [u8; MAX_LINE],
     len: usize,
 }
 
-impl Cursor {
+impl Cursor<'_> {
     fn push(&mut self, b: u8) {
         if let Some(slot) = self.bytes.get_mut(self.len) {
             *slot = b;

@@ -145,3 +145,16 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_line_encoded_into_a_reused_buffer_equals_the_line_encoded_afresh() {
+    let long = CanFrame::new(embedded_can::ExtendedId::new(0x1ABC_DEF0).unwrap(), &[1, 2, 3, 4, 5, 6, 7, 8])
+        .unwrap();
+    let short = CanFrame::new(embedded_can::StandardId::new(0x123).unwrap(), &[0xAB]).unwrap();
+    let mut line = Line::empty();
+    encode_into(&long, &mut line);
+    assert_eq!(line, encode(&long));
+    encode_into(&short, &mut line);
+    assert_eq!(line.as_bytes(), b"t1231AB\r");
+    assert_eq!(line, encode(&short), "the longer line's leftover bytes are not part of it");
+}

@@ -94,8 +94,23 @@ impl<const G: usize, const P: usize, const L: usize> SiteCore<G, P, L> {
     /// One control step at `now` on a sample: bit `k` of `presence` and `fault` for detector
     /// `k`, `card_fault` for the whole card (every group on recall).
     pub fn tick(&mut self, now: Instant, presence: u64, fault: u64, card_fault: bool) -> PhaseLamps<G> {
+        let mut lamps = PhaseLamps::NONE;
+        self.tick_into(now, presence, fault, card_fault, &mut lamps);
+        lamps
+    }
+
+    /// [`tick`](Self::tick) with the lamps written into `lamps` in place (the node's lamp
+    /// queue slot), not returned.
+    pub fn tick_into(
+        &mut self,
+        now: Instant,
+        presence: u64,
+        fault: u64,
+        card_fault: bool,
+        lamps: &mut PhaseLamps<G>,
+    ) {
         self.loops.sample_into(presence, fault, card_fault, &mut self.demand);
-        self.supervisor.step(now, &self.demand)
+        self.supervisor.step_into(now, &self.demand, lamps);
     }
 
     /// The supervisor.

@@ -28,7 +28,7 @@ use sotl_firmware::safety::MonitorProgram;
 use sotl_firmware::{Instant, Method};
 use sotl_firmware_node::clock::Millis;
 use sotl_firmware_node::site_node::{SiteCore, SiteNode, SiteNodeConfig};
-use sotl_protocol::{CanFrame, NodeId};
+use sotl_protocol::{CanFrame, NodeId, slcan};
 
 const G: usize = site::GROUPS;
 const P: usize = site::PHASES;
@@ -72,17 +72,21 @@ fn run() -> Result<bool, CounterWrapped> {
     for method in Method::ALL {
         let config = SiteNodeConfig::field(node_id, method, site.tick());
         let Ok(mut node) = SiteNode::<G, P, L>::new(&config, &site, card) else { exit(ExitCode::Fault) };
+        // The lamps and frames are read in their queue slots and each frame is encoded into
+        // one reused line, as a board hands them to its drivers.
+        let mut line = slcan::Line::empty();
         let (counts, bytes) = cc.measure(|| {
             let mut bytes = 0usize;
             for frames in ticks {
                 for f in frames.iter().take(used) {
                     node.handle_frame(Millis::ZERO, black_box(f));
                 }
-                while let Some(lamps) = node.poll_lamps() {
-                    black_box(lamps);
-                }
-                while let Some(out) = node.poll_transmit() {
-                    bytes += black_box(sotl_protocol::slcan::encode(&out)).as_bytes().len();
+                while node.poll_lamps_with(|lamps| black_box(lamps).as_slice().len()).is_some() {}
+                while let Some(n) = node.poll_transmit_with(|out| {
+                    slcan::encode_into(out, &mut line);
+                    black_box(&line).as_bytes().len()
+                }) {
+                    bytes += n;
                 }
             }
             bytes
