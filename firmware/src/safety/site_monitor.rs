@@ -30,7 +30,7 @@ use crate::safety::lamp_reading::LampReading;
 use crate::safety::monitor_program::{MonitorProgram, group};
 use crate::safety::monitor_timing::{MonitorProfile, MonitorTiming};
 use crate::safety::program_check::{ProgramMismatch, check_program};
-use crate::site::{GroupId, GroupSet, SafetyProgram};
+use crate::site::{GroupId, GroupSet, Indication, SafetyProgram};
 use crate::time::Ticks;
 
 /// Why the site monitor tripped.
@@ -111,6 +111,37 @@ impl fmt::Display for SiteMonitorFault {
                 min.get()
             ),
         }
+    }
+}
+
+/// One tick's lamps as the monitor's channels read them, channel `g` for group `g`: the lamps
+/// read back from the drivers (`[LampReading]`), or the commanded indications themselves
+/// (`[Indication]`, each read as [`LampReading::of_indication`], so commanded lamps are judged
+/// without a table of readings built for them). A channel past the slice reads as dark.
+trait ChannelReadings {
+    /// The channels the slice reports.
+    fn channels(&self) -> usize;
+    /// Channel `g`'s lamps (dark past the slice).
+    fn reading(&self, g: usize) -> LampReading;
+}
+
+impl ChannelReadings for [LampReading] {
+    fn channels(&self) -> usize {
+        self.len()
+    }
+
+    fn reading(&self, g: usize) -> LampReading {
+        self.get(g).copied().unwrap_or_default()
+    }
+}
+
+impl ChannelReadings for [Indication] {
+    fn channels(&self) -> usize {
+        self.len()
+    }
+
+    fn reading(&self, g: usize) -> LampReading {
+        self.get(g).map_or(LampReading::default(), |shown| LampReading::of_indication(*shown))
     }
 }
 
@@ -267,25 +298,36 @@ impl<const G: usize> SiteMonitor<G> {
     /// Checks this tick's readings, `readings[g]` for group `g`; returns the latched fault, if
     /// the monitor has tripped.
     pub fn observe(&mut self, readings: &[LampReading]) -> Option<SiteMonitorFault> {
-        if self.tripped.is_some() {
-            return self.tripped;
-        }
-        let fault = self.check(readings);
-        self.started = true;
-        if fault.is_some() {
-            self.tripped = fault;
-        }
+        self.judge(readings);
         self.tripped
     }
 
-    fn check(&mut self, readings: &[LampReading]) -> Option<SiteMonitorFault> {
+    /// [`observe`](Self::observe) of the commanded lamps, `shown[g]` for group `g`, each
+    /// channel read as its indication lights it ([`LampReading::of_indication`]); returns
+    /// true when the monitor has tripped ([`tripped`](Self::tripped) holds the fault).
+    pub fn observe_indications(&mut self, shown: &[Indication]) -> bool {
+        self.judge(shown)
+    }
+
+    /// Checks this tick's readings unless tripped; true when the monitor has tripped.
+    fn judge<R: ChannelReadings + ?Sized>(&mut self, readings: &R) -> bool {
+        if self.tripped.is_some() {
+            return true;
+        }
+        self.tripped = self.check(readings);
+        self.started = true;
+        self.tripped.is_some()
+    }
+
+    fn check<R: ChannelReadings + ?Sized>(&mut self, readings: &R) -> Option<SiteMonitorFault> {
         let n = usize::from(self.program.groups()).min(G);
-        let reading = |g: usize| readings.get(g).copied().unwrap_or_default();
+        let reading = |g: usize| readings.reading(g);
         // Bit `g`: channel `g` lets traffic in, and shows green, on this tick (a missing
         // reading is dark). One pass, the bit shifted along (a 64-bit shift by a variable
         // amount is a branchy sequence on a 32-bit core).
         let (mut letting_in, mut green_bits, mut bit) = (0u64, 0u64, 1u64);
-        for r in readings.iter().take(n) {
+        for g in 0..n.min(readings.channels()) {
+            let r = &readings.reading(g);
             if lets_traffic_in(*r) {
                 letting_in |= bit;
             }
@@ -322,10 +364,9 @@ impl<const G: usize> SiteMonitor<G> {
         let trip = timing.trip.get();
         let mut fault = None;
         let (mut red_yellow, mut now_in_bits) = (self.program.red_yellow().bits(), letting_in.bits());
-        let mut shown = readings.iter().copied();
         for (g, track) in self.channels.iter_mut().enumerate().take(n) {
             let id = group(g);
-            let channel = Channel::of(shown.next().unwrap_or_default(), red_yellow & 1 == 1);
+            let channel = Channel::of(readings.reading(g), red_yellow & 1 == 1);
             let (now_in, green) = (now_in_bits & 1 == 1, green_bits & 1 == 1);
             (red_yellow, now_in_bits, green_bits) = (red_yellow >> 1, now_in_bits >> 1, green_bits >> 1);
             if let Some(fault) = observe_channel(track, id, channel, self.program.min_yellow(id), timing) {

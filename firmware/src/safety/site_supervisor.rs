@@ -268,17 +268,13 @@ impl<const G: usize, const P: usize> SiteSupervisor<G, P> {
                     self.controller.rejoin(now);
                 }
                 self.controller.step_into(now, demand, lamps);
-                if self.source == MonitorSource::Commanded {
-                    let mut readings = [LampReading::default(); G];
-                    for (r, shown) in readings.iter_mut().zip(lamps.as_slice()) {
-                        *r = LampReading::of_indication(*shown);
-                    }
-                    if let Some(fault) =
-                        self.monitor.observe(readings.get(..lamps.as_slice().len()).unwrap_or(&[]))
-                    {
-                        self.mode = SiteSupervisorMode::FailSafe(fault);
-                        self.flash_lamps_into(lamps);
-                    }
+                // The monitor reads the commanded lamps where they are (no readings table).
+                if self.source == MonitorSource::Commanded
+                    && self.monitor.observe_indications(lamps.as_slice())
+                    && let Some(fault) = self.monitor.tripped()
+                {
+                    self.mode = SiteSupervisorMode::FailSafe(fault);
+                    self.flash_lamps_into(lamps);
                 }
             }
             SiteSupervisorMode::FailSafe(_) => self.flash_lamps_into(lamps),
