@@ -78,6 +78,17 @@ pub fn crc8(data_id: u16, protected: &[u8]) -> u8 {
     crc8_update(crc, protected) ^ CRC8_XOR_OUT
 }
 
+/// [`crc8`] of a frame's 7 protected bytes, unrolled: the 9 bytes in registers, one table
+/// lookup each, no loop (the CRC of every frame sent and received).
+fn crc8_of_frame(data_id: u16, protected: &[u8; 7]) -> u8 {
+    let step = |crc: u8, b: u8| CRC8_TABLE.get(usize::from(crc ^ b)).copied().unwrap_or(0);
+    let [i0, i1] = data_id.to_le_bytes();
+    let [b1, b2, b3, b4, b5, b6, b7] = *protected;
+    let crc = step(step(step(CRC8_INIT, i0), i1), b1);
+    let crc = step(step(step(crc, b2), b3), b4);
+    step(step(step(crc, b5), b6), b7) ^ CRC8_XOR_OUT
+}
+
 /// The 4-bit alive counter of a protected stream, `0..=15`, incremented (mod 16) by the sender
 /// for every frame it sends on the id.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -125,7 +136,7 @@ impl AliveCounter {
 pub(crate) fn seal(id: StandardId, counter: AliveCounter, bytes: [u8; 8]) -> [u8; 8] {
     let [_, b1, b2, b3, b4, b5, b6, b7] = bytes;
     let b1 = (b1 & 0xF0) | counter.get();
-    let crc = crc8(data_id(id), &[b1, b2, b3, b4, b5, b6, b7]);
+    let crc = crc8_of_frame(data_id(id), &[b1, b2, b3, b4, b5, b6, b7]);
     [crc, b1, b2, b3, b4, b5, b6, b7]
 }
 
@@ -137,7 +148,7 @@ pub(crate) fn verify(
     bytes: &[u8; 8],
 ) -> Result<AliveCounter, DecodeError> {
     let [received, rest @ ..] = bytes;
-    let computed = crc8(data_id(id), rest);
+    let computed = crc8_of_frame(data_id(id), rest);
     if computed != *received {
         return Err(DecodeError::CrcError { function, node, computed, received: *received });
     }
@@ -333,6 +344,19 @@ mod tests {
     /// Every error pattern of weight 1..=3 over the 64-bit codeword (7 payload bytes + CRC) is
     /// detected: CRC-8/AUTOSAR has Hamming distance >= 4 here. CRCs are affine, so checking one
     /// base payload covers all payloads.
+    #[test]
+    fn the_unrolled_frame_crc_is_the_table_driven_crc8_on_every_data_id() {
+        let mut x = 0x2545_F491_4F6C_DD1Du64;
+        for id in 0..=0x1FFFu16 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let [_, b1, b2, b3, b4, b5, b6, b7] = x.to_le_bytes();
+            let protected = [b1, b2, b3, b4, b5, b6, b7];
+            assert_eq!(crc8_of_frame(id, &protected), crc8(id, &protected), "data id {id:#x}");
+        }
+    }
+
     #[test]
     fn every_error_of_up_to_3_bits_is_detected() {
         let id = Function::DetectorCounts.id(NodeId::new(42).unwrap());
