@@ -240,6 +240,13 @@ pub fn encode_with_timestamp(frame: &impl Frame, timestamp: u16) -> Line {
 }
 
 fn encode_with(frame: &impl Frame, timestamp: Option<u16>, line: &mut Line) {
+    if timestamp.is_none()
+        && !frame.is_remote_frame()
+        && let (Id::Standard(id), Ok(data)) = (frame.id(), <&[u8; 8]>::try_from(frame.data()))
+    {
+        encode_standard_8(id.as_raw(), data, line);
+        return;
+    }
     // Written through a cursor over the line's bytes whose count is stored at the end, so
     // that the length stays in a register rather than going back to memory after every digit.
     let mut out = Cursor { bytes: &mut line.bytes, len: 0 };
@@ -268,6 +275,22 @@ fn encode_with(frame: &impl Frame, timestamp: Option<u16>, line: &mut Line) {
     }
     out.push(CR);
     line.len = u8::try_from(out.len).unwrap_or(0);
+}
+
+/// The line of a standard-id data frame of 8 bytes, every frame of the catalogue:
+/// `tIII8DDDDDDDDDDDDDDDD` and CR, 22 bytes written at their fixed places.
+fn encode_standard_8(id: u16, data: &[u8; 8], line: &mut Line) {
+    let pair = |b: u8| HEX_PAIRS.get(usize::from(b)).copied().unwrap_or([b'0'; 2]);
+    let [i1, i2] = pair((id & 0xFF) as u8);
+    let [d0, d1, d2, d3, d4, d5, d6, d7] = *data;
+    let ([h0, l0], [h1, l1], [h2, l2], [h3, l3]) = (pair(d0), pair(d1), pair(d2), pair(d3));
+    let ([h4, l4], [h5, l5], [h6, l6], [h7, l7]) = (pair(d4), pair(d5), pair(d6), pair(d7));
+    let id0 = hex_digit(u32::from(id) >> 8);
+    let head = [b't', id0, i1, i2, b'8', h0, l0, h1, l1, h2, l2, h3, l3, h4, l4, h5, l5, h6, l6, h7, l7, CR];
+    if let Some(out) = line.bytes.get_mut(..head.len()) {
+        out.copy_from_slice(&head);
+        line.len = head.len() as u8;
+    }
 }
 
 /// A line being written: its bytes and the count written so far.

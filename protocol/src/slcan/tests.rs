@@ -158,3 +158,20 @@ fn a_line_encoded_into_a_reused_buffer_equals_the_line_encoded_afresh() {
     assert_eq!(line.as_bytes(), b"t1231AB\r");
     assert_eq!(line, encode(&short), "the longer line's leftover bytes are not part of it");
 }
+
+proptest! {
+    #[test]
+    fn a_standard_frame_of_eight_bytes_is_written_as_the_general_encoder_writes_it(
+        id in 0u16..=0x7FF,
+        data in proptest::array::uniform8(any::<u8>()),
+    ) {
+        let frame = CanFrame::new(StandardId::new(id).unwrap(), &data).unwrap();
+        let hex: String = data.iter().map(|b| format!("{b:02X}")).collect();
+        let expected = format!("t{id:03X}8{hex}\r");
+        let line = encode(&frame);
+        prop_assert_eq!(line.as_bytes(), expected.as_bytes());
+        // The same frame with a timestamp takes the general path: the same bytes before it.
+        let stamped = encode_with_timestamp(&frame, 0x1234);
+        prop_assert_eq!(&stamped.as_bytes()[..21], &expected.as_bytes()[..21]);
+    }
+}
