@@ -123,6 +123,11 @@ trait ChannelReadings {
     fn channels(&self) -> usize;
     /// Channel `g`'s lamps (dark past the slice).
     fn reading(&self, g: usize) -> LampReading;
+    /// Channel `g`'s reading classified, `red_yellow_allowed` for a group programmed for
+    /// red-yellow: [`Channel::of`] its lamps.
+    fn channel(&self, g: usize, red_yellow_allowed: bool) -> Channel {
+        Channel::of(self.reading(g), red_yellow_allowed)
+    }
 }
 
 impl ChannelReadings for [LampReading] {
@@ -135,6 +140,55 @@ impl ChannelReadings for [LampReading] {
     }
 }
 
+/// Every indication in declaration order (the order of its discriminants, `as usize`).
+const INDICATIONS: [Indication; 10] = [
+    Indication::Red,
+    Indication::RedYellow,
+    Indication::Green,
+    Indication::Yellow,
+    Indication::FlashingYellow,
+    Indication::FlashingRed,
+    Indication::Walk,
+    Indication::FlashingDontWalk,
+    Indication::DontWalk,
+    Indication::Dark,
+];
+
+// An indication added to `Indication` fails this match: list it in `INDICATIONS` too.
+const _: () = {
+    const fn listed(shown: Indication) -> bool {
+        match shown {
+            Indication::Red
+            | Indication::RedYellow
+            | Indication::Green
+            | Indication::Yellow
+            | Indication::FlashingYellow
+            | Indication::FlashingRed
+            | Indication::Walk
+            | Indication::FlashingDontWalk
+            | Indication::DontWalk
+            | Indication::Dark => true,
+        }
+    }
+    assert!(listed(Indication::Dark) && Indication::Dark as usize + 1 == INDICATIONS.len());
+};
+
+/// [`Channel::of`] the lamps each indication lights ([`LampReading::of_indication`]), without
+/// and with red-yellow allowed, worked out at compile time from those two functions: a
+/// commanded channel is classified by one lookup, exactly as its lamps would be.
+// Evaluated at compile time: an index out of range fails the build, it never runs.
+#[allow(clippy::indexing_slicing)]
+const CHANNEL_OF_INDICATION: [[Channel; 2]; 10] = {
+    let mut table = [[Channel::Dark; 2]; 10];
+    let mut i = 0;
+    while i < INDICATIONS.len() {
+        let lamps = LampReading::of_indication(INDICATIONS[i]);
+        table[INDICATIONS[i] as usize] = [Channel::of(lamps, false), Channel::of(lamps, true)];
+        i += 1;
+    }
+    table
+};
+
 impl ChannelReadings for [Indication] {
     fn channels(&self) -> usize {
         self.len()
@@ -142,6 +196,15 @@ impl ChannelReadings for [Indication] {
 
     fn reading(&self, g: usize) -> LampReading {
         self.get(g).map_or(LampReading::default(), |shown| LampReading::of_indication(*shown))
+    }
+
+    fn channel(&self, g: usize, red_yellow_allowed: bool) -> Channel {
+        let Some(shown) = self.get(g) else { return Channel::Dark };
+        CHANNEL_OF_INDICATION
+            .get(*shown as usize)
+            .and_then(|both| both.get(usize::from(red_yellow_allowed)))
+            .copied()
+            .unwrap_or(Channel::Multiple)
     }
 }
 
@@ -366,7 +429,7 @@ impl<const G: usize> SiteMonitor<G> {
         let (mut red_yellow, mut now_in_bits) = (self.program.red_yellow().bits(), letting_in.bits());
         for (g, track) in self.channels.iter_mut().enumerate().take(n) {
             let id = group(g);
-            let channel = Channel::of(readings.reading(g), red_yellow & 1 == 1);
+            let channel = readings.channel(g, red_yellow & 1 == 1);
             let (now_in, green) = (now_in_bits & 1 == 1, green_bits & 1 == 1);
             (red_yellow, now_in_bits, green_bits) = (red_yellow >> 1, now_in_bits >> 1, green_bits >> 1);
             if let Some(fault) = observe_channel(track, id, channel, self.program.min_yellow(id), timing) {
@@ -519,5 +582,24 @@ fn observe_channel(
 impl<const G: usize> defmt::Format for SiteMonitor<G> {
     fn format(&self, f: defmt::Formatter<'_>) {
         defmt::write!(f, "SiteMonitor<{=usize}> tripped: {}", G, self.tripped);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_commanded_indication_is_classified_as_the_lamps_it_lights_would_be() {
+        for (i, shown) in INDICATIONS.iter().enumerate() {
+            assert_eq!(*shown as usize, i, "INDICATIONS is in discriminant order");
+            for allowed in [false, true] {
+                let lamps = LampReading::of_indication(*shown);
+                assert_eq!([*shown].channel(0, allowed), Channel::of(lamps, allowed), "{shown:?} {allowed}");
+                assert_eq!([lamps].channel(0, allowed), Channel::of(lamps, allowed));
+            }
+        }
+        let none: [Indication; 0] = [];
+        assert_eq!(none.channel(0, true), Channel::Dark, "a missing channel reads dark");
     }
 }
