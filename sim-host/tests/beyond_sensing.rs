@@ -3,6 +3,7 @@
 //! the waits.
 
 use sotl_firmware::Method;
+use sotl_grid::config::Detectors;
 use sotl_sim::{Experiment, LocalControl, RunConfig, Sim, local_control, run};
 
 fn sim(experiment: Experiment, method: Method, cars: u32) -> Sim<LocalControl> {
@@ -72,4 +73,21 @@ fn a_gridlocked_run_reports_waits_as_long_as_its_measured_window() {
     let cfg = RunConfig::paper(Experiment::A, Method::Marching, 40, 3000, 1);
     let s = run(&cfg, false).unwrap().summary;
     assert!(s.p95_wait <= s.max_wait && s.max_wait <= 85, "p95 {} max {}", s.p95_wait, s.max_wait);
+}
+
+#[test]
+fn sotl_2012_on_loops_keeps_its_gridlock_avoidance_in_a() {
+    // The exit loop lies on the e-th cell past the intersection, where a queue spilling back
+    // within e stands first: with it, loops see what the ideal count of the e cells sees. On
+    // the first cell past the intersection (as before), this run fell to a mean speed of 0.12
+    // against the ideal count's 0.23, and the ring locked up from about 1100 cars.
+    let speed = |detectors| {
+        let mut cfg = RunConfig::paper(Experiment::A, Method::Sotl2012, 1520, 3000, 1);
+        cfg.params = sotl_grid::paper_params(Method::Sotl2012, &cfg.grid);
+        cfg.detectors = detectors;
+        run(&cfg, false).unwrap().summary.avg_speed
+    };
+    let (ideal, loops) = (speed(Detectors::Ideal), speed(Detectors::Loop));
+    assert!(ideal > 0.2, "ideal counts: mean speed {ideal}");
+    assert!((loops - ideal).abs() < 0.02, "loops {loops} against ideal counts {ideal}");
 }

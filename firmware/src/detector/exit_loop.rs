@@ -1,20 +1,25 @@
-//! An exit loop: one inductive loop on the first patch past the intersection on an outgoing
-//! road, from which spillback (sotl-2012's rules 5 and 6: a vehicle stopped within `e` beyond
-//! the intersection) is read.
+//! An exit loop: one inductive loop on the `e`-th patch past the intersection on an outgoing
+//! road (the simulator's `sim-host/src/sim/beyond_loops.rs`; SUMO's `7.5 e − 5` m past the
+//! junction, `sim-host/sumo/src/exit_layout.rs`), from which spillback (sotl-2012's rules 5
+//! and 6: a vehicle stopped within `e` beyond the intersection) is read.
 //!
 //! The loop's presence, held for [`ExitLoopConfig::standing`] ticks without a break, means a
 //! vehicle stands over it: [`ExitLoop::exit_stopped`] is then 1, else 0. That is one bit, a
 //! lower bound on the vehicles stopped within `e`, and all rules 5 and 6 ask (they test
 //! `exit_stopped > 0`).
 //!
-//! **What it sees:** a vehicle standing on the loop's patch, the first one past the
-//! intersection: exactly the vehicle that, standing there, blocks the next one on the
-//! intersection patch (the crossing street's box is blocked). **What it cannot see:** a vehicle
-//! stopped further on within `e` while the loop's patch is free (it is reported only once the
-//! next vehicle comes to stand on the loop, a few ticks later); how many vehicles stand (one
-//! bit); and a vehicle crawling over the loop slower than one patch in `standing` ticks, which
-//! it takes for a stopped one. A vehicle that stops only briefly (fewer than `standing` ticks)
-//! is not reported.
+//! **What it sees:** a vehicle standing on the loop's patch, the last within `e`: a queue
+//! spilling back from downstream stands there before it stands on any nearer patch (a vehicle
+//! on an exit road stops only behind another), so the loop reports the spillback while the
+//! patches between it and the intersection can still take the vehicles already crossing.
+//! (On the first patch past the intersection, as it first was, it saw the queue only once it
+//! reached the intersection: in the simulator's experiment A sotl-2012 then locked up from
+//! about 1 100 vehicles, and with the loop on the `e`-th patch it matches the ideal count of
+//! the `e` patches at every density, `sim-host/README.md`.) **What it cannot see:** how many
+//! vehicles stand (one bit); a vehicle stopped nearer the intersection while the loop's patch
+//! is free (the tail of a queue that is moving off); and a vehicle crawling over the loop
+//! slower than one patch in `standing` ticks, which it takes for a stopped one. A vehicle that
+//! stops only briefly (fewer than `standing` ticks) is not reported.
 //!
 //! **Fallback:** while the loop reports a diagnostic (stuck on past *max presence*, chatter),
 //! it reports no spillback, so a failed exit loop can never hold a direction red: sotl-2012

@@ -55,7 +55,7 @@ impl Beyond {
 }
 
 /// The first cell past the intersection patches that follow `stop_line` ([`EXIT`] past an
-/// open end): where an exit loop lies.
+/// open end): where the `e` cells beyond start.
 pub(super) fn after_crossing(layout: &Layout, stop_line: u32) -> u32 {
     let mut c = layout.next[stop_line as usize];
     while c != EXIT && layout.info[c as usize].is_intersection() {

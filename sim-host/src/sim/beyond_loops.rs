@@ -2,7 +2,9 @@
 //! read past the stop lines (only built for them, so the paper's seven cost nothing more):
 //!
 //! - **Exit loops** (sotl-2012's spillback, rules 5 and 6): one loop per outgoing road on the
-//!   first patch past the intersection; its presence goes to the controller side, whose
+//!   `e`-th patch past the intersection, where a queue spilling back within `e` stands first
+//!   (on the first patch it saw the queue only once it reached the intersection, and A locked
+//!   up from about 1 100 cars); its presence goes to the controller side, whose
 //!   `sotl_firmware::detector::ExitLoop` turns a car standing over it into `exit_stopped`.
 //! - **Downstream estimates** (max-pressure): the queue a movement feeds is the `approaching`
 //!   count of the approach zone it enters next, as that downstream intersection's own loops
@@ -55,7 +57,7 @@ impl BeyondLoops {
                 .approaches
                 .iter()
                 .map(|a| match a.zone.first().map(|&s| after_crossing(layout, s)) {
-                    Some(c) if c != EXIT => c,
+                    Some(c) if c != EXIT => exit_loop_cell(layout, c, config.params.exit_distance),
                     _ => NONE,
                 })
                 .collect();
@@ -113,4 +115,19 @@ impl<C: SignalControl> Sim<C> {
 /// The entry of approach `approach` (id `2 · intersection + group`) in its intersection's pair.
 fn group_mut(s: &mut PerGroup<BeyondSample>, approach: usize) -> &mut BeyondSample {
     if approach.is_multiple_of(2) { &mut s.a } else { &mut s.b }
+}
+
+/// The cell of the exit loop that starts at `first` (the first cell past the intersection):
+/// the `e`-th cell, where a queue spilling back within `e` stands first, or the last cell
+/// before an open end or the next intersection.
+fn exit_loop_cell(layout: &Layout, first: u32, e: u16) -> u32 {
+    let mut c = first;
+    for _ in 1..e {
+        let next = layout.next[c as usize];
+        if next == EXIT || layout.info[next as usize].is_intersection() {
+            break;
+        }
+        c = next;
+    }
+    c
 }
