@@ -35,7 +35,7 @@ use crate::method::Method;
 use crate::methods::actuated::Actuated;
 use crate::methods::max_pressure;
 use crate::methods::optim::{self, Site};
-use crate::methods::readings::{Choice, RedClock};
+use crate::methods::readings::{Choice, MethodReadings, RedClock};
 use crate::methods::sotl::SotlVariant;
 use crate::methods::sotl_2012::Sotl2012;
 use crate::params::{Params, ParamsError};
@@ -128,6 +128,8 @@ pub struct PhaseController<const G: usize = 32, const P: usize = 16> {
     last_green: PhaseId,
     /// Ticks since each phase last rested green (bounded service).
     red_clock: RedClock<P>,
+    /// The compared methods' readings, rewritten in place on each tick they decide.
+    readings: MethodReadings<P>,
 }
 
 impl<const G: usize, const P: usize> PhaseController<G, P> {
@@ -168,6 +170,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         holding: false,
         last_green: PhaseId(0),
         red_clock: RedClock::new(),
+        readings: MethodReadings::empty(0, 0),
     };
 
     /// [`new`](Self::new) written in place: the program and timing are built in `self` (no
@@ -248,6 +251,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         self.holding = false;
         self.last_green = PhaseId(0);
         self.red_clock = RedClock::new();
+        self.readings = MethodReadings::empty(0, 0);
         self.take_over(start);
         Ok(())
     }
@@ -336,6 +340,14 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
 
     /// One control tick at `now` with this tick's detector `demand`; returns the lamps to show.
     pub fn step(&mut self, now: Instant, demand: &SiteDemand<G>) -> PhaseLamps<G> {
+        let mut lamps = PhaseLamps::NONE;
+        self.step_into(now, demand, &mut lamps);
+        lamps
+    }
+
+    /// [`step`](Self::step) with the lamps written into `lamps` in place (a board's lamp
+    /// queue slot), not returned.
+    pub fn step_into(&mut self, now: Instant, demand: &SiteDemand<G>, lamps: &mut PhaseLamps<G>) {
         self.ended = None;
         if self.clearing {
             if self.timing.resting().is_some() {
@@ -343,7 +355,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             }
             if !self.timing.clear() {
                 self.serve_calls(demand.calls);
-                return self.timing.lamps();
+                return self.timing.lamps_into(lamps);
             }
             self.rejoin(now);
         }
@@ -356,7 +368,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                 None => {
                     self.serve_calls(demand.calls);
                     self.red_clock.tick(None);
-                    return self.timing.lamps();
+                    return self.timing.lamps_into(lamps);
                 }
             }
         } else {
@@ -371,7 +383,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             if self.holding {
                 self.timing.clear();
                 self.ended = Some(Termination::MethodRule);
-                return self.timing.lamps();
+                return self.timing.lamps_into(lamps);
             }
             if let Some((next, reason)) = next
                 && self.timing.change_to(next)
@@ -385,7 +397,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                 }
             }
         }
-        self.timing.lamps()
+        self.timing.lamps_into(lamps);
     }
 
     /// One tick of sotl-2012's all-red hold: the clearance runs, then every group stays
@@ -396,12 +408,19 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         if !self.timing.clear() {
             return None;
         }
-        let r = self.readings(demand, self.last_green);
+        Self::fill_readings(
+            &mut self.readings,
+            &self.timing,
+            self.calls,
+            &self.red_clock,
+            demand,
+            self.last_green,
+        );
         let PhaseRule::Sotl2012(rule) = &mut self.rule else {
             self.holding = false;
             return None;
         };
-        let k = rule.release(&self.params, &r)?;
+        let k = rule.release(&self.params, &self.readings)?;
         self.holding = false;
         Some(self.timing.bring_in_after_clear(phase(k)))
     }
@@ -499,11 +518,19 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                 .map(|next| (next, reason))
             }
             PhaseRule::Sotl2012(_) | PhaseRule::MaxPressure | PhaseRule::Actuated(_) => {
-                let r = self.readings(demand, green);
+                Self::fill_readings(
+                    &mut self.readings,
+                    &self.timing,
+                    self.calls,
+                    &self.red_clock,
+                    demand,
+                    green,
+                );
+                let r = &self.readings;
                 let choice = match &mut self.rule {
-                    PhaseRule::Sotl2012(rule) => rule.decide(&self.params, &r, phi, may_decide),
-                    PhaseRule::MaxPressure => max_pressure::decide(&self.params, &r, phi, may_decide),
-                    PhaseRule::Actuated(rule) => rule.decide(&self.params, &r, phi, may_decide),
+                    PhaseRule::Sotl2012(rule) => rule.decide(&self.params, r, phi, may_decide),
+                    PhaseRule::MaxPressure => max_pressure::decide(&self.params, r, phi, may_decide),
+                    PhaseRule::Actuated(rule) => rule.decide(&self.params, r, phi, may_decide),
                     PhaseRule::FixedTime(_) | PhaseRule::Sotl(_) | PhaseRule::CutOff => Choice::Hold,
                 };
                 let capped_next = || next_phase(order, green, count, |k| waiting.has_demand(k), |_| 0);

@@ -30,7 +30,7 @@ use crate::safety::lamp_reading::LampReading;
 use crate::safety::monitor_program::{MonitorProgram, group};
 use crate::safety::monitor_timing::{MonitorProfile, MonitorTiming};
 use crate::safety::program_check::{ProgramMismatch, check_program};
-use crate::site::{GroupId, GroupSet, SafetyProgram};
+use crate::site::{GroupId, GroupSet, Indication, SafetyProgram};
 use crate::time::Ticks;
 
 /// Why the site monitor tripped.
@@ -111,6 +111,100 @@ impl fmt::Display for SiteMonitorFault {
                 min.get()
             ),
         }
+    }
+}
+
+/// One tick's lamps as the monitor's channels read them, channel `g` for group `g`: the lamps
+/// read back from the drivers (`[LampReading]`), or the commanded indications themselves
+/// (`[Indication]`, each read as [`LampReading::of_indication`], so commanded lamps are judged
+/// without a table of readings built for them). A channel past the slice reads as dark.
+trait ChannelReadings {
+    /// The channels the slice reports.
+    fn channels(&self) -> usize;
+    /// Channel `g`'s lamps (dark past the slice).
+    fn reading(&self, g: usize) -> LampReading;
+    /// Channel `g`'s reading classified, `red_yellow_allowed` for a group programmed for
+    /// red-yellow: [`Channel::of`] its lamps.
+    fn channel(&self, g: usize, red_yellow_allowed: bool) -> Channel {
+        Channel::of(self.reading(g), red_yellow_allowed)
+    }
+}
+
+impl ChannelReadings for [LampReading] {
+    fn channels(&self) -> usize {
+        self.len()
+    }
+
+    fn reading(&self, g: usize) -> LampReading {
+        self.get(g).copied().unwrap_or_default()
+    }
+}
+
+/// Every indication in declaration order (the order of its discriminants, `as usize`).
+const INDICATIONS: [Indication; 10] = [
+    Indication::Red,
+    Indication::RedYellow,
+    Indication::Green,
+    Indication::Yellow,
+    Indication::FlashingYellow,
+    Indication::FlashingRed,
+    Indication::Walk,
+    Indication::FlashingDontWalk,
+    Indication::DontWalk,
+    Indication::Dark,
+];
+
+// An indication added to `Indication` fails this match: list it in `INDICATIONS` too.
+const _: () = {
+    const fn listed(shown: Indication) -> bool {
+        match shown {
+            Indication::Red
+            | Indication::RedYellow
+            | Indication::Green
+            | Indication::Yellow
+            | Indication::FlashingYellow
+            | Indication::FlashingRed
+            | Indication::Walk
+            | Indication::FlashingDontWalk
+            | Indication::DontWalk
+            | Indication::Dark => true,
+        }
+    }
+    assert!(listed(Indication::Dark) && Indication::Dark as usize + 1 == INDICATIONS.len());
+};
+
+/// [`Channel::of`] the lamps each indication lights ([`LampReading::of_indication`]), without
+/// and with red-yellow allowed, worked out at compile time from those two functions: a
+/// commanded channel is classified by one lookup, exactly as its lamps would be.
+// Evaluated at compile time: an index out of range fails the build, it never runs.
+#[allow(clippy::indexing_slicing)]
+const CHANNEL_OF_INDICATION: [[Channel; 2]; 10] = {
+    let mut table = [[Channel::Dark; 2]; 10];
+    let mut i = 0;
+    while i < INDICATIONS.len() {
+        let lamps = LampReading::of_indication(INDICATIONS[i]);
+        table[INDICATIONS[i] as usize] = [Channel::of(lamps, false), Channel::of(lamps, true)];
+        i += 1;
+    }
+    table
+};
+
+impl ChannelReadings for [Indication] {
+    fn channels(&self) -> usize {
+        self.len()
+    }
+
+    fn reading(&self, g: usize) -> LampReading {
+        self.get(g).map_or(LampReading::default(), |shown| LampReading::of_indication(*shown))
+    }
+
+    fn channel(&self, g: usize, red_yellow_allowed: bool) -> Channel {
+        let Some(shown) = self.get(g) else { return Channel::Dark };
+        CHANNEL_OF_INDICATION
+            .get(*shown as usize)
+            .and_then(|both| both.get(usize::from(red_yellow_allowed)))
+            .copied()
+            .unwrap_or(Channel::Multiple)
     }
 }
 
@@ -267,25 +361,36 @@ impl<const G: usize> SiteMonitor<G> {
     /// Checks this tick's readings, `readings[g]` for group `g`; returns the latched fault, if
     /// the monitor has tripped.
     pub fn observe(&mut self, readings: &[LampReading]) -> Option<SiteMonitorFault> {
-        if self.tripped.is_some() {
-            return self.tripped;
-        }
-        let fault = self.check(readings);
-        self.started = true;
-        if fault.is_some() {
-            self.tripped = fault;
-        }
+        self.judge(readings);
         self.tripped
     }
 
-    fn check(&mut self, readings: &[LampReading]) -> Option<SiteMonitorFault> {
+    /// [`observe`](Self::observe) of the commanded lamps, `shown[g]` for group `g`, each
+    /// channel read as its indication lights it ([`LampReading::of_indication`]); returns
+    /// true when the monitor has tripped ([`tripped`](Self::tripped) holds the fault).
+    pub fn observe_indications(&mut self, shown: &[Indication]) -> bool {
+        self.judge(shown)
+    }
+
+    /// Checks this tick's readings unless tripped; true when the monitor has tripped.
+    fn judge<R: ChannelReadings + ?Sized>(&mut self, readings: &R) -> bool {
+        if self.tripped.is_some() {
+            return true;
+        }
+        self.tripped = self.check(readings);
+        self.started = true;
+        self.tripped.is_some()
+    }
+
+    fn check<R: ChannelReadings + ?Sized>(&mut self, readings: &R) -> Option<SiteMonitorFault> {
         let n = usize::from(self.program.groups()).min(G);
-        let reading = |g: usize| readings.get(g).copied().unwrap_or_default();
+        let reading = |g: usize| readings.reading(g);
         // Bit `g`: channel `g` lets traffic in, and shows green, on this tick (a missing
         // reading is dark). One pass, the bit shifted along (a 64-bit shift by a variable
         // amount is a branchy sequence on a 32-bit core).
         let (mut letting_in, mut green_bits, mut bit) = (0u64, 0u64, 1u64);
-        for r in readings.iter().take(n) {
+        for g in 0..n.min(readings.channels()) {
+            let r = &readings.reading(g);
             if lets_traffic_in(*r) {
                 letting_in |= bit;
             }
@@ -322,10 +427,9 @@ impl<const G: usize> SiteMonitor<G> {
         let trip = timing.trip.get();
         let mut fault = None;
         let (mut red_yellow, mut now_in_bits) = (self.program.red_yellow().bits(), letting_in.bits());
-        let mut shown = readings.iter().copied();
         for (g, track) in self.channels.iter_mut().enumerate().take(n) {
             let id = group(g);
-            let channel = Channel::of(shown.next().unwrap_or_default(), red_yellow & 1 == 1);
+            let channel = readings.channel(g, red_yellow & 1 == 1);
             let (now_in, green) = (now_in_bits & 1 == 1, green_bits & 1 == 1);
             (red_yellow, now_in_bits, green_bits) = (red_yellow >> 1, now_in_bits >> 1, green_bits >> 1);
             if let Some(fault) = observe_channel(track, id, channel, self.program.min_yellow(id), timing) {
@@ -478,5 +582,24 @@ fn observe_channel(
 impl<const G: usize> defmt::Format for SiteMonitor<G> {
     fn format(&self, f: defmt::Formatter<'_>) {
         defmt::write!(f, "SiteMonitor<{=usize}> tripped: {}", G, self.tripped);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_commanded_indication_is_classified_as_the_lamps_it_lights_would_be() {
+        for (i, shown) in INDICATIONS.iter().enumerate() {
+            assert_eq!(*shown as usize, i, "INDICATIONS is in discriminant order");
+            for allowed in [false, true] {
+                let lamps = LampReading::of_indication(*shown);
+                assert_eq!([*shown].channel(0, allowed), Channel::of(lamps, allowed), "{shown:?} {allowed}");
+                assert_eq!([lamps].channel(0, allowed), Channel::of(lamps, allowed));
+            }
+        }
+        let none: [Indication; 0] = [];
+        assert_eq!(none.channel(0, true), Channel::Dark, "a missing channel reads dark");
     }
 }
