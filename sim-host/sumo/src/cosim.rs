@@ -192,7 +192,7 @@ struct Driven {
     loop_ids: Vec<String>,
     /// What each detector's bit says, in `loop_ids` order.
     reads: Vec<LoopRead>,
-    /// The long approach lanes and their presence loops (indices into `loop_ids`): a step reads
+    /// The long approach and outgoing lanes and their loops (indices into `loop_ids`): a step reads
     /// them only when a vehicle may have been over them (`src/traci/quiet_lanes.rs`).
     watched: Vec<WatchedLane>,
     /// max-pressure's downstream queues, from light to light.
@@ -287,8 +287,9 @@ fn drive(
     Ok(Driven { lights: driven, slots, link, loop_ids, reads, watched, feeds })
 }
 
-/// Adds to `watched` the long lanes of `node`'s presence loops (its detectors from `first` in
-/// the flat buffer), each lane once with all its loops.
+/// Adds to `watched` the long lanes of `node`'s loops (its detectors from `first` in the flat
+/// buffer: approach loops, and exit loops far enough from their lane's end), each lane once
+/// with all its loops.
 fn watch_lanes(
     watched: &mut Vec<WatchedLane>,
     first: usize,
@@ -300,7 +301,9 @@ fn watch_lanes(
     for (j, (id, read)) in node.detectors().iter().zip(node.detector_reads()).enumerate() {
         let Some(spec) = loops.iter().find(|l| l.id == *id) else { continue };
         let Ok(lane) = net.lane(&spec.lane) else { continue };
-        if *read != LoopRead::Presence || !quiet_lanes::is_long(lane.length, lane.speed, step_ms) {
+        if !quiet_lanes::is_long(lane.length, lane.speed, step_ms)
+            || (*read == LoopRead::Standing && !quiet_lanes::clear_of_leavers(lane.length, spec.pos))
+        {
             continue;
         }
         let w = match watched.iter().position(|w| w.lane == spec.lane) {

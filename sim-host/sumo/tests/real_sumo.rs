@@ -184,24 +184,28 @@ fn sites_of(sumo: &SumoHome, net: &Path, dir: &Path) -> Vec<(LightSite, Vec<loop
         .collect()
 }
 
+/// A SUMO with loops declared, each loop's id, what is read of it and its place.
+type LoopsSumo = (SumoProcess, Vec<String>, Vec<LoopRead>, Vec<loop_layout::LoopSpec>);
+
 /// SUMO on RESCO's grid4x4 (seed 1, its own static programs) with every approach and exit
-/// loop of max-pressure's layout declared; with each loop's id and what the co-simulation
-/// reads of it.
-fn grid4x4_loops_sumo(sumo: &SumoHome, dir: &Path) -> Option<(SumoProcess, Vec<String>, Vec<LoopRead>)> {
+/// loop of `method`'s layout declared; with each loop's id, what the co-simulation reads of it
+/// and its place.
+fn grid4x4_loops_sumo(sumo: &SumoHome, dir: &Path, method: Method) -> Option<LoopsSumo> {
     let nets = sumo.sumo_rl_nets().ok()?.join("RESCO/grid4x4");
     let (net, routes) = (nets.join("grid4x4.net.xml"), nets.join("grid4x4_1.rou.xml"));
     let network = Network::read(&net).unwrap_or_else(|e| panic!("{e}"));
     let lights = cosim::inspect(sumo, &net, &dir.join("inspect.log")).unwrap_or_else(|e| panic!("{e}"));
     let params = cosim::field_params(1000).unwrap_or_else(|e| panic!("{e}"));
-    let sites = cosim::build_sites(&lights, &network, 1000, &params, Some(Method::MaxPressure), dir)
+    let sites = cosim::build_sites(&lights, &network, 1000, &params, Some(method), dir)
         .unwrap_or_else(|e| panic!("{e}"));
     let loops: Vec<loop_layout::LoopSpec> = sites.iter().flat_map(|b| b.loops.iter().cloned()).collect();
     let add = dir.join("loops.add.xml");
     std::fs::write(&add, loop_layout::additional_file(&loops)).unwrap_or_else(|e| panic!("{e}"));
-    let (mut ids, mut reads) = (Vec::new(), Vec::new());
+    let (mut ids, mut reads, mut specs) = (Vec::new(), Vec::new(), Vec::new());
     for l in &loops {
         if !ids.contains(&l.id) {
             ids.push(l.id.clone());
+            specs.push(l.clone());
             reads.push(if l.kind == loop_layout::LoopKind::Exit {
                 LoopRead::Standing
             } else {
@@ -219,6 +223,7 @@ fn grid4x4_loops_sumo(sumo: &SumoHome, dir: &Path) -> Option<(SumoProcess, Vec<S
         SumoProcess::start(sumo, &args, &dir.join("sumo.log")).unwrap_or_else(|e| panic!("{e}")),
         ids,
         reads,
+        specs,
     ))
 }
 
@@ -226,56 +231,89 @@ fn grid4x4_loops_sumo(sumo: &SumoHome, dir: &Path) -> Option<(SumoProcess, Vec<S
 fn reading_only_the_loops_of_lanes_not_known_empty_reads_every_loop_as_reading_them_all() {
     let test = "reading_only_the_loops_of_lanes_not_known_empty_reads_every_loop_as_reading_them_all";
     let Some(sumo) = sumo(test) else { return };
+    // sotl-2012 has an exit loop on every outgoing lane, max-pressure on those leaving the
+    // network.
+    for (method, exits) in [(Method::Sotl2012, 192), (Method::MaxPressure, 48)] {
+        if !quiet_loops_read_as_all_loops(&sumo, test, method, exits) {
+            return;
+        }
+    }
+}
+
+/// Runs 3 600 steps of grid4x4 with `method`'s loops (`exits` exit loops watched), checking every
+/// step's bits read by [`QuietLanes`] against reading every loop; false when skipped.
+fn quiet_loops_read_as_all_loops(sumo: &SumoHome, test: &str, method: Method, exits: usize) -> bool {
     const STEPS: usize = 3600;
-    let dir = scratch("quiet");
-    let Some((mut process, ids, reads)) = grid4x4_loops_sumo(&sumo, &dir) else {
+    let dir = scratch(&format!("quiet-{method}"));
+    let Some((mut process, ids, reads, specs)) = grid4x4_loops_sumo(sumo, &dir, method) else {
         eprintln!("\n*** SKIPPED {test}: no sumo-rl networks ***\n");
-        return;
+        return false;
     };
     let nets = sumo.sumo_rl_nets().unwrap_or_else(|e| panic!("{e}"));
     let network =
         Network::read(&nets.join("RESCO/grid4x4/grid4x4.net.xml")).unwrap_or_else(|e| panic!("{e}"));
-    // The approach loops by lane (the lane is the id's middle: `light.lane.kind`).
+    // The approach and exit loops by lane.
     let mut watched: Vec<WatchedLane> = Vec::new();
-    for (k, (id, read)) in ids.iter().zip(&reads).enumerate() {
-        let lane_id = id.split('.').nth(1).unwrap_or_default();
+    let mut exit_loops = 0;
+    for (k, ((id, read), spec)) in ids.iter().zip(&reads).zip(&specs).enumerate() {
+        let lane_id = spec.lane.as_str();
         let Ok(lane) = network.lane(lane_id) else { continue };
-        if *read != LoopRead::Presence || !quiet_lanes::is_long(lane.length, lane.speed, 1000) {
+        if !quiet_lanes::is_long(lane.length, lane.speed, 1000)
+            || (*read == LoopRead::Standing && !quiet_lanes::clear_of_leavers(lane.length, spec.pos))
+        {
             continue;
         }
+        exit_loops += usize::from(*read == LoopRead::Standing);
         if !watched.iter().any(|w| w.lane == lane_id) {
             watched.push(WatchedLane { lane: lane_id.to_owned(), ..WatchedLane::default() });
         }
         let w = watched.iter_mut().find(|w| w.lane == lane_id).unwrap_or_else(|| panic!("{lane_id}"));
-        if id.ends_with(".entry") {
+        if id.ends_with(".entry") || id.ends_with(".exit") {
             w.start_loops.push(k);
         } else {
             w.loops.push(k);
         }
     }
-    assert_eq!(watched.len(), 192, "every approach lane of grid4x4 is long");
+    assert_eq!(exit_loops, exits, "{method}: every exit loop of grid4x4 is watched");
+    let lanes = watched.len();
+    assert!(lanes >= 192, "{method}: every approach lane of grid4x4 is long");
     let watched = quiet_lanes::with_edge_mates(watched, network.lanes.keys().map(String::as_str));
-    assert_eq!(watched.len(), 192, "and every lane of their edges is one");
+    assert_eq!(watched.len(), lanes, "{method}: and every lane of their edges is one");
     let gets = LoopGets::new(&ids, &reads).unwrap_or_else(|e| panic!("{e}"));
     let mut quiet = QuietLanes::new(watched, ids.len()).unwrap_or_else(|e| panic!("{e}"));
     let mut client = process.connect().unwrap_or_else(|e| panic!("{e}"));
     let (mut presence, mut all) = (vec![false; ids.len()], vec![false; ids.len()]);
-    let (mut skipped, mut on) = (0usize, 0usize);
+    let (mut skipped, mut on, mut exits_over) = (0usize, 0usize, 0usize);
+    let counts = LoopGets::new(&ids, &vec![LoopRead::Presence; ids.len()]).unwrap_or_else(|e| panic!("{e}"));
+    let mut over = vec![false; ids.len()];
     for step in 0..STEPS {
         client
             .set_states_and_step_quiet(std::iter::empty(), &gets, &mut quiet, &mut presence)
             .unwrap_or_else(|e| panic!("step {step}: {e}"));
         client.read_presence(&gets, &mut all).unwrap_or_else(|e| panic!("step {step}: {e}"));
-        assert_eq!(presence, all, "step {step}: every loop's bit as when every loop is read");
+        assert_eq!(presence, all, "{method}, step {step}: every loop's bit as when every loop is read");
+        // Stronger, for the exit loops whose bit is a standing vehicle: no vehicle at all was
+        // over a loop not read.
+        client.read_presence(&counts, &mut over).unwrap_or_else(|e| panic!("step {step}: {e}"));
+        for (k, (w, o)) in quiet.wanted().iter().zip(&over).enumerate() {
+            assert!(*w || !*o, "{method}, step {step}: {} not read but a vehicle was over it", ids[k]);
+        }
+        exits_over += over.iter().zip(&reads).filter(|(o, r)| **o && **r == LoopRead::Standing).count();
         skipped += quiet.wanted().iter().filter(|w| !**w).count();
         on += all.iter().filter(|b| **b).count();
     }
     client.close().unwrap_or_else(|e| panic!("{e}"));
     process.wait().unwrap_or_else(|e| panic!("{e}"));
-    eprintln!("{skipped} of {} loop reads skipped; {on} bits set", STEPS * ids.len());
-    assert!(on > 10_000, "vehicles cross the loops: {on} bits set");
-    assert!(skipped > STEPS * 768 / 2, "most approach loops are on empty lanes: {skipped} reads skipped");
+    eprintln!("{method}: {skipped} of {} loop reads skipped; {on} bits set", STEPS * ids.len());
+    eprintln!("{method}: a vehicle over an exit loop {exits_over} times");
+    assert!(on > 10_000, "{method}: vehicles cross the loops: {on} bits set");
+    assert!(exits_over > 1_000, "{method}: vehicles cross the exit loops: {exits_over} times");
+    assert!(
+        skipped > STEPS * (768 + exits) / 2,
+        "{method}: most loops are on empty lanes: {skipped} reads skipped"
+    );
     let _ = std::fs::remove_dir_all(&dir);
+    true
 }
 
 #[test]

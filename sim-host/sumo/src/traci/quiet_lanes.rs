@@ -17,6 +17,13 @@
 //! lane, but of the same edge. Either way the lane, or for a loop near its start a lane of its
 //! edge, holds a vehicle after the step.
 //!
+//! The same holds for an exit loop (near the start of an outgoing lane, so the edge rule
+//! applies), whose bit is a vehicle *standing* on it (its mean speed over the step under 1 m/s;
+//! SUMO answers −1 when no vehicle was over it): a loop no vehicle was over reads no standing
+//! vehicle. Its bit of the step before does not show a vehicle that was moving over it, so the
+//! case of a vehicle with its front past the lane's end is excluded by the loop's distance from
+//! that end instead ([`clear_of_leavers`]).
+//!
 //! The vehicle numbers of the watched lanes and of the other lanes of their edges are read
 //! with the step (a second message in the same write, as the loops' were); the loops of the
 //! other lanes are then read in a third message. A test against real SUMO
@@ -66,6 +73,19 @@ pub fn with_edge_mates<'a>(
         }
     }
     watched
+}
+
+/// Metres no vehicle on a road lane reaches in length (SUMO's longest road vehicle types, a
+/// bus or a truck with trailer, are under 20 m; `grid4x4`'s routes use the 5 m default).
+pub const LONGEST_VEHICLE: f64 = 50.0;
+
+/// True when no vehicle whose front has left a lane of `length` metres can still stand over its
+/// loop `pos` metres from its start: an exit loop's bit is a *standing* vehicle, so its bit of
+/// the step before does not show a moving vehicle over it with its front past the lane's end,
+/// as a presence loop's does; the loop must then be farther from the end than a vehicle is long.
+#[must_use]
+pub fn clear_of_leavers(length: f64, pos: f64) -> bool {
+    length - pos > LONGEST_VEHICLE
 }
 
 /// True when a lane of `length` metres and speed limit `speed` m/s may be watched at step
@@ -265,6 +285,15 @@ mod tests {
     fn only_a_loop_near_the_start_is_reachable_on_entry() {
         assert!(reachable_on_entry(1.0, 13.89, 1000));
         assert!(!reachable_on_entry(247.8, 13.89, 1000));
+    }
+
+    #[test]
+    fn an_exit_loop_is_watched_only_farther_from_its_lane_end_than_a_vehicle_is_long() {
+        assert!(clear_of_leavers(272.8, 17.5), "grid4x4's outgoing lanes");
+        assert!(
+            !clear_of_leavers(60.0, 17.5),
+            "a long vehicle may stand over it with its front past the end"
+        );
     }
 
     #[test]
