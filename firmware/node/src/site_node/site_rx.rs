@@ -6,10 +6,12 @@
 //! counted, and the tick keeps the pages it had.
 
 use embedded_can::Frame;
+use sotl_protocol::classify::classify;
 use sotl_protocol::frames::site_detectors::{self, DETECTORS_PER_PAGE};
 use sotl_protocol::frames::sync;
 use sotl_protocol::{
-    E2eChecker, E2eConfig, Freshness, Message, NodeId, PageSet, RxError, RxStats, SequenceError, TickEcho,
+    AliveCounter, DecodeError, E2eChecker, E2eConfig, Freshness, Function, Message, NodeId, PageSet, RxError,
+    RxStats, SequenceError, TickEcho,
 };
 
 /// A checked input meant for this node.
@@ -62,45 +64,91 @@ impl SiteRx {
         }
     }
 
-    /// Decodes and checks `frame`.
+    /// Decodes and checks `frame`. The two streams this node acts on, the master's sync and its
+    /// own detector pages, are decoded from the id and bytes straight into their checks (no
+    /// [`Message`] built and matched); every other frame goes through [`Message::parse`] as
+    /// before, so the counts of dropped frames are the same either way.
     pub(super) fn frame(&mut self, frame: &impl Frame) -> Option<SiteAccepted> {
-        match Message::parse(frame) {
-            Ok(message) => self.message(&message),
-            Err(e) => {
-                self.stats.record(&Err(RxError::Decode(e)));
-                None
+        match classify(frame.id()) {
+            Ok((Function::Sync, _)) => match sync::Repr::parse(frame) {
+                Ok(s) => self.sync(&s),
+                Err(e) => self.decode_error(e),
+            },
+            Ok((Function::SiteDetectors, node)) if node == self.node && self.listens_to_detectors => {
+                match site_detectors::Repr::parse(frame) {
+                    Ok(d) => self.detector_page(&d),
+                    Err(e) => self.decode_error(e),
+                }
             }
+            _ => match Message::parse(frame) {
+                Ok(message) => self.message(&message),
+                Err(e) => self.decode_error(e),
+            },
         }
     }
 
     /// Checks a decoded message: whom it is for, its stream's alive counter, its page.
     pub(super) fn message(&mut self, message: &Message) -> Option<SiteAccepted> {
-        let (checker, function, node) = match message {
-            Message::Sync(_) => (&mut self.sync_rx, message.function(), message.node()),
-            Message::SiteDetectors(d) if d.node == self.node && self.listens_to_detectors => {
-                (&mut self.detector_rx, message.function(), message.node())
-            }
-            _ => return None,
-        };
-        if let Some(counter) = message.counter() {
-            let checked = match checker.check(counter) {
-                Ok(_) => Ok(()),
-                Err(SequenceError::Stale { expected, received }) => {
-                    Err(RxError::Stale { function, node, expected, received })
-                }
-                Err(_) => Err(RxError::Repeated { function, node, counter }),
-            };
-            if let Err(e) = checked {
-                self.stats.record(&Err(e));
-                return None;
-            }
-        }
-        self.stats.record_accepted(Freshness::Unprotected);
         match message {
-            Message::Sync(s) => Some(SiteAccepted::Sync(*s)),
-            Message::SiteDetectors(d) => self.page(d),
+            Message::Sync(s) => self.sync(s),
+            Message::SiteDetectors(d) if d.node == self.node && self.listens_to_detectors => {
+                self.detector_page(d)
+            }
             _ => None,
         }
+    }
+
+    /// A decoded sync: accepted once its alive counter is in sequence.
+    fn sync(&mut self, s: &sync::Repr) -> Option<SiteAccepted> {
+        let in_sequence = Self::in_sequence(
+            &mut self.sync_rx,
+            &mut self.stats,
+            (Function::Sync, NodeId::MASTER, s.counter),
+        );
+        in_sequence.then_some(SiteAccepted::Sync(*s))
+    }
+
+    /// A decoded page of this node's detector sample: held once its alive counter is in
+    /// sequence, the tick's sample once it is complete.
+    fn detector_page(&mut self, d: &site_detectors::Repr) -> Option<SiteAccepted> {
+        let in_sequence = Self::in_sequence(
+            &mut self.detector_rx,
+            &mut self.stats,
+            (Function::SiteDetectors, d.node, d.counter),
+        );
+        if in_sequence { self.page(d) } else { None }
+    }
+
+    /// Checks `counter` of `function` from `node` against its stream's `checker`, and counts
+    /// the frame in `stats`, accepted or dropped by reason.
+    fn in_sequence(
+        checker: &mut E2eChecker,
+        stats: &mut RxStats,
+        (function, node, counter): (Function, NodeId, AliveCounter),
+    ) -> bool {
+        let checked = match checker.check(counter) {
+            Ok(_) => Ok(()),
+            Err(SequenceError::Stale { expected, received }) => {
+                Err(RxError::Stale { function, node, expected, received })
+            }
+            Err(_) => Err(RxError::Repeated { function, node, counter }),
+        };
+        match checked {
+            Ok(()) => {
+                stats.record_accepted(Freshness::Unprotected);
+                true
+            }
+            Err(e) => {
+                stats.record(&Err(e));
+                false
+            }
+        }
+    }
+
+    /// A frame that did not decode: counted by reason, dropped.
+    fn decode_error(&mut self, e: DecodeError) -> Option<SiteAccepted> {
+        self.stats.record(&Err(RxError::Decode(e)));
+        None
     }
 
     /// One detector page: the tick's sample once it is complete.
