@@ -58,10 +58,11 @@ impl Step<'_> {
     /// road) hold the same occupant. Zone counts are 16-bit lanes of a `u64`, so a car's whole
     /// contribution is one add and one subtract (lanes never borrow: every count stays ≥ 0).
     ///
-    /// With `PREFETCH` (grids far larger than the caches) the loop first reads the record of
-    /// the car `2 · ahead` places further in the order and the cell of the one `ahead` places
-    /// further, so their cache misses overlap with this car's update instead of following it;
-    /// those reads change nothing.
+    /// With `PREFETCH` (grids far larger than the caches) the loop first asks the cache for the
+    /// record of the car `2 · ahead` places further in the order and the cell of the one `ahead`
+    /// places further, so their cache misses overlap with this car's update instead of
+    /// following it. A prefetch instruction, not a load: a load that misses holds up the
+    /// retirement of everything after it until its line arrives, a prefetch does not.
     #[inline(never)]
     pub(super) fn drive<const TURN: bool, const PREFETCH: bool>(
         &self,
@@ -98,14 +99,13 @@ impl Step<'_> {
                 twin_of[at(cell)]
             }
         };
-        let mut touched = 0u32;
         for (i, &k) in order.iter().enumerate() {
             if PREFETCH {
-                if let Some(car) = order.get(i + 2 * self.ahead).and_then(|&f| cars.get(f as usize)) {
-                    touched ^= car.cell;
+                if let Some(&f) = order.get(i + 2 * self.ahead) {
+                    prefetch(cars.as_ptr().wrapping_add(f as usize));
                 }
                 if let Some(car) = order.get(i + self.ahead).and_then(|&f| cars.get(f as usize)) {
-                    touched ^= cells[at(car.cell)].occ;
+                    prefetch(cells.as_ptr().wrapping_add(at(car.cell)));
                 }
             }
             let Some(car) = cars.get_mut(k as usize) else { continue };
@@ -183,9 +183,23 @@ impl Step<'_> {
             car.cell = new_cell;
             car.frac = select_unpredictable(cross, frac.wrapping_sub(max), frac) as u16;
         }
-        core::hint::black_box(touched);
         sums
     }
+}
+
+/// Asks the cache for the line holding `p` without waiting for it (nothing on targets without
+/// a prefetch instruction); `p` is never read, so any address will do.
+#[inline(always)]
+#[allow(unsafe_code)]
+fn prefetch<T>(p: *const T) {
+    // SAFETY: a prefetch never reads or writes memory and cannot fault, whatever the address;
+    // SSE, which the intrinsic needs, is part of every x86-64 target.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(p.cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }
 
 /// The packed counts (16-bit lanes: approaching, near, stopped) as firmware demand.
