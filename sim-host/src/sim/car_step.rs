@@ -22,7 +22,7 @@ pub(super) struct Step<'a> {
     pub(super) next: &'a [u32],
     /// Per cell: the same patch's cell on the crossing road (itself off intersections); read
     /// on grids that fit the caches.
-    pub(super) twin: &'a [u32],
+    pub(super) twin: &'a [u64],
     /// Per intersection id: the sum of its two cells, so `pairs[id] - cell` is the other one;
     /// read instead of `twin` on grids far larger than the caches (one cache line less a car).
     pub(super) pairs: &'a [u32],
@@ -96,7 +96,16 @@ impl Step<'_> {
                     cell,
                 )
             } else {
-                twin_of[at(cell)]
+                twin_of[at(cell)] as u32
+            }
+        };
+        // A car's contribution to the zone counts of the cell it stood on (`old`) or stands on:
+        // on a grid in the caches its lanes come with the twin from the same table entry.
+        let delta = |cell: u32, info: CellInfo, stopped: bool| {
+            if PREFETCH {
+                zone_delta(info, stopped, omega, d)
+            } else {
+                (twin_of[at(cell)] >> 32) | (u64::from(stopped) << 32)
             }
         };
         for (i, &k) in order.iter().enumerate() {
@@ -155,7 +164,7 @@ impl Step<'_> {
             car.speed = speed as u16;
             car.wait = select_unpredictable(stopped, car.wait.saturating_add(1), 0);
             let cross = frac >= max;
-            let old = zone_delta(info, v == 0, omega, d);
+            let old = delta(cell, info, v == 0);
             let here_twin = twin(cell, info);
             if cross & (next == EXIT) {
                 cells[at(cell)].occ = FREE;
@@ -179,7 +188,7 @@ impl Step<'_> {
             cells[at(new_cell)].occ = e;
             cells[at(twin(new_cell, new_info))].occ = e;
             zones[info.approach() as usize] -= old;
-            zones[new_info.approach() as usize] += zone_delta(new_info, stopped, omega, d);
+            zones[new_info.approach() as usize] += delta(new_cell, new_info, stopped);
             car.cell = new_cell;
             car.frac = select_unpredictable(cross, frac.wrapping_sub(max), frac) as u16;
         }

@@ -118,8 +118,10 @@ pub struct Sim<C: SignalControl> {
     cells: Vec<Cell>,
     /// Per intersection id (the table [`PAIR_TABLE`] long): the sum of its two cells' ids.
     pairs: Vec<u32>,
-    /// `layout.twin` padded as `cells` is (padding cells are their own twins).
-    twin: Vec<u32>,
+    /// Per cell: its twin (`layout.twin`) in the low 32 bits, its zone lanes (a car's
+    /// [`car_step::zone_delta`] there when moving) in the high ones; padded as `cells` is
+    /// (padding cells are their own twins, outside every zone).
+    twin: Vec<u64>,
     order: Vec<u32>,
     /// Ids of the cars that left during this tick (reused buffer).
     gone: Vec<u32>,
@@ -209,11 +211,14 @@ impl<C: SignalControl> Sim<C> {
                 cells
             },
             twin: {
-                let mut twin = layout.twin.clone();
-                twin.extend(
-                    u32::try_from(layout.cells()).unwrap_or(u32::MAX)
-                        ..u32::try_from(table).unwrap_or(u32::MAX),
-                );
+                let lanes = |info| car_step::zone_delta(info, false, omega, approach_d) << 32;
+                let mut twin: Vec<u64> = layout
+                    .twin
+                    .iter()
+                    .zip(&layout.info)
+                    .map(|(&t, &info)| u64::from(t) | lanes(info))
+                    .collect();
+                twin.extend((layout.cells() as u64)..(table as u64));
                 twin
             },
             pairs: {
@@ -506,7 +511,7 @@ impl<C: SignalControl> Sim<C> {
         let pairs = if self.cells.len() >= PREFETCH_CELLS {
             self.layout.intersections.len() * size_of::<u32>()
         } else {
-            self.twin.len() * size_of::<u32>()
+            self.twin.len() * size_of::<u64>()
         };
         let cars = self.cars.len() * (size_of::<Car>() + size_of::<u32>());
         let approaches = (self.layout.approaches.len() + 1) * (size_of::<u64>() + size_of::<u8>());
