@@ -22,7 +22,7 @@ pub(super) struct Step<'a> {
     pub(super) next: &'a [u32],
     /// Per cell: the same patch's cell on the crossing road (itself off intersections); read
     /// on grids that fit the caches.
-    pub(super) twin: &'a [u32],
+    pub(super) twin: &'a [u64],
     /// Per intersection id: the sum of its two cells, so `pairs[id] - cell` is the other one;
     /// read instead of `twin` on grids far larger than the caches (one cache line less a car).
     pub(super) pairs: &'a [u32],
@@ -58,10 +58,11 @@ impl Step<'_> {
     /// road) hold the same occupant. Zone counts are 16-bit lanes of a `u64`, so a car's whole
     /// contribution is one add and one subtract (lanes never borrow: every count stays ≥ 0).
     ///
-    /// With `PREFETCH` (grids far larger than the caches) the loop first reads the record of
-    /// the car `2 · ahead` places further in the order and the cell of the one `ahead` places
-    /// further, so their cache misses overlap with this car's update instead of following it;
-    /// those reads change nothing.
+    /// With `PREFETCH` (grids far larger than the caches) the loop first asks the cache for the
+    /// record of the car `2 · ahead` places further in the order and the cell of the one `ahead`
+    /// places further, so their cache misses overlap with this car's update instead of
+    /// following it. A prefetch instruction, not a load: a load that misses holds up the
+    /// retirement of everything after it until its line arrives, a prefetch does not.
     #[inline(never)]
     pub(super) fn drive<const TURN: bool, const PREFETCH: bool>(
         &self,
@@ -95,17 +96,25 @@ impl Step<'_> {
                     cell,
                 )
             } else {
-                twin_of[at(cell)]
+                twin_of[at(cell)] as u32
             }
         };
-        let mut touched = 0u32;
+        // A car's contribution to the zone counts of the cell it stood on (`old`) or stands on:
+        // on a grid in the caches its lanes come with the twin from the same table entry.
+        let delta = |cell: u32, info: CellInfo, stopped: bool| {
+            if PREFETCH {
+                zone_delta(info, stopped, omega, d)
+            } else {
+                (twin_of[at(cell)] >> 32) | (u64::from(stopped) << 32)
+            }
+        };
         for (i, &k) in order.iter().enumerate() {
             if PREFETCH {
-                if let Some(car) = order.get(i + 2 * self.ahead).and_then(|&f| cars.get(f as usize)) {
-                    touched ^= car.cell;
+                if let Some(&f) = order.get(i + 2 * self.ahead) {
+                    prefetch(cars.as_ptr().wrapping_add(f as usize));
                 }
                 if let Some(car) = order.get(i + self.ahead).and_then(|&f| cars.get(f as usize)) {
-                    touched ^= cells[at(car.cell)].occ;
+                    prefetch(cells.as_ptr().wrapping_add(at(car.cell)));
                 }
             }
             let Some(car) = cars.get_mut(k as usize) else { continue };
@@ -155,7 +164,7 @@ impl Step<'_> {
             car.speed = speed as u16;
             car.wait = select_unpredictable(stopped, car.wait.saturating_add(1), 0);
             let cross = frac >= max;
-            let old = zone_delta(info, v == 0, omega, d);
+            let old = delta(cell, info, v == 0);
             let here_twin = twin(cell, info);
             if cross & (next == EXIT) {
                 cells[at(cell)].occ = FREE;
@@ -179,13 +188,27 @@ impl Step<'_> {
             cells[at(new_cell)].occ = e;
             cells[at(twin(new_cell, new_info))].occ = e;
             zones[info.approach() as usize] -= old;
-            zones[new_info.approach() as usize] += zone_delta(new_info, stopped, omega, d);
+            zones[new_info.approach() as usize] += delta(new_cell, new_info, stopped);
             car.cell = new_cell;
             car.frac = select_unpredictable(cross, frac.wrapping_sub(max), frac) as u16;
         }
-        core::hint::black_box(touched);
         sums
     }
+}
+
+/// Asks the cache for the line holding `p` without waiting for it (nothing on targets without
+/// a prefetch instruction); `p` is never read, so any address will do.
+#[inline(always)]
+#[allow(unsafe_code)]
+fn prefetch<T>(p: *const T) {
+    // SAFETY: a prefetch never reads or writes memory and cannot fault, whatever the address;
+    // SSE, which the intrinsic needs, is part of every x86-64 target.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(p.cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }
 
 /// The packed counts (16-bit lanes: approaching, near, stopped) as firmware demand.
