@@ -6,7 +6,11 @@
 //! (a vehicle approaching or standing, a push button pending). The bounds:
 //! - two-group crossing: the maximum red plus one change, yellow and all-red (at least one
 //!   tick): the red clock counts from the end of the group's green (its own yellow included),
-//!   and once it runs out the other group's green turns yellow, then the all-red runs;
+//!   and once it runs out the other group's green turns yellow, then the all-red runs. For
+//!   sotl-2012 one tick more: in a rule-6 all-red hold both groups wait, and the other group,
+//!   whose red clock counts from *its* last green, not from its call, may be past its maximum
+//!   red too and longer; it is released first and shows the one tick of green every green
+//!   shows before this group's overdue call ends it;
 //! - a site's phases: the maximum red plus, for each phase, the longest of its minimum green
 //!   and walks and the site's longest change (a phase already past its maximum red may be
 //!   served first, and a minimum green or a walk is never cut).
@@ -64,8 +68,9 @@ fn longest_waits(lamps: &[Lamps], demands: &[Demand]) -> [u32; 2] {
     longest
 }
 
-fn bound(p: &Params) -> u32 {
-    p.max_red.unwrap().get() + p.yellow.get() + p.all_red.get().max(1)
+fn bound(method: Method, p: &Params) -> u32 {
+    let rival_green = u32::from(method == Method::Sotl2012);
+    p.max_red.unwrap().get() + rival_green + p.yellow.get() + p.all_red.get().max(1)
 }
 
 proptest! {
@@ -89,7 +94,7 @@ proptest! {
             prop_assert!(false, "{method}: {e}");
         }
         let waits = longest_waits(&lamps, &demands);
-        prop_assert!(waits.iter().all(|w| *w <= bound(&params)), "{method} {params:?}: waits {waits:?}, bound {}", bound(&params));
+        prop_assert!(waits.iter().all(|w| *w <= bound(method, &params)), "{method} {params:?}: waits {waits:?}, bound {}", bound(method, &params));
     }
 
     #[test]
@@ -119,7 +124,7 @@ proptest! {
             prop_assert!(false, "{method}: {e}");
         }
         let waits = longest_waits(&lamps, &demands);
-        prop_assert!(waits.iter().all(|w| *w <= bound(&params)), "{method}: waits {waits:?}, bound {}", bound(&params));
+        prop_assert!(waits.iter().all(|w| *w <= bound(method, &params)), "{method}: waits {waits:?}, bound {}", bound(method, &params));
     }
 }
 
@@ -234,6 +239,6 @@ fn the_bound_is_tight_enough_to_fail_without_the_maximum_red() {
         let bounded = params_with_max_red(method, 100, 1, 0);
         let mut c = Controller::new(method, bounded, Site::default(), Instant(0), &mut FixedRng(0)).unwrap();
         let lamps: Vec<Lamps> = (0..2000).map(|t| c.step(Instant(t), &d)).collect();
-        assert!(longest_waits(&lamps, &vec![d; 2000])[1] <= bound(&bounded), "{method}");
+        assert!(longest_waits(&lamps, &vec![d; 2000])[1] <= bound(method, &bounded), "{method}");
     }
 }
