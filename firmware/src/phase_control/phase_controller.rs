@@ -43,7 +43,7 @@ use crate::phase_control::next_phase::next_phase;
 use crate::phase_control::phase_cycle::{CycleError, PhaseCycle};
 use crate::phase_control::phase_sotl::PhaseSotl;
 use crate::phase_control::phase_timing::{PhaseLamps, PhaseState, PhaseTiming};
-use crate::phase_control::program::PhaseProgram;
+use crate::phase_control::program::{PhaseProgram, minus};
 use crate::phase_control::site_demand::SiteDemand;
 use crate::phase_control::waiting_demand::{WaitingDemand, phase};
 use crate::site::{GroupSet, Indication, Intersection, PhaseId, PhaseOrder, SiteError};
@@ -425,17 +425,17 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         Some(self.timing.bring_in_after_clear(phase(k)))
     }
 
-    /// Latches this tick's presses and clears the calls of groups that walk now.
+    /// Latches this tick's presses and clears the calls of groups that walk now (only a
+    /// pedestrian group has a call or a walk: the calls alone are looked at).
     fn serve_calls(&mut self, pressed: GroupSet) {
-        let walking = self
-            .timing
-            .signals()
+        let pedestrians = self.timing.program().pedestrians();
+        let calls = GroupSet::from_bits(self.calls.bits() | (pressed.bits() & pedestrians.bits()));
+        let signals = self.timing.signals();
+        let walking = calls
             .iter()
-            .enumerate()
-            .filter(|(_, s)| s.shown() == Indication::Walk)
-            .fold(0u64, |bits, (i, _)| bits | 1u64.checked_shl(u32::try_from(i).unwrap_or(64)).unwrap_or(0));
-        let pedestrians = self.timing.program().pedestrians().bits();
-        self.calls = GroupSet::from_bits((self.calls.bits() | (pressed.bits() & pedestrians)) & !walking);
+            .filter(|g| signals.get(g.index()).is_some_and(|s| s.shown() == Indication::Walk))
+            .fold(GroupSet::EMPTY, |set, g| set.with(g).unwrap_or(set));
+        self.calls = minus(calls, walking);
     }
 
     /// The next phase, and why, when the green of `green`, `φ` ticks old, must end now.

@@ -229,18 +229,28 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
     /// [`lamps`](Self::lamps) written into `lamps` in place (the groups past the site's keep
     /// what they held and are not shown).
     pub fn lamps_into(&self, lamps: &mut PhaseLamps<G>) {
-        let lit = self
-            .signals
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| matches!(s.stage(), Stage::Go | Stage::Clearing))
-            .fold(GroupSet::EMPTY, |set, (i, _)| set.with(group(i)).unwrap_or(set));
-        for (i, (cell, signal)) in lamps.shown.iter_mut().zip(&self.signals).enumerate() {
-            *cell = if signal.stage() == Stage::Go && self.program.yields_in(group(i), lit) {
-                Indication::FlashingYellow
-            } else {
-                signal.shown()
-            };
+        for (cell, signal) in lamps.shown.iter_mut().zip(&self.signals) {
+            *cell = signal.shown();
+        }
+        // A flashing-yellow-arrow group at its go shows the arrow while a permissive partner's
+        // go or clearance is lit; a site without such a group is done.
+        let arrows = self.program.flashing_arrows();
+        if !arrows.is_empty() {
+            let lit = self
+                .signals
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| matches!(s.stage(), Stage::Go | Stage::Clearing))
+                .fold(GroupSet::EMPTY, |set, (i, _)| set.with(group(i)).unwrap_or(set));
+            for g in arrows.iter() {
+                if let (Some(cell), Some(signal)) =
+                    (lamps.shown.get_mut(g.index()), self.signals.get(g.index()))
+                    && signal.stage() == Stage::Go
+                    && self.program.yields_in(g, lit)
+                {
+                    *cell = Indication::FlashingYellow;
+                }
+            }
         }
         // At most `G` signals: the cast keeps the length.
         lamps.len = u8::try_from(self.signals.len().min(G)).unwrap_or(u8::MAX);

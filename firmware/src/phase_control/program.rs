@@ -54,6 +54,8 @@ pub struct PhaseProgram<const G: usize = 32, const P: usize = 16> {
     holding: [GroupSet; G],
     /// The pedestrian groups.
     pedestrians: GroupSet,
+    /// The vehicle groups with a flashing yellow arrow.
+    flashing_arrows: GroupSet,
     phases: Vec<PhaseTimes, P>,
     order: PhaseOrder,
 }
@@ -77,6 +79,7 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         permissive: [GroupSet::EMPTY; G],
         holding: [GroupSet::EMPTY; G],
         pedestrians: GroupSet::EMPTY,
+        flashing_arrows: GroupSet::EMPTY,
         phases: Vec::new(),
         order: PhaseOrder::CyclicSkipping,
     };
@@ -104,6 +107,7 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         self.permissive = [GroupSet::EMPTY; G];
         self.holding = [GroupSet::EMPTY; G];
         self.pedestrians = GroupSet::EMPTY;
+        self.flashing_arrows = GroupSet::EMPTY;
         self.phases.clear();
         self.order = PhaseOrder::CyclicSkipping;
     }
@@ -112,8 +116,17 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         self.clear();
         let tick = site.tick();
         let ticks = |time: Millis, item: TimeItem| tick.ticks(time).ok_or(SiteError::TimeNotOnTick(item));
-        let PhaseProgram { groups, intergreen, forbidden, permissive, holding, pedestrians, phases, order } =
-            self;
+        let PhaseProgram {
+            groups,
+            intergreen,
+            forbidden,
+            permissive,
+            holding,
+            pedestrians,
+            flashing_arrows,
+            phases,
+            order,
+        } = self;
         for (i, ((g, (row, forbidden)), permissive)) in site
             .groups()
             .iter()
@@ -175,6 +188,9 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         for (i, (row, times)) in intergreen.iter().zip(groups.iter()).enumerate() {
             if times.pedestrian {
                 *pedestrians = pedestrians.with(group(i)).unwrap_or(*pedestrians);
+            }
+            if times.flashing_yellow_arrow {
+                *flashing_arrows = flashing_arrows.with(group(i)).unwrap_or(*flashing_arrows);
             }
             for (cell, column) in row.iter().zip(holding.iter_mut()) {
                 if *cell > 0 {
@@ -241,6 +257,12 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
     #[must_use]
     pub const fn pedestrians(&self) -> GroupSet {
         self.pedestrians
+    }
+
+    /// The vehicle groups with a flashing yellow arrow (the only groups whose go may show it).
+    #[must_use]
+    pub const fn flashing_arrows(&self) -> GroupSet {
+        self.flashing_arrows
     }
 
     /// The groups `group` may show its go with only by yielding to them.
