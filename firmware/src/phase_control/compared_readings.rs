@@ -1,31 +1,24 @@
 //! What the methods users compare against (sotl-2012, max-pressure, actuated) read of a site
-//! each tick: one [`MethodReadings`] row per phase, so each of their rules is written once for
+//! each tick: one [`MethodReadings`](crate::methods::readings::MethodReadings) row per phase, so each of their rules is written once for
 //! the two-group crossing and for any site.
 //!
 //! The controller keeps one table and rewrites its site's rows in place on each tick they are
 //! read (rows past the site's phases are never read): no table is built on the stack, cleared
 //! and copied out per tick.
 
-use crate::methods::readings::{MethodReadings, PhaseReading, RedClock};
+use crate::methods::readings::PhaseReading;
 use crate::phase_control::phase_controller::PhaseController;
-use crate::phase_control::phase_timing::PhaseTiming;
 use crate::phase_control::site_demand::SiteDemand;
 use crate::phase_control::waiting_demand::{WaitingDemand, phase};
 use crate::site::{GroupSet, PhaseId};
 
 impl<const G: usize, const P: usize> PhaseController<G, P> {
-    /// Rewrites `r`, the controller's table, with every phase's readings for the methods users
+    /// Rewrites the controller's table with every phase's readings for the methods users
     /// compare against, `green` resting (or last rested) green: a waiting phase counts its
-    /// groups that are not green now (with the pending `calls`); exits and pressure count every
-    /// group of the phase. Takes the controller's parts, so the caller may hold its program.
-    pub(super) fn fill_readings(
-        r: &mut MethodReadings<P>,
-        timing: &PhaseTiming<G, P>,
-        calls: GroupSet,
-        red_clock: &RedClock<P>,
-        demand: &SiteDemand<G>,
-        green: PhaseId,
-    ) {
+    /// groups that are not green now (with the pending calls); exits and pressure count every
+    /// group of the phase.
+    pub(super) fn fill_readings(&mut self, demand: &SiteDemand<G>, green: PhaseId) {
+        let (r, timing, calls, red_clock) = (&mut self.readings, &self.timing, self.calls, &self.red_clock);
         let program = timing.program();
         let count = program.phase_count().min(P);
         let waiting = WaitingDemand::new(program, demand, calls, green);

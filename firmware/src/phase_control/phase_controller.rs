@@ -408,14 +408,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         if !self.timing.clear() {
             return None;
         }
-        Self::fill_readings(
-            &mut self.readings,
-            &self.timing,
-            self.calls,
-            &self.red_clock,
-            demand,
-            self.last_green,
-        );
+        self.fill_readings(demand, self.last_green);
         let PhaseRule::Sotl2012(rule) = &mut self.rule else {
             self.holding = false;
             return None;
@@ -518,14 +511,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                 .map(|next| (next, reason))
             }
             PhaseRule::Sotl2012(_) | PhaseRule::MaxPressure | PhaseRule::Actuated(_) => {
-                Self::fill_readings(
-                    &mut self.readings,
-                    &self.timing,
-                    self.calls,
-                    &self.red_clock,
-                    demand,
-                    green,
-                );
+                self.fill_readings(demand, green);
                 let r = &self.readings;
                 let choice = match &mut self.rule {
                     PhaseRule::Sotl2012(rule) => rule.decide(&self.params, r, phi, may_decide),
@@ -533,6 +519,8 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                     PhaseRule::Actuated(rule) => rule.decide(&self.params, r, phi, may_decide),
                     PhaseRule::FixedTime(_) | PhaseRule::Sotl(_) | PhaseRule::CutOff => Choice::Hold,
                 };
+                // Read again: writing the table took the controller.
+                let waiting = WaitingDemand::new(self.timing.program(), demand, self.calls, green);
                 let capped_next = || next_phase(order, green, count, |k| waiting.has_demand(k), |_| 0);
                 match choice {
                     Choice::Serve(k) => Some((phase(k), Termination::MethodRule)),
