@@ -66,9 +66,9 @@ impl<const P: usize> Sotl2012<P> {
     }
 
     fn count(&mut self, r: &MethodReadings<P>, skip: Option<usize>) {
-        for (k, kappa) in self.kappa.iter_mut().enumerate().take(r.count) {
+        for (k, (kappa, reading)) in self.kappa.iter_mut().zip(&r.phases).enumerate().take(r.count) {
             if Some(k) != skip {
-                *kappa = kappa.saturating_add(r.get(k).approaching);
+                *kappa = kappa.saturating_add(reading.approaching);
             }
         }
     }

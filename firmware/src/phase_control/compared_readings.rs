@@ -17,7 +17,23 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
     /// compare against, `green` resting (or last rested) green: a waiting phase counts its
     /// groups that are not green now (with the pending calls); exits and pressure count every
     /// group of the phase.
+    ///
+    /// While the demand, the calls and the green phase are those the table was last filled
+    /// from (most ticks: loops change state far less often than every tick), only each row's
+    /// red clock is rewritten.
     pub(super) fn fill_readings(&mut self, demand: &SiteDemand<G>, green: PhaseId) {
+        let unchanged = self
+            .read_from
+            .as_ref()
+            .is_some_and(|from| from.green == green && from.calls == self.calls && from.demand == *demand);
+        if unchanged {
+            let count = self.readings.count;
+            for (k, cell) in self.readings.phases.iter_mut().enumerate().take(count) {
+                cell.waited = self.red_clock.waited(k);
+            }
+            return;
+        }
+        self.read_from = Some(ReadFrom { demand: *demand, calls: self.calls, green });
         let (r, timing, calls, red_clock) = (&mut self.readings, &self.timing, self.calls, &self.red_clock);
         let program = timing.program();
         let count = program.phase_count().min(P);
@@ -49,4 +65,12 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             *cell = PhaseReading { approaching, near, stopped, exit_stopped, pressure, call, waited };
         }
     }
+}
+
+/// What a controller's readings table was last filled from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct ReadFrom<const G: usize> {
+    demand: SiteDemand<G>,
+    calls: GroupSet,
+    green: PhaseId,
 }

@@ -171,10 +171,15 @@ fn default_capacities_fit_a_board() {
     // 4 KiB of timing and program, plus the compared methods' per-phase red clocks (bounded
     // service), the event log's termination reason and the program's masks of the groups that
     // can hold each group's start (one `u64` per group, so a start is not checked against every
-    // group), and the compared methods' per-phase readings table (rewritten in place each
-    // tick, so no such table is built on the stack while they decide): under a third of the
-    // STM32F405 site controller's 16 KiB RAM budget.
-    assert!(controller <= 5 * 1024, "a PhaseController with default capacities takes {controller} bytes");
+    // group), the compared methods' per-phase readings table (rewritten in place each
+    // tick, so no such table is built on the stack while they decide) and the demand it was
+    // last filled from (a tick with the same demand rewrites only its red clocks), and each
+    // group's longest intergreen (a start is not checked against a group stopped that long):
+    // about a third of the STM32F405 site controller's 16 KiB RAM budget.
+    assert!(
+        controller <= 5 * 1024 + 512,
+        "a PhaseController with default capacities takes {controller} bytes"
+    );
     // Five zone counts of two bytes per group (approach, near, queue, exit, downstream).
     assert!(demand <= 32 * 10 + 16, "a SiteDemand takes {demand} bytes");
 }
