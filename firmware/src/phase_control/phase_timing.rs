@@ -373,13 +373,16 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
     fn bring_in(&mut self, to: PhaseId) -> bool {
         let target = self.program.phase(to).map_or(GroupSet::EMPTY, |p| p.groups);
         self.state = PhaseState::Changing { to, hold: Ticks::ZERO };
+        // The groups that can hold no start: stopped for their longest intergreen already.
+        let mut settled = self.settled();
         for j in target.iter() {
             if self.signals.get(j.index()).is_some_and(|s| s.stage() == Stage::Stop)
-                && self.may_start(j, target)
+                && self.may_start(j, target, settled)
                 && let (Some(signal), Some(times)) =
                     (self.signals.get_mut(j.index()), self.program.groups().get(j.index()))
             {
                 signal.start_go(times);
+                settled = minus(settled, GroupSet::EMPTY.with(j).unwrap_or(GroupSet::EMPTY));
             }
         }
         let all_go =
@@ -390,12 +393,25 @@ impl<const G: usize, const P: usize> PhaseTiming<G, P> {
         all_go
     }
 
-    /// True when group `j` of phase `target` may start its go (its red-yellow, if any) now.
-    fn may_start(&self, j: GroupId, target: GroupSet) -> bool {
+    /// The groups stopped for at least their longest intergreen: none of them can hold any
+    /// group's start.
+    fn settled(&self) -> GroupSet {
+        self.signals
+            .iter()
+            .enumerate()
+            .filter(|(i, s)| {
+                s.stage() == Stage::Stop && s.since_go() >= self.program.longest_intergreen_from(group(*i))
+            })
+            .fold(GroupSet::EMPTY, |set, (i, _)| set.with(group(i)).unwrap_or(set))
+    }
+
+    /// True when group `j` of phase `target` may start its go (its red-yellow, if any) now;
+    /// the `settled` groups are known not to hold it.
+    fn may_start(&self, j: GroupId, target: GroupSet, settled: GroupSet) -> bool {
         let red_yellow = self.program.groups().get(j.index()).map_or(0, |t| t.red_yellow.get());
         let forbidden = self.program.forbidden_with(j);
         // Only a group forbidden with `j` or with an intergreen to it can hold its start.
-        self.program.holding(j).iter().all(|i| {
+        minus(self.program.holding(j), settled).iter().all(|i| {
             let Some(other) = self.signals.get(i.index()) else { return true };
             if i == j {
                 return true;

@@ -52,6 +52,8 @@ pub struct PhaseProgram<const G: usize = 32, const P: usize = 16> {
     /// Per column `j`: the groups `i` that may hold `j`'s start, those with an intergreen to
     /// `j` or forbidden with it (the intergreen matrix's nonzero column, as a mask).
     holding: [GroupSet; G],
+    /// Per row `i`: the longest intergreen from `i` to any group.
+    longest_intergreen: [u16; G],
     /// The pedestrian groups.
     pedestrians: GroupSet,
     /// The vehicle groups with a flashing yellow arrow.
@@ -78,6 +80,7 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         forbidden: [GroupSet::EMPTY; G],
         permissive: [GroupSet::EMPTY; G],
         holding: [GroupSet::EMPTY; G],
+        longest_intergreen: [0; G],
         pedestrians: GroupSet::EMPTY,
         flashing_arrows: GroupSet::EMPTY,
         phases: Vec::new(),
@@ -106,6 +109,7 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         self.forbidden = [GroupSet::EMPTY; G];
         self.permissive = [GroupSet::EMPTY; G];
         self.holding = [GroupSet::EMPTY; G];
+        self.longest_intergreen = [0; G];
         self.pedestrians = GroupSet::EMPTY;
         self.flashing_arrows = GroupSet::EMPTY;
         self.phases.clear();
@@ -122,6 +126,7 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
             forbidden,
             permissive,
             holding,
+            longest_intergreen,
             pedestrians,
             flashing_arrows,
             phases,
@@ -185,7 +190,10 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
             phases.push(times).map_err(|_| SiteError::CapacityExceeded(Capacity::Phases))?;
         }
         *holding = *forbidden;
-        for (i, (row, times)) in intergreen.iter().zip(groups.iter()).enumerate() {
+        for (i, ((row, times), longest)) in
+            intergreen.iter().zip(groups.iter()).zip(longest_intergreen.iter_mut()).enumerate()
+        {
+            *longest = row.iter().copied().max().unwrap_or(0);
             if times.pedestrian {
                 *pedestrians = pedestrians.with(group(i)).unwrap_or(*pedestrians);
             }
@@ -238,6 +246,12 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         Ticks(u32::from(
             self.intergreen.get(from.index()).and_then(|r| r.get(to.index())).copied().unwrap_or(0),
         ))
+    }
+
+    /// The longest intergreen from `group` to any group (0 beyond the site's groups).
+    #[must_use]
+    pub fn longest_intergreen_from(&self, group: GroupId) -> Ticks {
+        Ticks(u32::from(self.longest_intergreen.get(group.index()).copied().unwrap_or(0)))
     }
 
     /// The groups `group` may never show a go or clearance together with.
