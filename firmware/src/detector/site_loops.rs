@@ -152,6 +152,8 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
 
     /// [`sample`](Self::sample) written into `demand` in place (whatever it held is replaced),
     /// for a caller that keeps one demand across ticks rather than copying one out per tick.
+    /// Out of line: inlined into a node's tick it costs more instructions per tick.
+    #[inline(never)]
     pub fn sample_into(&mut self, presence: u64, fault: u64, card_fault: bool, demand: &mut SiteDemand<G>) {
         // Bit `k` for each detector read (at most 64).
         let read = u64::MAX.checked_shr(64 - u32::try_from(self.inputs.len()).unwrap_or(64)).unwrap_or(0);

@@ -350,7 +350,9 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
     }
 
     /// [`step`](Self::step) with the lamps written into `lamps` in place (a board's lamp
-    /// queue slot), not returned.
+    /// queue slot), not returned. Out of line: inlined into a node's tick it costs more
+    /// instructions per tick.
+    #[inline(never)]
     pub fn step_into(&mut self, now: Instant, demand: &SiteDemand<G>, lamps: &mut PhaseLamps<G>) {
         self.ended = None;
         if self.clearing {

@@ -382,6 +382,9 @@ impl<const G: usize> SiteMonitor<G> {
         self.tripped.is_some()
     }
 
+    // Out of line: inlined into a node's tick (beside the loop front end and the controller)
+    // its loop costs more instructions per tick.
+    #[inline(never)]
     fn check<R: ChannelReadings + ?Sized>(&mut self, readings: &R) -> Option<SiteMonitorFault> {
         let n = usize::from(self.program.groups()).min(G);
         let reading = |g: usize| readings.reading(g);
