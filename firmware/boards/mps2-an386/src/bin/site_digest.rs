@@ -1,4 +1,4 @@
-//! The output of the compiled-in site's node on `site_step_cost`'s ticks ([`site_ticks`]), for
+//! The output of the compiled-in site's node on `site_step_cost`'s ticks ([`SiteRun`]), for
 //! every method: the number of lamp states and SLCAN bytes and an FNV-1a digest of every lamp
 //! state handed out (each group's wire aspect code) and every SLCAN byte sent
 //! (tools/qemu-board.sh site-digest). A change to the node, the core or the protocol that must
@@ -11,21 +11,11 @@
 
 use sotl_board_mps2_an386::exit::{ExitCode, exit, exit_with};
 use sotl_board_mps2_an386::site;
-use sotl_board_mps2_an386::site_ticks::{self, EMPTY, FRAMES};
+use sotl_board_mps2_an386::site_ticks::{N, SiteRun};
 use sotl_firmware::Method;
-use sotl_firmware::safety::MonitorProgram;
 use sotl_firmware_node::clock::Millis;
 use sotl_firmware_node::site_node::site_wire::aspect_of;
-use sotl_firmware_node::site_node::{SiteNode, SiteNodeConfig};
-use sotl_protocol::{CanFrame, NodeId, slcan};
-
-const G: usize = site::GROUPS;
-const P: usize = site::PHASES;
-const L: usize = site::DETECTORS;
-/// Ticks per run: `site_step_cost`'s.
-const N: usize = 512;
-
-static mut TICKS: [[CanFrame; FRAMES]; N] = [[EMPTY; FRAMES]; N];
+use sotl_protocol::slcan;
 
 /// FNV-1a, 32 bits.
 struct Fnv(u32);
@@ -38,22 +28,14 @@ impl Fnv {
 
 #[cortex_m_rt::entry]
 fn main() -> ! {
-    let Ok(site) = site::site::<G, P, L>() else { exit(ExitCode::Fault) };
-    let node_id = NodeId::new(7).unwrap_or(NodeId::MAX);
-    // SAFETY: the only access to TICKS; no interrupt touches it.
-    let ticks: &mut [[CanFrame; FRAMES]; N] = unsafe { &mut *core::ptr::addr_of_mut!(TICKS) };
-    let mut samples = [0u64; N];
-    let used = site_ticks::fill(&site, node_id, ticks, &mut samples);
-    let Ok(safety) = site.safety_program() else { exit(ExitCode::Fault) };
-    let Ok(card) = MonitorProgram::from_site(&safety) else { exit(ExitCode::Fault) };
+    let Some(run) = SiteRun::new(&mut [0u64; N]) else { exit(ExitCode::Fault) };
     let mut ok = true;
     for method in Method::ALL {
-        let config = SiteNodeConfig::field(node_id, method, site.tick());
-        let Ok(mut node) = SiteNode::<G, P, L>::new(&config, &site, card) else { exit(ExitCode::Fault) };
+        let Some(mut node) = run.node(method) else { exit(ExitCode::Fault) };
         let mut digest = Fnv(0x811c_9dc5);
         let (mut states, mut bytes) = (0usize, 0usize);
-        for frames in ticks.iter() {
-            for f in frames.iter().take(used) {
+        for frames in run.ticks {
+            for f in frames.iter().take(run.used) {
                 node.handle_frame(Millis::ZERO, f);
             }
             while let Some(lamps) = node.poll_lamps() {

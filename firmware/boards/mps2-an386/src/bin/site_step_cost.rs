@@ -6,7 +6,7 @@
 //! sync and the site detector pages, assemble the pages, run the site's loop front end, the
 //! phase controller and the site monitor, emit the site lamp pages (and every 10th tick the
 //! status), SLCAN-encode what goes out; minus the same loop reading its inputs only. Inputs are
-//! [`site_ticks`]' pseudo-random detector presence (`site_digest` checks the output of the
+//! [`SiteRun`]'s pseudo-random detector presence (`site_digest` checks the output of the
 //! same ticks). Also the control step alone
 //! (`SiteCore::tick`). Reports the worst method against the 5000-instruction target of the
 //! two-group node (the four-phase site's tick is above it today, and says so) and exits 1 only
@@ -23,37 +23,34 @@ use sotl_board_mps2_an386::clock::{CounterWrapped, CycleCounter};
 use sotl_board_mps2_an386::exit::{ExitCode, exit};
 use sotl_board_mps2_an386::icount::{Calibration, Tenths};
 use sotl_board_mps2_an386::site;
-use sotl_board_mps2_an386::site_ticks::{self, EMPTY, FRAMES};
-use sotl_firmware::safety::MonitorProgram;
+use sotl_board_mps2_an386::site_ticks::{G, L, N, P, SiteRun};
 use sotl_firmware::{Instant, Method};
 use sotl_firmware_node::clock::Millis;
-use sotl_firmware_node::site_node::{SiteCore, SiteNode, SiteNodeConfig};
-use sotl_protocol::{CanFrame, NodeId, slcan};
+use sotl_firmware_node::site_node::{SiteCore, SiteNode};
+use sotl_protocol::{CanFrame, slcan};
 
-const G: usize = site::GROUPS;
-const P: usize = site::PHASES;
-const L: usize = site::DETECTORS;
-/// Ticks per measurement.
-const N: usize = 512;
 /// The target of one control tick, instructions (the two-group node's).
 const TARGET: u64 = 5000;
 /// A tick at or above this fails the run: about 1.5 times the four-phase site's figure today.
 const GUARD: u64 = 20_000;
 
-static mut TICKS: [[CanFrame; FRAMES]; N] = [[EMPTY; FRAMES]; N];
+/// `frame` SLCAN-encoded into `line`, its length: out of line, as a board's UART driver is
+/// called. Whether the encoder is inlined into the measured loop otherwise depends on the rest
+/// of this binary, and moves the figure by some 50 instructions.
+#[inline(never)]
+fn encode(frame: &CanFrame, line: &mut slcan::Line) -> usize {
+    slcan::encode_into(frame, line);
+    black_box(&*line).as_bytes().len()
+}
 
 fn run() -> Result<bool, CounterWrapped> {
     let Some(mut p) = Peripherals::take() else { exit(ExitCode::Fault) };
     let mut cc = CycleCounter::new(&mut p.SYST);
     let cal = Calibration::run_or_exit(&mut cc, "site_step_cost", "site-step-cost")?;
 
-    let Ok(site) = site::site::<G, P, L>() else { exit(ExitCode::Fault) };
-    let node_id = NodeId::new(7).unwrap_or(NodeId::MAX);
-    // SAFETY: the only access to TICKS; no interrupt touches it.
-    let ticks: &mut [[CanFrame; FRAMES]; N] = unsafe { &mut *core::ptr::addr_of_mut!(TICKS) };
     let mut samples = [0u64; N];
-    let used = site_ticks::fill(&site, node_id, ticks, &mut samples);
-    let ticks: &[[CanFrame; FRAMES]; N] = ticks;
+    let Some(run) = SiteRun::new(&mut samples) else { exit(ExitCode::Fault) };
+    let (ticks, used) = (run.ticks, run.used);
     let (base_samples, ()) = cc.measure(|| {
         for s in &samples {
             black_box(s);
@@ -66,12 +63,12 @@ fn run() -> Result<bool, CounterWrapped> {
             }
         }
     })?;
-    let Ok(safety) = site.safety_program() else { exit(ExitCode::Fault) };
-    let Ok(card) = MonitorProgram::from_site(&safety) else { exit(ExitCode::Fault) };
     let mut worst = 0u64;
     for method in Method::ALL {
-        let config = SiteNodeConfig::field(node_id, method, site.tick());
-        let Ok(mut node) = SiteNode::<G, P, L>::new(&config, &site, card) else { exit(ExitCode::Fault) };
+        let config = run.config(method);
+        let Ok(mut node) = SiteNode::<G, P, L>::new(&config, &run.site, run.card) else {
+            exit(ExitCode::Fault)
+        };
         // The lamps and frames are read in their queue slots and each frame is encoded into
         // one reused line, as a board hands them to its drivers.
         let mut line = slcan::Line::empty();
@@ -82,10 +79,7 @@ fn run() -> Result<bool, CounterWrapped> {
                     node.handle_frame(Millis::ZERO, black_box(f));
                 }
                 while node.poll_lamps_with(|lamps| black_box(lamps).as_slice().len()).is_some() {}
-                while let Some(n) = node.poll_transmit_with(|out| {
-                    slcan::encode_into(out, &mut line);
-                    black_box(&line).as_bytes().len()
-                }) {
+                while let Some(n) = node.poll_transmit_with(|out| encode(out, &mut line)) {
                     bytes += n;
                 }
             }
@@ -96,7 +90,9 @@ fn run() -> Result<bool, CounterWrapped> {
             exit(ExitCode::Fault);
         }
         // The control step alone: the same samples into the site core (loops, controller, monitor).
-        let Ok(mut core) = SiteCore::<G, P, L>::new(&config, &site, card) else { exit(ExitCode::Fault) };
+        let Ok(mut core) = SiteCore::<G, P, L>::new(&config, &run.site, run.card) else {
+            exit(ExitCode::Fault)
+        };
         let (core_counts, ()) = cc.measure(|| {
             for (t, s) in (0u32..).zip(samples.iter()) {
                 black_box(core.tick(Instant(t), black_box(*s), 0, false));
