@@ -82,10 +82,11 @@ impl GroupSignal {
     #[inline]
     pub const fn advance(&mut self, times: &GroupTimes) {
         let run = self.run.saturating_add(1);
-        if !matches!(self.stage(), Stage::Go) {
+        let stage = self.stage();
+        if !matches!(stage, Stage::Go) {
             self.since_go = self.since_go.saturating_add(1);
         }
-        match self.stage() {
+        match stage {
             Stage::Clearing if run >= times.clearance.0 => self.show(stop(times)),
             Stage::Preparing if run >= times.red_yellow.0 => self.show(Indication::Green),
             _ => self.run = run,
