@@ -22,10 +22,8 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
     /// from (most ticks: loops change state far less often than every tick), only each row's
     /// red clock is rewritten.
     pub(super) fn fill_readings(&mut self, demand: &SiteDemand<G>, green: PhaseId) {
-        let unchanged = self
-            .read_from
-            .as_ref()
-            .is_some_and(|from| from.green == green && from.calls == self.calls && from.demand == *demand);
+        let from = &self.read_from;
+        let unchanged = from.green == Some(green) && from.calls == self.calls && from.demand == *demand;
         if unchanged {
             let count = self.readings.count;
             for (k, cell) in self.readings.phases.iter_mut().enumerate().take(count) {
@@ -33,7 +31,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             }
             return;
         }
-        self.read_from = Some(ReadFrom { demand: *demand, calls: self.calls, green });
+        self.read_from = ReadFrom { demand: *demand, calls: self.calls, green: Some(green) };
         let (r, timing, calls, red_clock) = (&mut self.readings, &self.timing, self.calls, &self.red_clock);
         let program = timing.program();
         let count = program.phase_count().min(P);
@@ -72,5 +70,13 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
 pub(super) struct ReadFrom<const G: usize> {
     demand: SiteDemand<G>,
     calls: GroupSet,
-    green: PhaseId,
+    /// `None`: the table was not filled yet.
+    green: Option<PhaseId>,
+}
+
+impl<const G: usize> ReadFrom<G> {
+    /// Nothing read yet. No `Option` around the whole key: with one, building the node in
+    /// place took 1.4 KiB more stack (site_selftest's peak on nema-eight-phase).
+    pub(super) const NOTHING: ReadFrom<G> =
+        ReadFrom { demand: SiteDemand::NONE, calls: GroupSet::EMPTY, green: None };
 }

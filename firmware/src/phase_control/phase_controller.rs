@@ -130,8 +130,8 @@ pub struct PhaseController<const G: usize = 32, const P: usize = 16> {
     red_clock: RedClock<P>,
     /// The compared methods' readings, rewritten in place on each tick they decide.
     readings: MethodReadings<P>,
-    /// What `readings` was last filled from (`None`: not filled yet).
-    read_from: Option<compared_readings::ReadFrom<G>>,
+    /// What `readings` was last filled from.
+    read_from: compared_readings::ReadFrom<G>,
 }
 
 impl<const G: usize, const P: usize> PhaseController<G, P> {
@@ -173,7 +173,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         last_green: PhaseId(0),
         red_clock: RedClock::new(),
         readings: MethodReadings::empty(0, 0),
-        read_from: None,
+        read_from: compared_readings::ReadFrom::NOTHING,
     };
 
     /// [`new`](Self::new) written in place: the program and timing are built in `self` (no
@@ -255,7 +255,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         self.last_green = PhaseId(0);
         self.red_clock = RedClock::new();
         self.readings = MethodReadings::empty(0, 0);
-        self.read_from = None;
+        self.read_from = compared_readings::ReadFrom::NOTHING;
         self.take_over(start);
         Ok(())
     }
