@@ -179,6 +179,22 @@ impl Client {
         })
     }
 
+    /// Queues in the step's message the state sets of `states` and one simulation step;
+    /// returns the number of sets (each gets a status in the reply).
+    fn push_sets_and_step<'a>(
+        &mut self,
+        states: impl Iterator<Item = (&'a str, &'a [u8])>,
+    ) -> Result<usize, TraciError> {
+        self.step.clear();
+        let mut sets = 0;
+        for (light, state) in states {
+            step_presence::push_set_state(&mut self.step, &mut self.scratch, light, state)?;
+            sets += 1;
+        }
+        control::push_simulation_step(&mut self.step, 0.0)?;
+        Ok(sets)
+    }
+
     /// Sets each `(light, state)` of `states` and runs one simulation step in one message, then
     /// reads every loop of `gets` in a second, both sent in one write; writes each loop's bit (in
     /// [`LoopGets::ids`] order) into `presence`. Allocates nothing once its buffers have grown.
@@ -191,13 +207,7 @@ impl Client {
         gets: &LoopGets,
         presence: &mut [bool],
     ) -> Result<(), TraciError> {
-        self.step.clear();
-        let mut sets = 0;
-        for (light, state) in states {
-            step_presence::push_set_state(&mut self.step, &mut self.scratch, light, state)?;
-            sets += 1;
-        }
-        control::push_simulation_step(&mut self.step, 0.0)?;
+        let sets = self.push_sets_and_step(states)?;
         if gets.request().is_empty() {
             // SUMO sends no reply to an empty message: without a loop, the step alone.
             let body = self.transport.exchange(&self.step)?;
@@ -225,13 +235,7 @@ impl Client {
         if quiet.is_empty() {
             return self.set_states_and_step_presence(states, gets, presence);
         }
-        self.step.clear();
-        let mut sets = 0;
-        for (light, state) in states {
-            step_presence::push_set_state(&mut self.step, &mut self.scratch, light, state)?;
-            sets += 1;
-        }
-        control::push_simulation_step(&mut self.step, 0.0)?;
+        let sets = self.push_sets_and_step(states)?;
         let (step, lanes) = self.transport.exchange_two(&self.step, quiet.lane_gets().request())?;
         read_whole(step, |r| step_presence::read_step(r, sets))?;
         read_whole(lanes, |r| quiet.read_occupied(r))?;
