@@ -8,8 +8,8 @@
 //! its loops' presence (never SUMO's vehicle list), directly or over the virtual CAN bus
 //! ([`ControllerLink`]); its groups' indications become the light's red-yellow-green state
 //! ([`LightSignals`]), which the firmware's site monitor reads back and checks before it is
-//! pushed; the changed states, the step and a get of every loop after it go in one message, and
-//! the loop readings come back in its reply.
+//! pushed; the changed states go to SUMO with the step, and the loops' bits of that step come
+//! back, over TraCI to a `sumo` process or through libsumo in this process ([`Backend`]).
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant as WallClock};
@@ -20,8 +20,11 @@ use sotl_firmware::site::Indication;
 use sotl_firmware::{Instant, Method};
 
 use crate::controller_link::{BusChoice, ControllerLink, Slots};
-use crate::cpu_time;
 use crate::error::SumoError;
+#[cfg(feature = "libsumo")]
+use crate::libsumo::stepping::LibsumoStepping;
+#[cfg(not(feature = "libsumo"))]
+use crate::libsumo_error::LibsumoError;
 use crate::light_signals::LightSignals;
 use crate::loop_layout::{self, LoopSpec};
 use crate::network::Network;
@@ -30,10 +33,11 @@ use crate::outputs::{Metrics, read_metrics};
 use crate::own_program::{self, LightProgram, SumoType};
 use crate::run_event_log;
 use crate::site_node::{NodeControl, SiteNode};
+use crate::stepping::{Backend, LoopsRead, Stepping};
 use crate::sumo_home::SumoHome;
-use crate::sumo_process::SumoProcess;
+use crate::tcp_stepping::TcpStepping;
 use crate::traci::quiet_lanes::{self, QuietLanes, WatchedLane};
-use crate::traci::step_presence::{LoopGets, LoopRead};
+use crate::traci::step_presence::LoopRead;
 
 pub use crate::light_sites::{BuiltSite, LightInfo, build_sites, field_params, inspect};
 
@@ -92,6 +96,8 @@ pub struct RunConfig {
     pub step_ms: u32,
     /// How the project's controllers are reached.
     pub bus: BusChoice,
+    /// How SUMO runs: a process over TraCI, or in this process through libsumo.
+    pub backend: Backend,
     /// Output folder (created).
     pub out: PathBuf,
     /// Show a progress bar.
@@ -146,18 +152,14 @@ struct SteppingClock {
 }
 
 impl SteppingClock {
-    fn start(process: &SumoProcess) -> SteppingClock {
-        SteppingClock { wall: WallClock::now(), cpu: both_cpu(process) }
+    fn start(sumo: &impl Stepping) -> SteppingClock {
+        SteppingClock { wall: WallClock::now(), cpu: sumo.cpu() }
     }
 
     /// Wall-clock and CPU time since the start.
-    fn read(&self, process: &SumoProcess) -> (Duration, Duration) {
-        (self.wall.elapsed(), both_cpu(process).saturating_sub(self.cpu))
+    fn read(&self, sumo: &impl Stepping) -> (Duration, Duration) {
+        (self.wall.elapsed(), sumo.cpu().saturating_sub(self.cpu))
     }
-}
-
-fn both_cpu(process: &SumoProcess) -> Duration {
-    cpu_time::of_process(None, false) + process.cpu()
 }
 
 /// One light under a project controller, as the co-simulation sees it: its signals, its
@@ -373,6 +375,7 @@ pub fn run(sumo: &SumoHome, cfg: &RunConfig) -> Result<RunReport, SumoError> {
     {
         return Err(SumoError::EventLogOfSumo(format!("sumo:{}", kind.name())));
     }
+    cfg.backend.check(sumo)?;
     std::fs::create_dir_all(&cfg.out).map_err(SumoError::io(&cfg.out))?;
     let steps = u64::from(cfg.end - cfg.begin) * 1000 / u64::from(cfg.step_ms);
     let bar = progress_bar(cfg, steps);
@@ -425,11 +428,14 @@ fn run_project(
         }
     }
 
-    let mut process =
-        SumoProcess::start(sumo, &sumo_args(cfg, Some(&loops_path)), &cfg.out.join("sumo.log"))?;
-    let stepped = step_project(&mut process, cfg, &mut driven, steps, bar);
-    let Stepped { wall, cpu, pushed, checked, digest } = stepped.map_err(|e| process.explain(e))?;
-    process.wait()?;
+    let start = Start { sumo, args: sumo_args(cfg, Some(&loops_path)), log: cfg.out.join("sumo.log") };
+    let Stepped { wall, cpu, pushed, checked, digest } = match cfg.backend {
+        Backend::Tcp => step_project::<TcpStepping>(&start, cfg, &mut driven, steps, bar)?,
+        #[cfg(feature = "libsumo")]
+        Backend::Libsumo => step_project::<LibsumoStepping>(&start, cfg, &mut driven, steps, bar)?,
+        #[cfg(not(feature = "libsumo"))]
+        Backend::Libsumo => return Err(LibsumoError::NotBuilt.into()),
+    };
     let metrics = read_outputs(cfg)?;
     let events = match log {
         Some(paths) => {
@@ -455,17 +461,24 @@ struct Stepped {
     digest: u64,
 }
 
-/// Steps a project run to its end and closes TraCI.
-fn step_project(
-    process: &mut SumoProcess,
+/// How a run's SUMO starts: its installation, arguments and console log.
+struct Start<'a> {
+    sumo: &'a SumoHome,
+    args: Vec<String>,
+    log: PathBuf,
+}
+
+/// Starts SUMO, steps a project run to its end and closes SUMO.
+fn step_project<S: Stepping>(
+    start: &Start<'_>,
     cfg: &RunConfig,
     driven: &mut Driven,
     steps: u64,
     bar: &indicatif::ProgressBar,
 ) -> Result<Stepped, SumoError> {
-    let mut client = process.connect()?;
-    let gets = LoopGets::new(&driven.loop_ids, &driven.reads)?;
     let mut quiet = QuietLanes::new(driven.watched.clone(), driven.loop_ids.len())?;
+    let loops = LoopsRead { ids: &driven.loop_ids, reads: &driven.reads, quiet: &quiet };
+    let mut sumo = S::start(start.sumo, &start.args, &start.log, loops)?;
     let mut queues = Vec::with_capacity(driven.feeds.len());
     let mut presence = vec![false; driven.loop_ids.len()];
     let groups = driven.slots.last().map_or(0, |s| s.groups + s.group_count);
@@ -473,7 +486,7 @@ fn step_project(
     let mut readings: Vec<LampReading> = Vec::new();
     let mut changed: Vec<usize> = Vec::with_capacity(driven.lights.len());
     let (mut pushed, mut checked, mut digest) = (0u64, 0u64, 0xcbf2_9ce4_8422_2325_u64);
-    let clock = SteppingClock::start(process);
+    let clock = SteppingClock::start(&sumo);
     for k in 0..steps {
         let now = Instant(u32::try_from(k).unwrap_or(u32::MAX));
         driven.pass_downstream(&mut queues);
@@ -501,13 +514,13 @@ fn step_project(
         pushed += changed.len() as u64;
         let lights = &driven.lights;
         let sets = changed.iter().filter_map(|&i| lights.get(i)).map(|l| (l.id.as_str(), l.shown.as_slice()));
-        client.set_states_and_step_quiet(sets, &gets, &mut quiet, &mut presence)?;
+        sumo.set_states_and_step(sets, &mut quiet, &mut presence)?;
         if k % 64 == 0 {
             bar.set_position(k);
         }
     }
-    let (wall, cpu) = clock.read(process);
-    client.close()?;
+    let (wall, cpu) = clock.read(&sumo);
+    sumo.close()?;
     Ok(Stepped { wall, cpu, pushed, checked, digest })
 }
 
@@ -518,34 +531,41 @@ fn run_sumo_own(
     steps: u64,
     bar: &indicatif::ProgressBar,
 ) -> Result<RunReport, SumoError> {
-    let mut process = SumoProcess::start(sumo, &sumo_args(cfg, additional), &cfg.out.join("sumo.log"))?;
-    let (wall, cpu) = step_sumo_own(&mut process, cfg, steps, bar).map_err(|e| process.explain(e))?;
-    process.wait()?;
+    let start = Start { sumo, args: sumo_args(cfg, additional), log: cfg.out.join("sumo.log") };
+    let (wall, cpu) = match cfg.backend {
+        Backend::Tcp => step_sumo_own::<TcpStepping>(&start, cfg, steps, bar)?,
+        #[cfg(feature = "libsumo")]
+        Backend::Libsumo => step_sumo_own::<LibsumoStepping>(&start, cfg, steps, bar)?,
+        #[cfg(not(feature = "libsumo"))]
+        Backend::Libsumo => return Err(LibsumoError::NotBuilt.into()),
+    };
     let metrics = read_outputs(cfg)?;
     Ok(RunReport { metrics, steps, wall, cpu, lights: 0, pushed: 0, checked: 0, digest: 0, events: 0 })
 }
 
-/// Steps a run of SUMO's own controllers a simulated minute per exchange, and closes TraCI:
-/// the wall-clock and CPU time of the stepping.
-fn step_sumo_own(
-    process: &mut SumoProcess,
+/// Starts SUMO, steps a run of SUMO's own controllers a simulated minute per call, and closes
+/// SUMO: the wall-clock and CPU time of the stepping.
+fn step_sumo_own<S: Stepping>(
+    start: &Start<'_>,
     cfg: &RunConfig,
     steps: u64,
     bar: &indicatif::ProgressBar,
 ) -> Result<(Duration, Duration), SumoError> {
-    let mut client = process.connect()?;
-    let clock = SteppingClock::start(process);
+    let quiet = QuietLanes::new(Vec::new(), 0)?;
+    let mut sumo =
+        S::start(start.sumo, &start.args, &start.log, LoopsRead { ids: &[], reads: &[], quiet: &quiet })?;
+    let clock = SteppingClock::start(&sumo);
     let chunk = (60_000 / u64::from(cfg.step_ms)).max(1);
     let mut k = 0;
     while k < steps {
         let n = chunk.min(steps - k);
         k += n;
         let target = f64::from(cfg.begin) + k as f64 * f64::from(cfg.step_ms) / 1000.0;
-        client.step_to(target)?;
+        sumo.step_to(target)?;
         bar.set_position(k);
     }
-    let times = clock.read(process);
-    client.close()?;
+    let times = clock.read(&sumo);
+    sumo.close()?;
     Ok(times)
 }
 

@@ -82,6 +82,9 @@ pub enum SumoError {
     /// A TraCI exchange failed.
     #[error("TraCI: {0}")]
     Traci(#[from] TraciError),
+    /// The libsumo backend failed, or is not available.
+    #[error("{0}")]
+    Libsumo(#[from] crate::libsumo_error::LibsumoError),
     /// A light's program cannot be turned into a site.
     #[error("light `{light}`: {source}")]
     Program {
@@ -175,6 +178,9 @@ pub enum SumoError {
     /// `--bus` names no link.
     #[error("--bus {0}: direct or virtual")]
     UnknownBus(String),
+    /// `--backend` names no backend.
+    #[error("--backend {0}: tcp or libsumo")]
+    UnknownBackend(String),
     /// A grid size outside `2..=26`.
     #[error("grid size {0} is outside 2..=26")]
     GridSize(u8),

@@ -23,6 +23,9 @@
 //!   SUMO's own controllers (actuated, delay_based, sotl_*) need;
 //! - [`node_event_log`], [`run_event_log`]: each light's hi-resolution event log, kept by its
 //!   node, and the ATSPM CSV files of a run;
+//! - [`stepping`], [`tcp_stepping`], `libsumo` (with the `libsumo` feature), [`libsumo_error`]:
+//!   how a run steps SUMO: a `sumo` process over TraCI, or SUMO in this process through
+//!   libsumo, behind one trait;
 //! - [`cosim`]: one run, [`cpu_time`] its processes' CPU time for the benchmark; [`outputs`], [`results`], [`figures`]: SUMO's outputs turned into the
 //!   comparison's rows, tables and figures.
 
@@ -32,6 +35,9 @@ pub mod cpu_time;
 pub mod error;
 pub mod exit_layout;
 pub mod figures;
+#[cfg(feature = "libsumo")]
+pub mod libsumo;
+pub mod libsumo_error;
 pub mod light_signals;
 pub mod light_sites;
 pub mod link_error;
@@ -48,8 +54,10 @@ pub mod run_event_log;
 pub mod site_from_program;
 pub mod site_node;
 pub mod site_toml;
+pub mod stepping;
 pub mod sumo_home;
 pub mod sumo_process;
+pub mod tcp_stepping;
 #[cfg(test)]
 mod test_programs;
 pub mod traci;

@@ -11,6 +11,7 @@ use sotl_sumo::figures;
 use sotl_sumo::network::Network;
 use sotl_sumo::one_way_grid::OneWayGrid;
 use sotl_sumo::results::{self, Row};
+use sotl_sumo::stepping::Backend;
 use sotl_sumo::sumo_home::SumoHome;
 use sotl_sumo::two_way_grid::TwoWayGrid;
 
@@ -48,6 +49,10 @@ struct Window {
     /// in-process virtual CAN bus, SiteDetectors and SiteLampState frames).
     #[arg(long, default_value = "direct")]
     bus: String,
+    /// How SUMO runs: tcp (a sumo process driven over TraCI) or libsumo (SUMO in this process,
+    /// one run after the other; needs a build with --features libsumo).
+    #[arg(long, default_value = "tcp")]
+    backend: String,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -194,6 +199,7 @@ fn config(w: &Window, controller: ControllerChoice, seed: u64, out: PathBuf) -> 
         end: w.end,
         step_ms: step_ms(&w.step)?,
         bus: BusChoice::parse(&w.bus)?,
+        backend: Backend::parse(&w.backend)?,
         out,
         progress: true,
         event_log: None,

@@ -13,6 +13,7 @@ use sotl_sumo::network::Network;
 use sotl_sumo::one_way_grid::OneWayGrid;
 use sotl_sumo::own_program::SumoType;
 use sotl_sumo::site_from_program::LightSite;
+use sotl_sumo::stepping::Backend;
 use sotl_sumo::sumo_home::SumoHome;
 use sotl_sumo::sumo_process::SumoProcess;
 use sotl_sumo::traci::TraciError;
@@ -411,6 +412,7 @@ fn a_short_co_simulation_pushes_only_states_the_monitor_accepts() {
         end: 300,
         step_ms: 1000,
         bus: BusChoice::Direct,
+        backend: Backend::Tcp,
         out: dir.join(out),
         progress: false,
         event_log: None,
@@ -483,6 +485,7 @@ fn a_multi_group_grid_runs_under_the_phase_controller_and_the_virtual_bus_equals
             end: 200,
             step_ms: 1000,
             bus,
+            backend: Backend::Tcp,
             out: dir.join(out),
             progress: false,
             event_log: None,

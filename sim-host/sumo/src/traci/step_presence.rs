@@ -65,20 +65,35 @@ impl LoopRead {
         }
     }
 
-    /// The bit of a value of this reading's variable.
+    /// The variable's name, for errors.
+    #[must_use]
+    pub const fn what(self) -> &'static str {
+        match self {
+            LoopRead::Presence => "loop vehicle number",
+            LoopRead::Standing => "loop mean speed",
+        }
+    }
+
+    /// The bit of `value`, this reading's variable (a vehicle number as a float), whichever
+    /// way it was read; `None` for a negative vehicle number, which no loop or lane has.
+    #[must_use]
+    pub fn bit_of(self, value: f64) -> Option<bool> {
+        match self {
+            LoopRead::Presence if value < 0.0 => None,
+            LoopRead::Presence => Some(value > 0.0),
+            LoopRead::Standing => Some((0.0..STANDING_SPEED).contains(&value)),
+        }
+    }
+
+    /// The bit of a value of this reading's variable, read from a TraCI answer.
     fn bit(self, value: &mut Reader<'_>) -> Result<bool, TraciError> {
         match self {
             LoopRead::Presence => {
-                let vehicles = value.i32("loop vehicle number")?;
-                if vehicles < 0 {
-                    return Err(TraciError::NegativeLength { what: "loop vehicle number", value: vehicles });
-                }
-                Ok(vehicles > 0)
+                let vehicles = value.i32(self.what())?;
+                self.bit_of(f64::from(vehicles))
+                    .ok_or(TraciError::NegativeLength { what: self.what(), value: vehicles })
             }
-            LoopRead::Standing => {
-                let speed = value.f64("loop mean speed")?;
-                Ok((0.0..STANDING_SPEED).contains(&speed))
-            }
+            LoopRead::Standing => Ok(self.bit_of(value.f64(self.what())?).unwrap_or(false)),
         }
     }
 }
@@ -393,6 +408,16 @@ mod tests {
     fn gets(ids: &[&str], reads: &[LoopRead]) -> LoopGets {
         let ids: Vec<String> = ids.iter().map(|&i| i.to_owned()).collect();
         LoopGets::new(&ids, reads).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn a_bit_is_a_vehicle_over_the_loop_or_one_standing_and_a_negative_count_is_refused() {
+        assert_eq!(LoopRead::Presence.bit_of(0.0), Some(false));
+        assert_eq!(LoopRead::Presence.bit_of(2.0), Some(true));
+        assert_eq!(LoopRead::Presence.bit_of(-1.0), None);
+        assert_eq!(LoopRead::Standing.bit_of(-1.0), Some(false), "SUMO's answer without a vehicle");
+        assert_eq!(LoopRead::Standing.bit_of(0.4), Some(true));
+        assert_eq!(LoopRead::Standing.bit_of(STANDING_SPEED), Some(false));
     }
 
     #[test]
