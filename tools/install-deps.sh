@@ -15,6 +15,8 @@ APT_PACKAGES=(
   "cpio:cpio"
   # drives `sotl-sim watch` in a terminal of a fixed size (tools/watch-tmux-test.sh)
   "tmux:tmux"
+  # compiles sotl-sumo's C++ shim over libsumo (the SUMO tier builds it with --features libsumo)
+  "g++:g++"
 )
 BACKPORTS=(qemu-system-arm qemu-system-x86)
 

@@ -11,7 +11,10 @@
 # - the direct max-pressure run's event log, read by PyPI's atspm (tools/atspm_report.py):
 #   its terminations must count every phase end of the log, its actuations every
 #   detector-on event, and every phase end must have its annotated reason;
-# - one 0.1 s-step run on the one-way 3x3 grid.
+# - one 0.1 s-step run on the one-way 3x3 grid;
+# - the libsumo backend (SUMO in the same process, --features libsumo) against the TCP backend:
+#   300 s of grid4x4 and of the two-way 3x3 grid, several methods, the same digest, results,
+#   trip file and event log (tests/libsumo_backend.rs, about 15 s).
 #
 #   tools/sumo-ci.sh
 set -euo pipefail
@@ -20,7 +23,7 @@ cd "$root"
 PY=$(bash tools/python-env.sh)
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-cargo build -q --locked -p sotl-sumo
+cargo build -q --locked -p sotl-sumo --features libsumo
 bin="$root/target/debug/sotl-sumo"
 fail() { echo "sumo-ci: FAIL: $*" >&2; exit 1; }
 
@@ -94,4 +97,9 @@ PY
 grep -q '3000 steps in .* 27000 checked by the site monitor, no conflict' "$tmp/step01.err" \
     || { cat "$tmp/step01.err" >&2; fail "the 0.1 s run did not check every state"; }
 tail -1 "$tmp/step01.err"
+
+SOTL_PYTHON="$PY" cargo test -q --locked -p sotl-sumo --features libsumo --test libsumo_backend -- --nocapture \
+    >"$tmp/libsumo.out" 2>&1 || { cat "$tmp/libsumo.out" >&2; fail "the libsumo backend does not run as the TCP backend does"; }
+! grep -q SKIPPED "$tmp/libsumo.out" || { cat "$tmp/libsumo.out" >&2; fail "the libsumo tests were skipped"; }
+echo "sumo-ci: libsumo = tcp: $(grep '^test result' "$tmp/libsumo.out")" >&2
 echo "sumo-ci: ok" >&2

@@ -93,8 +93,11 @@ atspm_logs() {
 }
 
 sumo_cosim() {
-  # the one-way 3x3 grid driven by the project's controllers through TraCI against real SUMO
+  # the one-way 3x3 grid driven by the project's controllers through TraCI against real SUMO,
+  # and the libsumo backend (SUMO in the same process) against it
   bash tools/sumo-ci.sh
+  # the libsumo backend's code, which the workspace's clippy (built without SUMO) does not see
+  cargo clippy -q -p sotl-sumo --all-targets --features libsumo --locked -- -D warnings
 }
 
 boards() {
