@@ -165,8 +165,8 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Benchmark (not a test): simulation steps per second with the project's controllers over
-    /// TraCI against SUMO's own controllers, on the same network and seed.
+    /// Benchmark (not a test): simulation steps per second with the project's controllers
+    /// against SUMO's own controllers, on the same network, seed and backend.
     Bench {
         #[command(flatten)]
         window: Window,
@@ -302,9 +302,9 @@ fn main() -> anyhow::Result<()> {
         Command::Summary { .. } | Command::Figures { .. } => {}
         Command::Bench { window, controllers } => {
             println!(
-                "| network | controller | steps | steps per wall second of stepping | steps per CPU second of stepping (both processes) | CPU s (both processes, whole run) |"
+                "| network | controller | backend | steps | steps per wall second of stepping | steps per CPU second of stepping (SUMO and sotl-sumo) | CPU s (SUMO and sotl-sumo, whole run) |"
             );
-            println!("|---|---|---|---|---|---|");
+            println!("|---|---|---|---|---|---|---|");
             for c in &controllers {
                 let c = ControllerChoice::parse(c)?;
                 let out = window.out.join(cosim::file_safe(&c.name()));
@@ -314,9 +314,10 @@ fn main() -> anyhow::Result<()> {
                 let report = cosim::run(&sumo, &cfg)?;
                 let cpu = cpu_time::of_process(None, true).saturating_sub(before).as_secs_f64();
                 println!(
-                    "| {} | {} | {} | {:.0} | {:.0} | {cpu:.2} |",
+                    "| {} | {} | {} | {} | {:.0} | {:.0} | {cpu:.2} |",
                     network_name(&window.net),
                     c.name(),
+                    cfg.backend.name(),
                     report.steps,
                     report.steps_per_second(),
                     report.steps_per_cpu_second()
