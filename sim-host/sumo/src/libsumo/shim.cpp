@@ -10,14 +10,20 @@
 //   each step reads a table by its number, with no string built per read.
 // - While a simulation runs, SUMO's console output (std::cout and std::cerr, which its message
 //   handlers write to) goes to the run's log file, as the TCP backend's `sumo` process's does:
-//   the Rust side's own output goes to the file descriptors, untouched.
+//   the Rust side's own output goes to the file descriptors, untouched. While SUMO loads, the
+//   standard error descriptor goes to the log too: the libraries SUMO loads with (PROJ's
+//   "Cannot find proj.db" on a network with a projection) write there with C's stdio.
 // - libsumo holds one simulation per process (its state is global); the Rust side makes sure
 //   of one start at a time. A closed simulation can be started again.
 
 #include <libsumo/libsumo.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <exception>
 #include <fstream>
 #include <iostream>
@@ -70,6 +76,34 @@ int guarded(F&& f) noexcept {
     return 1;
 }
 
+/// Standard error (descriptor 2) into the file `path` while it lives.
+class StderrInto {
+public:
+    explicit StderrInto(const std::string& path) {
+        std::fflush(stderr);
+        saved_ = dup(2);
+        const int fd = open(path.c_str(), O_WRONLY | O_APPEND);
+        if (saved_ >= 0 && fd >= 0) {
+            dup2(fd, 2);
+        }
+        if (fd >= 0) {
+            close(fd);
+        }
+    }
+    ~StderrInto() {
+        std::fflush(stderr);
+        if (saved_ >= 0) {
+            dup2(saved_, 2);
+            close(saved_);
+        }
+    }
+    StderrInto(const StderrInto&) = delete;
+    StderrInto& operator=(const StderrInto&) = delete;
+
+private:
+    int saved_ = -1;
+};
+
 void restore_console() {
     if (saved_out != nullptr) {
         std::cout.flush();
@@ -106,12 +140,16 @@ int sotl_ls_start(const char* const* args, const std::size_t* lens, std::size_t 
             cmd.emplace_back(args[i], lens[i]);
         }
         const std::string path(log, log_len);
+        // Emptied, then appended to: the stream and the descriptor both write at its end.
         console.open(path, std::ios::out | std::ios::trunc);
+        console.close();
+        console.open(path, std::ios::out | std::ios::app);
         if (!console.is_open()) {
             throw std::runtime_error("cannot write SUMO's log " + path);
         }
         saved_out = std::cout.rdbuf(console.rdbuf());
         saved_err = std::cerr.rdbuf(console.rdbuf());
+        const StderrInto loading(path);
         try {
             libsumo::Simulation::start(cmd);
         } catch (...) {
@@ -119,6 +157,8 @@ int sotl_ls_start(const char* const* args, const std::size_t* lens, std::size_t 
             std::cerr.flush();
             throw;
         }
+        std::cout.flush();
+        std::cerr.flush();
     });
 }
 
