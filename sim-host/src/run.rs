@@ -22,12 +22,14 @@ pub struct RunOutput {
 }
 
 /// Runs `config` with in-process controllers ([`LocalControl`] over [`build_controllers`]).
+/// Nobody reads their lights, so a grid frozen in a gridlock no light can release is stepped
+/// without them ([`crate::Sim::skip_gridlock`]): the output is [`run_with`]'s, byte for byte.
 ///
 /// # Errors
 /// [`SimError`] for a bad configuration.
 pub fn run(config: &RunConfig, keep_series: bool) -> Result<RunOutput, SimError> {
     let control = local_control(config)?;
-    run_with(config, control, keep_series)
+    run_to_end(RunProgress::new(config, control)?.skipping_gridlock(), config, keep_series)
 }
 
 /// The in-process controller side of `config`.
@@ -69,7 +71,15 @@ pub fn run_with<C: SignalControl>(
     control: C,
     keep_series: bool,
 ) -> Result<RunOutput, SimError> {
-    let mut progress = RunProgress::new(config, control)?;
+    run_to_end(RunProgress::new(config, control)?, config, keep_series)
+}
+
+/// Steps `progress` to the end of `config`'s ticks.
+fn run_to_end<C: SignalControl>(
+    mut progress: RunProgress<C>,
+    config: &RunConfig,
+    keep_series: bool,
+) -> Result<RunOutput, SimError> {
     let mut series = keep_series.then(|| Vec::with_capacity(config.ticks as usize));
     while !progress.is_finished() {
         let m = progress.step()?;

@@ -29,6 +29,14 @@ impl<C: SignalControl> RunProgress<C> {
         Ok(RunProgress { sim, acc: RunAccumulator::new(0), last: None })
     }
 
+    /// The same run, its frozen gridlock (if it comes to one) stepped without the controllers
+    /// and the car procedure ([`Sim::skip_gridlock`]): for runs whose lights nobody reads.
+    #[must_use]
+    pub fn skipping_gridlock(mut self) -> RunProgress<C> {
+        self.sim.skip_gridlock();
+        self
+    }
+
     /// Runs one tick; the measured window starts at the warm-up's end (`config.warmup`).
     ///
     /// # Errors

@@ -45,6 +45,7 @@ use sotl_node::ControlError;
 mod beyond;
 mod beyond_loops;
 mod car_step;
+mod gridlock;
 mod inspect;
 
 use beyond::Beyond;
@@ -153,6 +154,10 @@ pub struct Sim<C: SignalControl> {
     /// Completed waits by length (a car's `wait_time` when it moves again), for the tail of the
     /// wait distribution; index 0 unused.
     waits: Vec<u64>,
+    /// Whether a frozen grid is stepped without the car procedure ([`Sim::skip_gridlock`]).
+    skip_gridlock: bool,
+    /// The tick from which the grid is frozen and so stepped (see `gridlock.rs`).
+    frozen_since: Option<u32>,
 }
 
 impl<C: SignalControl> Sim<C> {
@@ -248,6 +253,8 @@ impl<C: SignalControl> Sim<C> {
             beyond,
             beyond_loops,
             waits: vec![0; config.ticks as usize + 2],
+            skip_gridlock: false,
+            frozen_since: None,
             p_turn: seed::threshold(config.grid.p_turn),
             turn_keep: (config.grid.turn_keep * f64::from(SCALE)).round() as u32,
             layout,
@@ -286,6 +293,9 @@ impl<C: SignalControl> Sim<C> {
     /// [`SimError::Host`] when the controller side fails or returns lamps for the wrong
     /// number of intersections.
     pub fn step(&mut self) -> Result<TickMetrics, SimError> {
+        if self.frozen_since.is_some() {
+            return Ok(self.frozen_step());
+        }
         let now = Instant(self.tick);
         if let Some(every) = self.config.reset_every
             && self.tick > 0
@@ -321,6 +331,9 @@ impl<C: SignalControl> Sim<C> {
         let entered = self.inflow();
         let metrics = sums.finish(self.tick, self.car_count(), entered);
         self.tick += 1;
+        if self.skip_gridlock && sums.speed == 0 && self.is_frozen() {
+            self.frozen_since = Some(self.tick);
+        }
         Ok(metrics)
     }
 
