@@ -53,6 +53,24 @@ fn a_frozen_gridlock_skipped_gives_the_same_run_as_stepped_in_full() {
 }
 
 #[test]
+fn cars_stuck_behind_a_ring_are_skipped_while_a_few_others_still_wait_at_reds() {
+    // cut-off at 1 900 cars in A: from about tick 1 000 all but six cars stand stuck for good;
+    // the six stand at red lights with room ahead, so the grid is never frozen.
+    let mut cfg = RunConfig::paper(Experiment::A, Method::CutOff, 1900, 2000, 1);
+    cfg.params = sotl_grid::paper_params(Method::CutOff, &cfg.grid);
+    let full = run_with(&cfg, local_control(&cfg).unwrap(), true).unwrap();
+    let mut progress = RunProgress::new(&cfg, local_control(&cfg).unwrap()).unwrap().skipping_gridlock();
+    let mut series = Vec::new();
+    while !progress.is_finished() {
+        series.push(progress.step().unwrap());
+    }
+    let stuck = progress.sim().stuck_cars();
+    assert!(stuck > 1800 && stuck < 1900, "{stuck} cars stuck");
+    assert_eq!(progress.sim().frozen_since(), None);
+    assert_eq!((full.summary, full.series.unwrap()), (progress.summary(), series));
+}
+
+#[test]
 fn a_grid_whose_cars_turn_never_freezes() {
     // In B cars turn (and leave): a standing car on an intersection may turn into a free
     // patch of the crossing road, so B is stepped in full even when it locks up.

@@ -158,6 +158,12 @@ pub struct Sim<C: SignalControl> {
     skip_gridlock: bool,
     /// The tick from which the grid is frozen and so stepped (see `gridlock.rs`).
     frozen_since: Option<u32>,
+    /// Per car id: stuck for good (see `gridlock.rs`); empty until looked for.
+    stuck: Vec<bool>,
+    /// How many entries of `stuck` are set.
+    stuck_count: usize,
+    /// This tick's order without the stuck cars (reused buffer).
+    free_order: Vec<u32>,
 }
 
 impl<C: SignalControl> Sim<C> {
@@ -255,6 +261,9 @@ impl<C: SignalControl> Sim<C> {
             waits: vec![0; config.ticks as usize + 2],
             skip_gridlock: false,
             frozen_since: None,
+            stuck: Vec::new(),
+            stuck_count: 0,
+            free_order: Vec::new(),
             p_turn: seed::threshold(config.grid.p_turn),
             turn_keep: (config.grid.turn_keep * f64::from(SCALE)).round() as u32,
             layout,
@@ -333,6 +342,8 @@ impl<C: SignalControl> Sim<C> {
         self.tick += 1;
         if self.skip_gridlock && sums.speed == 0 && self.is_frozen() {
             self.frozen_since = Some(self.tick);
+        } else if self.stuck_search_due(sums.stopped) {
+            self.find_stuck();
         }
         Ok(metrics)
     }
@@ -399,6 +410,10 @@ impl<C: SignalControl> Sim<C> {
 
     /// The car procedure for every car, in this tick's order; then the tick's sums.
     fn move_cars(&mut self) -> TickSums {
+        let stuck = self.stuck_count > 0;
+        if stuck {
+            self.order_of_the_free();
+        }
         let ahead = if self.cells.len() >= PREFETCH_CELLS { PREFETCH_AHEAD } else { 0 };
         let step = Step {
             next: &self.layout.next,
@@ -414,14 +429,18 @@ impl<C: SignalControl> Sim<C> {
         };
         let mut gone = std::mem::take(&mut self.gone);
         let record = Record { gone: &mut gone, waits: &mut self.waits };
-        let (order, cars, cells, zones, rng) =
-            (&self.order, &mut self.cars, &mut self.cells, &mut self.zones, &mut self.turn_rng);
-        let drive = match (self.p_turn > 0, ahead > 0) {
+        let order = if stuck { &self.free_order } else { &self.order };
+        let (cars, cells, zones, rng) =
+            (&mut self.cars, &mut self.cells, &mut self.zones, &mut self.turn_rng);
+        let mut drive = match (self.p_turn > 0, ahead > 0) {
             (true, false) => step.drive::<true, false>(order, cars, cells, zones, rng, record),
             (false, false) => step.drive::<false, false>(order, cars, cells, zones, rng, record),
             (true, true) => step.drive::<true, true>(order, cars, cells, zones, rng, record),
             (false, true) => step.drive::<false, true>(order, cars, cells, zones, rng, record),
         };
+        if stuck {
+            self.stuck_cars_wait(&mut drive);
+        }
         let left = u32::try_from(gone.len()).unwrap_or(u32::MAX);
         if !gone.is_empty() {
             // Largest index first, so each swap brings in a car still in the world.
