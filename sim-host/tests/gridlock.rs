@@ -8,17 +8,17 @@ use sotl_sim::{Experiment, RunConfig, RunProgress, RunSummary, TickMetrics, loca
 /// A run's summary and every tick's metrics.
 type Run = (RunSummary, Vec<TickMetrics>);
 
-/// `cfg` stepped in full, and skipping its frozen gridlock, with the tick the skipping run
-/// froze at.
-fn both(cfg: &RunConfig) -> (Run, Run, Option<u32>) {
+/// `cfg` stepped in full, and skipping its gridlock, with the tick the skipping run froze at
+/// and how many of its cars were stuck for good at the end.
+fn both(cfg: &RunConfig) -> (Run, Run, Option<u32>, usize) {
     let full = run_with(cfg, local_control(cfg).unwrap(), true).unwrap();
     let mut progress = RunProgress::new(cfg, local_control(cfg).unwrap()).unwrap().skipping_gridlock();
     let mut series = Vec::new();
     while !progress.is_finished() {
         series.push(progress.step().unwrap());
     }
-    let frozen = progress.sim().frozen_since();
-    ((full.summary, full.series.unwrap()), (progress.summary(), series), frozen)
+    let (frozen, stuck) = (progress.sim().frozen_since(), progress.sim().stuck_cars());
+    ((full.summary, full.series.unwrap()), (progress.summary(), series), frozen, stuck)
 }
 
 #[test]
@@ -37,7 +37,7 @@ fn a_frozen_gridlock_skipped_gives_the_same_run_as_stepped_in_full() {
             cfg.params = sotl_grid::paper_params(method, &cfg.grid);
             cfg.detectors = detectors;
             cfg.warmup = 500;
-            let (full, skipped, frozen) = both(&cfg);
+            let (full, skipped, frozen, _) = both(&cfg);
             assert_eq!(full, skipped, "{method:?} {cars} cars seed {seed} {detectors:?}");
             if let Some(t) = frozen {
                 assert!(t < cfg.ticks, "froze at {t}");
@@ -58,16 +58,10 @@ fn cars_stuck_behind_a_ring_are_skipped_while_a_few_others_still_wait_at_reds() 
     // the six stand at red lights with room ahead, so the grid is never frozen.
     let mut cfg = RunConfig::paper(Experiment::A, Method::CutOff, 1900, 2000, 1);
     cfg.params = sotl_grid::paper_params(Method::CutOff, &cfg.grid);
-    let full = run_with(&cfg, local_control(&cfg).unwrap(), true).unwrap();
-    let mut progress = RunProgress::new(&cfg, local_control(&cfg).unwrap()).unwrap().skipping_gridlock();
-    let mut series = Vec::new();
-    while !progress.is_finished() {
-        series.push(progress.step().unwrap());
-    }
-    let stuck = progress.sim().stuck_cars();
+    let (full, skipped, frozen, stuck) = both(&cfg);
     assert!(stuck > 1800 && stuck < 1900, "{stuck} cars stuck");
-    assert_eq!(progress.sim().frozen_since(), None);
-    assert_eq!((full.summary, full.series.unwrap()), (progress.summary(), series));
+    assert_eq!(frozen, None);
+    assert_eq!(full, skipped);
 }
 
 #[test]
@@ -76,7 +70,7 @@ fn a_grid_whose_cars_turn_never_freezes() {
     // patch of the crossing road, so B is stepped in full even when it locks up.
     let mut cfg = RunConfig::paper(Experiment::B, Method::SotlPlatoon, 1500, 2000, 1);
     cfg.params = sotl_grid::paper_params(Method::SotlPlatoon, &cfg.grid);
-    let (full, skipped, frozen) = both(&cfg);
-    assert_eq!(frozen, None);
+    let (full, skipped, frozen, stuck) = both(&cfg);
+    assert_eq!((frozen, stuck), (None, 0));
     assert_eq!(full, skipped);
 }
