@@ -1,31 +1,38 @@
 //! What the methods users compare against (sotl-2012, max-pressure, actuated) read of a site
-//! each tick: one [`MethodReadings`] row per phase, so each of their rules is written once for
+//! each tick: one [`MethodReadings`](crate::methods::readings::MethodReadings) row per phase, so each of their rules is written once for
 //! the two-group crossing and for any site.
 //!
 //! The controller keeps one table and rewrites its site's rows in place on each tick they are
 //! read (rows past the site's phases are never read): no table is built on the stack, cleared
 //! and copied out per tick.
 
-use crate::methods::readings::{MethodReadings, PhaseReading, RedClock};
+use crate::methods::readings::PhaseReading;
 use crate::phase_control::phase_controller::PhaseController;
-use crate::phase_control::phase_timing::PhaseTiming;
 use crate::phase_control::site_demand::SiteDemand;
 use crate::phase_control::waiting_demand::{WaitingDemand, phase};
 use crate::site::{GroupSet, PhaseId};
 
 impl<const G: usize, const P: usize> PhaseController<G, P> {
-    /// Rewrites `r`, the controller's table, with every phase's readings for the methods users
+    /// Rewrites the controller's table with every phase's readings for the methods users
     /// compare against, `green` resting (or last rested) green: a waiting phase counts its
-    /// groups that are not green now (with the pending `calls`); exits and pressure count every
-    /// group of the phase. Takes the controller's parts, so the caller may hold its program.
-    pub(super) fn fill_readings(
-        r: &mut MethodReadings<P>,
-        timing: &PhaseTiming<G, P>,
-        calls: GroupSet,
-        red_clock: &RedClock<P>,
-        demand: &SiteDemand<G>,
-        green: PhaseId,
-    ) {
+    /// groups that are not green now (with the pending calls); exits and pressure count every
+    /// group of the phase.
+    ///
+    /// While the demand, the calls and the green phase are those the table was last filled
+    /// from (most ticks: loops change state far less often than every tick), only each row's
+    /// red clock is rewritten.
+    pub(super) fn fill_readings(&mut self, demand: &SiteDemand<G>, green: PhaseId) {
+        let from = &self.read_from;
+        let unchanged = from.green == Some(green) && from.calls == self.calls && from.demand == *demand;
+        if unchanged {
+            let count = self.readings.count;
+            for (k, cell) in self.readings.phases.iter_mut().enumerate().take(count) {
+                cell.waited = self.red_clock.waited(k);
+            }
+            return;
+        }
+        self.read_from = ReadFrom { demand: *demand, calls: self.calls, green: Some(green) };
+        let (r, timing, calls, red_clock) = (&mut self.readings, &self.timing, self.calls, &self.red_clock);
         let program = timing.program();
         let count = program.phase_count().min(P);
         let waiting = WaitingDemand::new(program, demand, calls, green);
@@ -56,4 +63,20 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             *cell = PhaseReading { approaching, near, stopped, exit_stopped, pressure, call, waited };
         }
     }
+}
+
+/// What a controller's readings table was last filled from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct ReadFrom<const G: usize> {
+    demand: SiteDemand<G>,
+    calls: GroupSet,
+    /// `None`: the table was not filled yet.
+    green: Option<PhaseId>,
+}
+
+impl<const G: usize> ReadFrom<G> {
+    /// Nothing read yet. No `Option` around the whole key: with one, building the node in
+    /// place took 1.4 KiB more stack (site_selftest's peak on nema-eight-phase).
+    pub(super) const NOTHING: ReadFrom<G> =
+        ReadFrom { demand: SiteDemand::NONE, calls: GroupSet::EMPTY, green: None };
 }

@@ -52,8 +52,12 @@ pub struct PhaseProgram<const G: usize = 32, const P: usize = 16> {
     /// Per column `j`: the groups `i` that may hold `j`'s start, those with an intergreen to
     /// `j` or forbidden with it (the intergreen matrix's nonzero column, as a mask).
     holding: [GroupSet; G],
+    /// Per row `i`: the longest intergreen from `i` to any group.
+    longest_intergreen: [u16; G],
     /// The pedestrian groups.
     pedestrians: GroupSet,
+    /// The vehicle groups with a flashing yellow arrow.
+    flashing_arrows: GroupSet,
     phases: Vec<PhaseTimes, P>,
     order: PhaseOrder,
 }
@@ -76,7 +80,9 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         forbidden: [GroupSet::EMPTY; G],
         permissive: [GroupSet::EMPTY; G],
         holding: [GroupSet::EMPTY; G],
+        longest_intergreen: [0; G],
         pedestrians: GroupSet::EMPTY,
+        flashing_arrows: GroupSet::EMPTY,
         phases: Vec::new(),
         order: PhaseOrder::CyclicSkipping,
     };
@@ -103,7 +109,9 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         self.forbidden = [GroupSet::EMPTY; G];
         self.permissive = [GroupSet::EMPTY; G];
         self.holding = [GroupSet::EMPTY; G];
+        self.longest_intergreen = [0; G];
         self.pedestrians = GroupSet::EMPTY;
+        self.flashing_arrows = GroupSet::EMPTY;
         self.phases.clear();
         self.order = PhaseOrder::CyclicSkipping;
     }
@@ -112,8 +120,18 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         self.clear();
         let tick = site.tick();
         let ticks = |time: Millis, item: TimeItem| tick.ticks(time).ok_or(SiteError::TimeNotOnTick(item));
-        let PhaseProgram { groups, intergreen, forbidden, permissive, holding, pedestrians, phases, order } =
-            self;
+        let PhaseProgram {
+            groups,
+            intergreen,
+            forbidden,
+            permissive,
+            holding,
+            longest_intergreen,
+            pedestrians,
+            flashing_arrows,
+            phases,
+            order,
+        } = self;
         for (i, ((g, (row, forbidden)), permissive)) in site
             .groups()
             .iter()
@@ -172,9 +190,15 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
             phases.push(times).map_err(|_| SiteError::CapacityExceeded(Capacity::Phases))?;
         }
         *holding = *forbidden;
-        for (i, (row, times)) in intergreen.iter().zip(groups.iter()).enumerate() {
+        for (i, ((row, times), longest)) in
+            intergreen.iter().zip(groups.iter()).zip(longest_intergreen.iter_mut()).enumerate()
+        {
+            *longest = row.iter().copied().max().unwrap_or(0);
             if times.pedestrian {
                 *pedestrians = pedestrians.with(group(i)).unwrap_or(*pedestrians);
+            }
+            if times.flashing_yellow_arrow {
+                *flashing_arrows = flashing_arrows.with(group(i)).unwrap_or(*flashing_arrows);
             }
             for (cell, column) in row.iter().zip(holding.iter_mut()) {
                 if *cell > 0 {
@@ -224,6 +248,12 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
         ))
     }
 
+    /// The longest intergreen from `group` to any group (0 beyond the site's groups).
+    #[must_use]
+    pub fn longest_intergreen_from(&self, group: GroupId) -> Ticks {
+        Ticks(u32::from(self.longest_intergreen.get(group.index()).copied().unwrap_or(0)))
+    }
+
     /// The groups `group` may never show a go or clearance together with.
     #[must_use]
     pub fn forbidden_with(&self, group: GroupId) -> GroupSet {
@@ -241,6 +271,12 @@ impl<const G: usize, const P: usize> PhaseProgram<G, P> {
     #[must_use]
     pub const fn pedestrians(&self) -> GroupSet {
         self.pedestrians
+    }
+
+    /// The vehicle groups with a flashing yellow arrow (the only groups whose go may show it).
+    #[must_use]
+    pub const fn flashing_arrows(&self) -> GroupSet {
+        self.flashing_arrows
     }
 
     /// The groups `group` may show its go with only by yielding to them.
