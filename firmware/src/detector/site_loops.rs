@@ -21,6 +21,8 @@
 //! [`SiteLoopsConfig::recall`] (a pedestrian group: a call every tick) and its zones restart
 //! from empty when the fault clears.
 
+use core::num::NonZeroU32;
+
 use heapless::Vec;
 
 use crate::demand::ApproachDemand;
@@ -73,6 +75,9 @@ pub struct SiteLoops<const G: usize = 32, const L: usize = 64> {
     pedestrians: GroupSet,
     /// Bit `k`: detector `k` was occupied on the last tick (its run is not 0).
     occupied_last: u64,
+    /// The number of the last sample's counts ([`SiteDemand::revision`]), renumbered (1 after
+    /// the last) on each sample whose counts may differ from the one before.
+    revision: NonZeroU32,
 }
 
 impl<const G: usize, const L: usize> SiteLoops<G, L> {
@@ -135,6 +140,7 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
             failed: GroupSet::EMPTY,
             pedestrians,
             occupied_last: 0,
+            revision: NonZeroU32::MIN,
         }
     }
 
@@ -143,7 +149,9 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
     ///
     /// One pass over the detectors with the sample's bits shifted along (at most 64 inputs),
     /// one over the detectors for the standing queues, one over the groups; the zone counts
-    /// are written into the demand in place.
+    /// are written into the demand in place. The demand's revision is renewed when a loop
+    /// changed state, a run reached [`SiteLoopsConfig::standing`], a zone was emptied or the
+    /// failed groups changed (the only ways the counts change); else it is the last one's.
     pub fn sample(&mut self, presence: u64, fault: u64, card_fault: bool) -> SiteDemand<G> {
         let mut demand = SiteDemand::<G>::NONE;
         self.sample_into(presence, fault, card_fault, &mut demand);
@@ -164,7 +172,10 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
                 failed |= input.group_bit.bits();
             }
         }
-        *demand = SiteDemand::<G>::NONE;
+        // Whether the counts may differ from the last sample's.
+        let mut changed = present != self.occupied_last || failed != self.failed.bits();
+        // Calls and revision are written last.
+        demand.groups = SiteDemand::<G>::NONE.groups;
         let mut occupied = 0u64;
         let mut calls = 0u64;
         // Only a detector occupied now or on the last tick has anything to count; the others'
@@ -204,6 +215,7 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
                     counts.near = counts.near.saturating_add(1);
                     if input.run >= standing {
                         counts.stopped = counts.stopped.saturating_add(1);
+                        changed |= input.run == standing;
                     }
                 }
                 DetectorKind::Advance { .. } => {
@@ -214,6 +226,8 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
                     if input.run >= standing && head_stands {
                         // The lane's stop line counted 1; the queue reaches back to this loop.
                         counts.stopped = counts.stopped.saturating_add(input.queue.saturating_sub(1));
+                        // (The stop line's run reaching `standing` renews it there.)
+                        changed |= input.run == standing;
                     }
                 }
                 DetectorKind::Exit { .. } | DetectorKind::PushButton => {}
@@ -234,6 +248,7 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
                 (occupied_g, failed_g, pedestrian_g) = (occupied_g >> 1, failed_g >> 1, pedestrian_g >> 1);
                 *idle = if is_occupied { 0 } else { idle.saturating_add(1) };
                 if (clearance > 0 && *idle >= clearance) || is_failed {
+                    changed |= *zone != 0;
                     *zone = 0;
                 }
                 if is_pedestrian {
@@ -250,6 +265,10 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
         let failed = GroupSet::from_bits(failed);
         demand.calls = GroupSet::from_bits(calls | (failed.bits() & self.pedestrians.bits()));
         self.failed = failed;
+        if changed {
+            self.revision = self.revision.checked_add(1).unwrap_or(NonZeroU32::MIN);
+        }
+        demand.revision = Some(self.revision);
     }
 
     /// The groups whose detection failed on the last sample (on recall).
@@ -334,6 +353,31 @@ mod tests {
         }
         // 45 m at 7.5 m a vehicle: 6 vehicles.
         assert_eq!(d.group(GroupId(0)).stopped, 6);
+    }
+
+    #[test]
+    fn a_sample_keeps_its_revision_only_while_its_counts_stay_the_same() {
+        // Short clearance and standing times, so zones empty and queues form within the run.
+        let quick = SiteLoopsConfig { zone_clearance: Ticks(4), ..config() };
+        let mut f: SiteLoops<4, 8> = SiteLoops::new(&site(), quick);
+        let mut last = f.sample(0, 0, false);
+        let (mut kept, mut x) = (0, 0x2545_f491_u32);
+        for t in 0..4000 {
+            // A new random sample every few ticks (loops hold their state for a while), now
+            // and then a fault.
+            if t % 5 == 0 {
+                x ^= x << 13;
+                x ^= x >> 17;
+                x ^= x << 5;
+            }
+            let fault = if x >> 29 == 0 { u64::from(x >> 3) & 0b111 } else { 0 };
+            let now = f.sample(u64::from(x) & 0b111, fault, x >> 28 == 15 && t % 5 == 0);
+            // A kept revision promises the same counts (a renewed one may still hold them).
+            assert!(now.revision != last.revision || now == last, "tick {t}: {last:?} then {now:?}");
+            kept += usize::from(now.revision == last.revision);
+            last = now;
+        }
+        assert!(kept > 2000, "most ticks keep their revision ({kept} of 4000)");
     }
 
     #[test]

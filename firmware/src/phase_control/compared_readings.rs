@@ -6,6 +6,8 @@
 //! read (rows past the site's phases are never read): no table is built on the stack, cleared
 //! and copied out per tick.
 
+use core::num::NonZeroU32;
+
 use crate::methods::readings::PhaseReading;
 use crate::phase_control::phase_controller::PhaseController;
 use crate::phase_control::site_demand::SiteDemand;
@@ -20,18 +22,24 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
     ///
     /// While the demand, the calls and the green phase are those the table was last filled
     /// from (most ticks: loops change state far less often than every tick), only each row's
-    /// red clock is rewritten.
+    /// red clock is rewritten. A loop front end's demand is known unchanged by its
+    /// [revision](SiteDemand::revision) alone, without comparing every group.
     pub(super) fn fill_readings(&mut self, demand: &SiteDemand<G>, green: PhaseId) {
         let from = &self.read_from;
-        let unchanged = from.green == Some(green) && from.calls == self.calls && from.demand == *demand;
-        if unchanged {
+        let same_demand = match (&from.demand, demand.revision) {
+            (DemandKey::Numbered(then), Some(now)) => *then == now,
+            (DemandKey::Counts(then), None) => then == demand,
+            _ => false,
+        };
+        if same_demand && from.green == Some(green) && from.calls == self.calls {
             let count = self.readings.count;
             for (k, cell) in self.readings.phases.iter_mut().enumerate().take(count) {
                 cell.waited = self.red_clock.waited(k);
             }
             return;
         }
-        self.read_from = ReadFrom { demand: *demand, calls: self.calls, green: Some(green) };
+        let key = demand.revision.map_or(DemandKey::Counts(*demand), DemandKey::Numbered);
+        self.read_from = ReadFrom { demand: key, calls: self.calls, green: Some(green) };
         let (r, timing, calls, red_clock) = (&mut self.readings, &self.timing, self.calls, &self.red_clock);
         let program = timing.program();
         let count = program.phase_count().min(P);
@@ -68,7 +76,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
 /// What a controller's readings table was last filled from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct ReadFrom<const G: usize> {
-    demand: SiteDemand<G>,
+    demand: DemandKey<G>,
     calls: GroupSet,
     /// `None`: the table was not filled yet.
     green: Option<PhaseId>,
@@ -78,5 +86,13 @@ impl<const G: usize> ReadFrom<G> {
     /// Nothing read yet. No `Option` around the whole key: with one, building the node in
     /// place took 1.4 KiB more stack (site_selftest's peak on nema-eight-phase).
     pub(super) const NOTHING: ReadFrom<G> =
-        ReadFrom { demand: SiteDemand::NONE, calls: GroupSet::EMPTY, green: None };
+        ReadFrom { demand: DemandKey::Counts(SiteDemand::NONE), calls: GroupSet::EMPTY, green: None };
+}
+
+/// The demand a readings table was filled from: its revision when a loop front end numbered
+/// it (no copy of the counts), else the counts themselves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum DemandKey<const G: usize> {
+    Numbered(NonZeroU32),
+    Counts(SiteDemand<G>),
 }
