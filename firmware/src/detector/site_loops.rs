@@ -174,8 +174,7 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
         }
         // Whether the counts may differ from the last sample's.
         let mut changed = present != self.occupied_last || failed != self.failed.bits();
-        // Calls and revision are written last.
-        demand.groups = SiteDemand::<G>::NONE.groups;
+        *demand = SiteDemand::<G>::NONE;
         let mut occupied = 0u64;
         let mut calls = 0u64;
         // Only a detector occupied now or on the last tick has anything to count; the others'
