@@ -283,16 +283,22 @@ impl<const G: usize, const L: usize> SiteLoops<G, L> {
     }
 }
 
-/// The set bits of `mask`, lowest first: each one's index and the bit alone.
-fn bits(mut mask: u64) -> impl Iterator<Item = (usize, u64)> {
+/// The set bits of `mask`, lowest first: each one's index and the bit alone. The two 32-bit
+/// halves one after the other: 32-bit arithmetic, one instruction a step on a 32-bit core.
+fn bits(mask: u64) -> impl Iterator<Item = (usize, u64)> {
+    let (mut low, mut high) = (mask as u32, (mask >> 32) as u32);
     core::iter::from_fn(move || {
-        if mask == 0 {
-            return None;
+        if low != 0 {
+            let bit = low & low.wrapping_neg();
+            low ^= bit;
+            Some((bit.trailing_zeros() as usize, u64::from(bit)))
+        } else if high != 0 {
+            let bit = high & high.wrapping_neg();
+            high ^= bit;
+            Some((32 + bit.trailing_zeros() as usize, u64::from(bit) << 32))
+        } else {
+            None
         }
-        let bit = mask & mask.wrapping_neg();
-        let k = mask.trailing_zeros() as usize;
-        mask ^= bit;
-        Some((k, bit))
     })
 }
 
