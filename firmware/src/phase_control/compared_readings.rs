@@ -6,8 +6,6 @@
 //! read (rows past the site's phases are never read): no table is built on the stack, cleared
 //! and copied out per tick.
 
-use core::num::NonZeroU32;
-
 use crate::methods::readings::PhaseReading;
 use crate::phase_control::phase_controller::PhaseController;
 use crate::phase_control::site_demand::SiteDemand;
@@ -26,9 +24,9 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
     /// [revision](SiteDemand::revision) alone, without comparing every group.
     pub(super) fn fill_readings(&mut self, demand: &SiteDemand<G>, green: PhaseId) {
         let from = &self.read_from;
-        let same_demand = match (&from.demand, demand.revision) {
-            (DemandKey::Numbered(then), Some(now)) => *then == now,
-            (DemandKey::Counts(then), None) => then == demand,
+        let same_demand = match (from.demand.revision, demand.revision) {
+            (Some(then), Some(now)) => then == now,
+            (None, None) => from.demand == *demand,
             _ => false,
         };
         if same_demand && from.green == Some(green) && from.calls == self.calls {
@@ -38,8 +36,12 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
             }
             return;
         }
-        let key = demand.revision.map_or(DemandKey::Counts(*demand), DemandKey::Numbered);
-        self.read_from = ReadFrom { demand: key, calls: self.calls, green: Some(green) };
+        if demand.revision.is_some() {
+            self.read_from.demand.revision = demand.revision;
+        } else {
+            self.read_from.demand = *demand;
+        }
+        (self.read_from.calls, self.read_from.green) = (self.calls, Some(green));
         let (r, timing, calls, red_clock) = (&mut self.readings, &self.timing, self.calls, &self.red_clock);
         let program = timing.program();
         let count = program.phase_count().min(P);
@@ -76,7 +78,8 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
 /// What a controller's readings table was last filled from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct ReadFrom<const G: usize> {
-    demand: DemandKey<G>,
+    /// A numbered demand's revision alone (its counts are not copied), or a demand's counts.
+    demand: SiteDemand<G>,
     calls: GroupSet,
     /// `None`: the table was not filled yet.
     green: Option<PhaseId>,
@@ -86,13 +89,5 @@ impl<const G: usize> ReadFrom<G> {
     /// Nothing read yet. No `Option` around the whole key: with one, building the node in
     /// place took 1.4 KiB more stack (site_selftest's peak on nema-eight-phase).
     pub(super) const NOTHING: ReadFrom<G> =
-        ReadFrom { demand: DemandKey::Counts(SiteDemand::NONE), calls: GroupSet::EMPTY, green: None };
-}
-
-/// The demand a readings table was filled from: its revision when a loop front end numbered
-/// it (no copy of the counts), else the counts themselves.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum DemandKey<const G: usize> {
-    Numbered(NonZeroU32),
-    Counts(SiteDemand<G>),
+        ReadFrom { demand: SiteDemand::NONE, calls: GroupSet::EMPTY, green: None };
 }
