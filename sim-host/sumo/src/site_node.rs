@@ -297,8 +297,9 @@ impl SiteNode {
             });
             let counts = lane.approach.demand();
             for &g in &lane.groups {
-                let sum = add(self.demand.group(g), counts);
-                self.demand = self.demand.with_group(g, sum);
+                if let Some(cell) = self.demand.groups.get_mut(g.index()) {
+                    *cell = add(*cell, counts);
+                }
             }
         }
         if !self.exits.is_empty() {
@@ -331,12 +332,10 @@ impl SiteNode {
                 let n = u32::try_from(to.len()).unwrap_or(u32::MAX);
                 downstream += (sum + n / 2) / n;
             }
-            let d = ApproachDemand {
-                exit_stopped: u16::try_from(stopped).unwrap_or(u16::MAX),
-                downstream: u16::try_from(downstream).unwrap_or(u16::MAX),
-                ..self.demand.group(id)
-            };
-            self.demand = self.demand.with_group(id, d);
+            if let Some(cell) = self.demand.groups.get_mut(id.index()) {
+                cell.exit_stopped = u16::try_from(stopped).unwrap_or(u16::MAX);
+                cell.downstream = u16::try_from(downstream).unwrap_or(u16::MAX);
+            }
         }
     }
 
