@@ -194,15 +194,17 @@ impl QuietLanes {
                 *e |= occupied;
             }
         }
-        for (k, lane) in self.lanes.iter().enumerate() {
-            let was = self.occupied_before.get(k).copied().unwrap_or(true);
-            let is = self.occupied.get(k).copied().unwrap_or(true);
-            let edge = self.edges.get(k).and_then(|&e| self.edge_occupied.get(e)).copied().unwrap_or(true);
-            let seen =
-                lane.loops.iter().chain(&lane.start_loops).any(|&d| before.get(d).copied().unwrap_or(true));
-            if was || is || seen {
+        for (((lane, &was), &is), &edge) in
+            self.lanes.iter().zip(&self.occupied_before).zip(&self.occupied).zip(&self.edges)
+        {
+            // A lane's loops are looked at only when it was empty after both steps.
+            if was
+                || is
+                || lane.loops.iter().chain(&lane.start_loops).any(|&d| before.get(d).copied().unwrap_or(true))
+            {
                 continue;
             }
+            let edge = self.edge_occupied.get(edge).copied().unwrap_or(true);
             // A vehicle on another lane of the edge may have driven in over a start loop and
             // changed lanes.
             let start: &[usize] = if edge { &[] } else { &lane.start_loops };
