@@ -63,8 +63,11 @@ impl Step<'_> {
     /// places further, so their cache misses overlap with this car's update instead of
     /// following it. A prefetch instruction, not a load: a load that misses holds up the
     /// retirement of everything after it until its line arrives, a prefetch does not.
+    ///
+    /// Without `OPEN` (a torus: a road's last cell leads back to its first) no car
+    /// leaves, and the loop has no exit checks.
     #[inline(never)]
-    pub(super) fn drive<const TURN: bool, const PREFETCH: bool>(
+    pub(super) fn drive<const TURN: bool, const PREFETCH: bool, const OPEN: bool>(
         &self,
         order: &[u32],
         cars: &mut [Car],
@@ -135,7 +138,7 @@ impl Step<'_> {
             let v = u32::from(car.speed);
             let (next, ahead) = if info.is_last() {
                 let n = self.next[cell as usize];
-                (n, if n == EXIT { FREE } else { cells[at(n)].occ })
+                (n, if OPEN && n == EXIT { FREE } else { cells[at(n)].occ })
             } else {
                 (cell + 1, cells[at(cell + 1)].occ)
             };
@@ -166,7 +169,7 @@ impl Step<'_> {
             let cross = frac >= max;
             let old = delta(cell, info, v == 0);
             let here_twin = twin(cell, info);
-            if cross & (next == EXIT) {
+            if OPEN && cross & (next == EXIT) {
                 cells[at(cell)].occ = FREE;
                 cells[at(here_twin)].occ = FREE;
                 zones[info.approach() as usize] -= old;
