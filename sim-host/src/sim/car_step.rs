@@ -9,7 +9,9 @@ use sotl_grid::config::SCALE;
 use sotl_grid::layout::EXIT;
 use sotl_grid::seed::{self, Pcg64Mcg};
 
-use super::{APPROACH_TABLE, CELL_BITS, CELL_MASK, CENTRE, Car, Cell, FREE, GONE, PAIR_TABLE, occupant};
+use super::{
+    APPROACH_TABLE, CACHED_TABLE, CELL_BITS, CELL_MASK, CENTRE, Car, Cell, FREE, GONE, PAIR_TABLE, occupant,
+};
 
 /// What the car update records besides the cars: the cars that left, the waits that ended.
 pub(super) struct Record<'a> {
@@ -80,8 +82,9 @@ impl Step<'_> {
         let (a, max, omega, d) = (self.a, SCALE, self.omega, self.approach_d);
         let mut sums = DriveSums::default();
         // Every table is a power of two long and indexed through `m`: one length check here
-        // instead of one per access (indices are below the table size anyway).
-        let n = cells.len();
+        // instead of one per access (indices are below the table size anyway). Without
+        // `PREFETCH` the length is `CACHED_TABLE`, so `m` is a constant of the code.
+        let n = if PREFETCH { cells.len() } else { CACHED_TABLE };
         let m = n - 1;
         let cells = &mut cells[..n];
         let pairs = &self.pairs[..PAIR_TABLE];

@@ -71,6 +71,11 @@ const PAIR_TABLE: usize = 1 << 15;
 /// Cell tables at least this long (8 bytes an entry: 512 KB, a quarter of this machine's L2)
 /// make the car update touch the cells of the cars ahead in the order first.
 const PREFETCH_CELLS: usize = 1 << 16;
+/// The length of the cell and twin tables of every grid whose tables would be shorter than
+/// [`PREFETCH_CELLS`]: padded to this one length, their index mask is a constant of the car
+/// update's code instead of a value it keeps in a register. The padding is never read, so it
+/// costs its allocation (512 KB for the two tables) and no cache line.
+const CACHED_TABLE: usize = PREFETCH_CELLS / 2;
 /// How many places ahead in the order the car update touches a car's cell (its record twice
 /// as far ahead): far enough to cover a miss to the last-level cache, near enough that the
 /// touched lines are still there.
@@ -202,8 +207,10 @@ impl<C: SignalControl> Sim<C> {
         } else {
             Vec::new()
         };
-        // One spare entry past the last cell, rounded up to a power of two.
-        let table = (layout.cells() + 1).next_power_of_two();
+        // One spare entry past the last cell, rounded up to a power of two (and, below
+        // `PREFETCH_CELLS`, up to `CACHED_TABLE`).
+        let table = used_table(layout.cells());
+        let table = if table < PREFETCH_CELLS { CACHED_TABLE } else { table };
         let mut sim = Sim {
             cells: {
                 let mut cells: Vec<Cell> = layout.info.iter().map(|&info| Cell { info, occ: FREE }).collect();
@@ -387,6 +394,7 @@ impl<C: SignalControl> Sim<C> {
     /// The car procedure for every car, in this tick's order; then the tick's sums.
     fn move_cars(&mut self) -> TickSums {
         let ahead = if self.cells.len() >= PREFETCH_CELLS { PREFETCH_AHEAD } else { 0 };
+        debug_assert!(ahead > 0 || self.cells.len() == CACHED_TABLE);
         let step = Step {
             next: &self.layout.next,
             twin: &self.twin,
@@ -513,12 +521,14 @@ impl<C: SignalControl> Sim<C> {
     /// approach its zone counts and its light.
     #[must_use]
     pub fn working_set_bytes(&self) -> usize {
-        let cells = self.cells.len() * size_of::<Cell>() + self.layout.next.len() * size_of::<u32>();
+        // The padding of the tables past `used_table` is never touched.
+        let table = used_table(self.layout.cells());
+        let cells = table * size_of::<Cell>() + self.layout.next.len() * size_of::<u32>();
         // Small grids read the twin table, large ones the pairs (see `car_step::Step`).
         let pairs = if self.cells.len() >= PREFETCH_CELLS {
             self.layout.intersections.len() * size_of::<u32>()
         } else {
-            self.twin.len() * size_of::<u64>()
+            table * size_of::<u64>()
         };
         let cars = self.cars.len() * (size_of::<Car>() + size_of::<u32>());
         let approaches = (self.layout.approaches.len() + 1) * (size_of::<u64>() + size_of::<u8>());
@@ -536,6 +546,12 @@ impl<C: SignalControl> Sim<C> {
         self.cells[cell as usize].occ = entry;
         self.cells[self.layout.twin[cell as usize] as usize].occ = entry;
     }
+}
+
+/// The cell table's length a grid of `cells` cells needs: one spare entry past the last cell,
+/// rounded up to a power of two.
+fn used_table(cells: usize) -> usize {
+    (cells + 1).next_power_of_two()
 }
 
 /// An approach distance covering every zone cell (zone distances saturate at this value).
