@@ -168,7 +168,8 @@ impl Step<'_> {
                 *w += 1;
             }
             car.speed = speed as u16;
-            car.wait = select_unpredictable(stopped, car.wait.saturating_add(1), 0);
+            // A wait grows by one a tick, so it cannot reach 2³² within any run (4·10⁹ ticks).
+            car.wait = select_unpredictable(stopped, car.wait.wrapping_add(1), 0);
             let cross = frac >= max;
             let old = delta(cell, info, v == 0);
             let here_twin = twin(cell, info);

@@ -411,18 +411,18 @@ impl<C: SignalControl> Sim<C> {
         let record = Record { gone: &mut gone, waits: &mut self.waits };
         let (order, cars, cells, zones, rng) =
             (&self.order, &mut self.cars, &mut self.cells, &mut self.zones, &mut self.turn_rng);
+        // Large grids keep the exit checks on the torus too: there the loop without them
+        // compiled to more instructions a car (callgrind), not fewer.
         let open = self.config.grid.boundary == Boundary::Open;
         let drive = match (self.p_turn > 0, ahead > 0, open) {
             (false, false, false) => {
                 step.drive::<false, false, false>(order, cars, cells, zones, rng, record)
             }
             (false, false, true) => step.drive::<false, false, true>(order, cars, cells, zones, rng, record),
-            (false, true, false) => step.drive::<false, true, false>(order, cars, cells, zones, rng, record),
-            (false, true, true) => step.drive::<false, true, true>(order, cars, cells, zones, rng, record),
+            (false, true, _) => step.drive::<false, true, true>(order, cars, cells, zones, rng, record),
             (true, false, false) => step.drive::<true, false, false>(order, cars, cells, zones, rng, record),
             (true, false, true) => step.drive::<true, false, true>(order, cars, cells, zones, rng, record),
-            (true, true, false) => step.drive::<true, true, false>(order, cars, cells, zones, rng, record),
-            (true, true, true) => step.drive::<true, true, true>(order, cars, cells, zones, rng, record),
+            (true, true, _) => step.drive::<true, true, true>(order, cars, cells, zones, rng, record),
         };
         let left = u32::try_from(gone.len()).unwrap_or(u32::MAX);
         if !gone.is_empty() {
