@@ -43,7 +43,7 @@ use crate::phase_control::next_phase::next_phase;
 use crate::phase_control::phase_cycle::{CycleError, PhaseCycle};
 use crate::phase_control::phase_sotl::PhaseSotl;
 use crate::phase_control::phase_timing::{PhaseLamps, PhaseState, PhaseTiming};
-use crate::phase_control::program::PhaseProgram;
+use crate::phase_control::program::{PhaseProgram, minus};
 use crate::phase_control::site_demand::SiteDemand;
 use crate::phase_control::waiting_demand::{WaitingDemand, phase};
 use crate::site::{GroupSet, Indication, Intersection, PhaseId, PhaseOrder, SiteError};
@@ -130,6 +130,8 @@ pub struct PhaseController<const G: usize = 32, const P: usize = 16> {
     red_clock: RedClock<P>,
     /// The compared methods' readings, rewritten in place on each tick they decide.
     readings: MethodReadings<P>,
+    /// What `readings` was last filled from.
+    read_from: compared_readings::ReadFrom<G>,
 }
 
 impl<const G: usize, const P: usize> PhaseController<G, P> {
@@ -171,6 +173,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         last_green: PhaseId(0),
         red_clock: RedClock::new(),
         readings: MethodReadings::empty(0, 0),
+        read_from: compared_readings::ReadFrom::NOTHING,
     };
 
     /// [`new`](Self::new) written in place: the program and timing are built in `self` (no
@@ -252,6 +255,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         self.last_green = PhaseId(0);
         self.red_clock = RedClock::new();
         self.readings = MethodReadings::empty(0, 0);
+        self.read_from = compared_readings::ReadFrom::NOTHING;
         self.take_over(start);
         Ok(())
     }
@@ -346,7 +350,9 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
     }
 
     /// [`step`](Self::step) with the lamps written into `lamps` in place (a board's lamp
-    /// queue slot), not returned.
+    /// queue slot), not returned. Out of line: inlined into a node's tick it costs more
+    /// instructions per tick.
+    #[inline(never)]
     pub fn step_into(&mut self, now: Instant, demand: &SiteDemand<G>, lamps: &mut PhaseLamps<G>) {
         self.ended = None;
         if self.clearing {
@@ -408,14 +414,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         if !self.timing.clear() {
             return None;
         }
-        Self::fill_readings(
-            &mut self.readings,
-            &self.timing,
-            self.calls,
-            &self.red_clock,
-            demand,
-            self.last_green,
-        );
+        self.fill_readings(demand, self.last_green);
         let PhaseRule::Sotl2012(rule) = &mut self.rule else {
             self.holding = false;
             return None;
@@ -425,17 +424,17 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
         Some(self.timing.bring_in_after_clear(phase(k)))
     }
 
-    /// Latches this tick's presses and clears the calls of groups that walk now.
+    /// Latches this tick's presses and clears the calls of groups that walk now (only a
+    /// pedestrian group has a call or a walk: the calls alone are looked at).
     fn serve_calls(&mut self, pressed: GroupSet) {
-        let walking = self
-            .timing
-            .signals()
+        let pedestrians = self.timing.program().pedestrians();
+        let calls = GroupSet::from_bits(self.calls.bits() | (pressed.bits() & pedestrians.bits()));
+        let signals = self.timing.signals();
+        let walking = calls
             .iter()
-            .enumerate()
-            .filter(|(_, s)| s.shown() == Indication::Walk)
-            .fold(0u64, |bits, (i, _)| bits | 1u64.checked_shl(u32::try_from(i).unwrap_or(64)).unwrap_or(0));
-        let pedestrians = self.timing.program().pedestrians().bits();
-        self.calls = GroupSet::from_bits((self.calls.bits() | (pressed.bits() & pedestrians)) & !walking);
+            .filter(|g| signals.get(g.index()).is_some_and(|s| s.shown() == Indication::Walk))
+            .fold(GroupSet::EMPTY, |set, g| set.with(g).unwrap_or(set));
+        self.calls = minus(calls, walking);
     }
 
     /// The next phase, and why, when the green of `green`, `φ` ticks old, must end now.
@@ -518,14 +517,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                 .map(|next| (next, reason))
             }
             PhaseRule::Sotl2012(_) | PhaseRule::MaxPressure | PhaseRule::Actuated(_) => {
-                Self::fill_readings(
-                    &mut self.readings,
-                    &self.timing,
-                    self.calls,
-                    &self.red_clock,
-                    demand,
-                    green,
-                );
+                self.fill_readings(demand, green);
                 let r = &self.readings;
                 let choice = match &mut self.rule {
                     PhaseRule::Sotl2012(rule) => rule.decide(&self.params, r, phi, may_decide),
@@ -533,6 +525,8 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
                     PhaseRule::Actuated(rule) => rule.decide(&self.params, r, phi, may_decide),
                     PhaseRule::FixedTime(_) | PhaseRule::Sotl(_) | PhaseRule::CutOff => Choice::Hold,
                 };
+                // Read again: writing the table took the controller.
+                let waiting = WaitingDemand::new(self.timing.program(), demand, self.calls, green);
                 let capped_next = || next_phase(order, green, count, |k| waiting.has_demand(k), |_| 0);
                 match choice {
                     Choice::Serve(k) => Some((phase(k), Termination::MethodRule)),

@@ -45,6 +45,7 @@ use sotl_node::ControlError;
 mod beyond;
 mod beyond_loops;
 mod car_step;
+mod gridlock;
 mod inspect;
 
 use beyond::Beyond;
@@ -158,6 +159,16 @@ pub struct Sim<C: SignalControl> {
     /// Completed waits by length (a car's `wait_time` when it moves again), for the tail of the
     /// wait distribution; index 0 unused.
     waits: Vec<u64>,
+    /// Whether a frozen grid is stepped without the car procedure ([`Sim::skip_gridlock`]).
+    skip_gridlock: bool,
+    /// The tick from which the grid is frozen and so stepped (see `gridlock.rs`).
+    frozen_since: Option<u32>,
+    /// Per car id: stuck for good (see `gridlock.rs`); empty until looked for.
+    stuck: Vec<bool>,
+    /// How many entries of `stuck` are set.
+    stuck_count: usize,
+    /// This tick's order without the stuck cars (reused buffer).
+    free_order: Vec<u32>,
 }
 
 impl<C: SignalControl> Sim<C> {
@@ -255,6 +266,11 @@ impl<C: SignalControl> Sim<C> {
             beyond,
             beyond_loops,
             waits: vec![0; config.ticks as usize + 2],
+            skip_gridlock: false,
+            frozen_since: None,
+            stuck: Vec::new(),
+            stuck_count: 0,
+            free_order: Vec::new(),
             p_turn: seed::threshold(config.grid.p_turn),
             turn_keep: (config.grid.turn_keep * f64::from(SCALE)).round() as u32,
             layout,
@@ -293,6 +309,9 @@ impl<C: SignalControl> Sim<C> {
     /// [`SimError::Host`] when the controller side fails or returns lamps for the wrong
     /// number of intersections.
     pub fn step(&mut self) -> Result<TickMetrics, SimError> {
+        if self.frozen_since.is_some() {
+            return Ok(self.frozen_step());
+        }
         let now = Instant(self.tick);
         if let Some(every) = self.config.reset_every
             && self.tick > 0
@@ -328,6 +347,11 @@ impl<C: SignalControl> Sim<C> {
         let entered = self.inflow();
         let metrics = sums.finish(self.tick, self.car_count(), entered);
         self.tick += 1;
+        if self.skip_gridlock && sums.speed == 0 && self.is_frozen() {
+            self.frozen_since = Some(self.tick);
+        } else if self.stuck_search_due(sums.stopped) {
+            self.find_stuck();
+        }
         Ok(metrics)
     }
 
@@ -393,6 +417,10 @@ impl<C: SignalControl> Sim<C> {
 
     /// The car procedure for every car, in this tick's order; then the tick's sums.
     fn move_cars(&mut self) -> TickSums {
+        let stuck = self.stuck_count > 0;
+        if stuck {
+            self.order_of_the_free();
+        }
         let ahead = if self.cells.len() >= PREFETCH_CELLS { PREFETCH_AHEAD } else { 0 };
         debug_assert!(ahead > 0 || self.cells.len() == CACHED_TABLE);
         let step = Step {
@@ -409,12 +437,13 @@ impl<C: SignalControl> Sim<C> {
         };
         let mut gone = std::mem::take(&mut self.gone);
         let record = Record { gone: &mut gone, waits: &mut self.waits };
-        let (order, cars, cells, zones, rng) =
-            (&self.order, &mut self.cars, &mut self.cells, &mut self.zones, &mut self.turn_rng);
+        let order = if stuck { &self.free_order } else { &self.order };
+        let (cars, cells, zones, rng) =
+            (&mut self.cars, &mut self.cells, &mut self.zones, &mut self.turn_rng);
         // Large grids keep the exit checks on the torus too: there the loop without them
         // compiled to more instructions a car (callgrind), not fewer.
         let open = self.config.grid.boundary == Boundary::Open;
-        let drive = match (self.p_turn > 0, ahead > 0, open) {
+        let mut drive = match (self.p_turn > 0, ahead > 0, open) {
             (false, false, false) => {
                 step.drive::<false, false, false>(order, cars, cells, zones, rng, record)
             }
@@ -424,6 +453,9 @@ impl<C: SignalControl> Sim<C> {
             (true, false, true) => step.drive::<true, false, true>(order, cars, cells, zones, rng, record),
             (true, true, _) => step.drive::<true, true, true>(order, cars, cells, zones, rng, record),
         };
+        if stuck {
+            self.stuck_cars_wait(&mut drive);
+        }
         let left = u32::try_from(gone.len()).unwrap_or(u32::MAX);
         if !gone.is_empty() {
             // Largest index first, so each swap brings in a car still in the world.

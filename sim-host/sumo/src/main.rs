@@ -11,6 +11,7 @@ use sotl_sumo::figures;
 use sotl_sumo::network::Network;
 use sotl_sumo::one_way_grid::OneWayGrid;
 use sotl_sumo::results::{self, Row};
+use sotl_sumo::stepping::Backend;
 use sotl_sumo::sumo_home::SumoHome;
 use sotl_sumo::two_way_grid::TwoWayGrid;
 
@@ -48,6 +49,10 @@ struct Window {
     /// in-process virtual CAN bus, SiteDetectors and SiteLampState frames).
     #[arg(long, default_value = "direct")]
     bus: String,
+    /// How SUMO runs: tcp (a sumo process driven over TraCI) or libsumo (SUMO in this process,
+    /// one run after the other; needs a build with --features libsumo).
+    #[arg(long, default_value = "tcp")]
+    backend: String,
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
@@ -160,8 +165,8 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Benchmark (not a test): simulation steps per second with the project's controllers over
-    /// TraCI against SUMO's own controllers, on the same network and seed.
+    /// Benchmark (not a test): simulation steps per second with the project's controllers
+    /// against SUMO's own controllers, on the same network, seed and backend.
     Bench {
         #[command(flatten)]
         window: Window,
@@ -194,6 +199,7 @@ fn config(w: &Window, controller: ControllerChoice, seed: u64, out: PathBuf) -> 
         end: w.end,
         step_ms: step_ms(&w.step)?,
         bus: BusChoice::parse(&w.bus)?,
+        backend: Backend::parse(&w.backend)?,
         out,
         progress: true,
         event_log: None,
@@ -296,9 +302,9 @@ fn main() -> anyhow::Result<()> {
         Command::Summary { .. } | Command::Figures { .. } => {}
         Command::Bench { window, controllers } => {
             println!(
-                "| network | controller | steps | steps per wall second of stepping | steps per CPU second of stepping (both processes) | CPU s (both processes, whole run) |"
+                "| network | controller | backend | steps | steps per wall second of stepping | steps per CPU second of stepping (SUMO and sotl-sumo) | CPU s (SUMO and sotl-sumo, whole run) |"
             );
-            println!("|---|---|---|---|---|---|");
+            println!("|---|---|---|---|---|---|---|");
             for c in &controllers {
                 let c = ControllerChoice::parse(c)?;
                 let out = window.out.join(cosim::file_safe(&c.name()));
@@ -308,9 +314,10 @@ fn main() -> anyhow::Result<()> {
                 let report = cosim::run(&sumo, &cfg)?;
                 let cpu = cpu_time::of_process(None, true).saturating_sub(before).as_secs_f64();
                 println!(
-                    "| {} | {} | {} | {:.0} | {:.0} | {cpu:.2} |",
+                    "| {} | {} | {} | {} | {:.0} | {:.0} | {cpu:.2} |",
                     network_name(&window.net),
                     c.name(),
+                    cfg.backend.name(),
                     report.steps,
                     report.steps_per_second(),
                     report.steps_per_cpu_second()
