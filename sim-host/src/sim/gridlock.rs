@@ -155,7 +155,7 @@ impl<C: SignalControl> Sim<C> {
     /// The stuck cars' tick: one more tick of `wait_time` each, counted standing in `sums`.
     pub(super) fn stuck_cars_wait(&mut self, sums: &mut DriveSums) {
         for (car, _) in self.cars.iter_mut().zip(&self.stuck).filter(|(_, s)| **s) {
-            car.wait = car.wait.saturating_add(1);
+            car.wait = car.wait.wrapping_add(1);
             sums.stopped += 1;
             sums.wait += u64::from(car.wait);
         }
@@ -166,7 +166,7 @@ impl<C: SignalControl> Sim<C> {
     pub(super) fn frozen_step(&mut self) -> TickMetrics {
         let mut wait = 0;
         for car in &mut self.cars {
-            car.wait = car.wait.saturating_add(1);
+            car.wait = car.wait.wrapping_add(1);
             wait += u64::from(car.wait);
         }
         let cars = self.car_count();
