@@ -9,7 +9,9 @@ use sotl_grid::config::SCALE;
 use sotl_grid::layout::EXIT;
 use sotl_grid::seed::{self, Pcg64Mcg};
 
-use super::{APPROACH_TABLE, CELL_BITS, CELL_MASK, CENTRE, Car, Cell, FREE, GONE, PAIR_TABLE, occupant};
+use super::{
+    APPROACH_TABLE, CACHED_TABLE, CELL_BITS, CELL_MASK, CENTRE, Car, Cell, FREE, GONE, PAIR_TABLE, occupant,
+};
 
 /// What the car update records besides the cars: the cars that left, the waits that ended.
 pub(super) struct Record<'a> {
@@ -63,8 +65,11 @@ impl Step<'_> {
     /// places further, so their cache misses overlap with this car's update instead of
     /// following it. A prefetch instruction, not a load: a load that misses holds up the
     /// retirement of everything after it until its line arrives, a prefetch does not.
+    ///
+    /// Without `OPEN` (a torus: a road's last cell leads back to its first) no car
+    /// leaves, and the loop has no exit checks.
     #[inline(never)]
-    pub(super) fn drive<const TURN: bool, const PREFETCH: bool>(
+    pub(super) fn drive<const TURN: bool, const PREFETCH: bool, const OPEN: bool>(
         &self,
         order: &[u32],
         cars: &mut [Car],
@@ -77,8 +82,9 @@ impl Step<'_> {
         let (a, max, omega, d) = (self.a, SCALE, self.omega, self.approach_d);
         let mut sums = DriveSums::default();
         // Every table is a power of two long and indexed through `m`: one length check here
-        // instead of one per access (indices are below the table size anyway).
-        let n = cells.len();
+        // instead of one per access (indices are below the table size anyway). Without
+        // `PREFETCH` the length is `CACHED_TABLE`, so `m` is a constant of the code.
+        let n = if PREFETCH { cells.len() } else { CACHED_TABLE };
         let m = n - 1;
         let cells = &mut cells[..n];
         let pairs = &self.pairs[..PAIR_TABLE];
@@ -135,7 +141,7 @@ impl Step<'_> {
             let v = u32::from(car.speed);
             let (next, ahead) = if info.is_last() {
                 let n = self.next[cell as usize];
-                (n, if n == EXIT { FREE } else { cells[at(n)].occ })
+                (n, if OPEN && n == EXIT { FREE } else { cells[at(n)].occ })
             } else {
                 (cell + 1, cells[at(cell + 1)].occ)
             };
@@ -162,11 +168,12 @@ impl Step<'_> {
                 *w += 1;
             }
             car.speed = speed as u16;
-            car.wait = select_unpredictable(stopped, car.wait.saturating_add(1), 0);
+            // A wait grows by one a tick, so it cannot reach 2³² within any run (4·10⁹ ticks).
+            car.wait = select_unpredictable(stopped, car.wait.wrapping_add(1), 0);
             let cross = frac >= max;
             let old = delta(cell, info, v == 0);
             let here_twin = twin(cell, info);
-            if cross & (next == EXIT) {
+            if OPEN && cross & (next == EXIT) {
                 cells[at(cell)].occ = FREE;
                 cells[at(here_twin)].occ = FREE;
                 zones[info.approach() as usize] -= old;
