@@ -20,18 +20,28 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
     ///
     /// While the demand, the calls and the green phase are those the table was last filled
     /// from (most ticks: loops change state far less often than every tick), only each row's
-    /// red clock is rewritten.
+    /// red clock is rewritten. A loop front end's demand is known unchanged by its
+    /// [revision](SiteDemand::revision) alone, without comparing every group.
     pub(super) fn fill_readings(&mut self, demand: &SiteDemand<G>, green: PhaseId) {
         let from = &self.read_from;
-        let unchanged = from.green == Some(green) && from.calls == self.calls && from.demand == *demand;
-        if unchanged {
+        let same_demand = match (from.demand.revision, demand.revision) {
+            (Some(then), Some(now)) => then == now,
+            (None, None) => from.demand == *demand,
+            _ => false,
+        };
+        if same_demand && from.green == Some(green) && from.calls == self.calls {
             let count = self.readings.count;
             for (k, cell) in self.readings.phases.iter_mut().enumerate().take(count) {
                 cell.waited = self.red_clock.waited(k);
             }
             return;
         }
-        self.read_from = ReadFrom { demand: *demand, calls: self.calls, green: Some(green) };
+        if demand.revision.is_some() {
+            self.read_from.demand.revision = demand.revision;
+        } else {
+            self.read_from.demand = *demand;
+        }
+        (self.read_from.calls, self.read_from.green) = (self.calls, Some(green));
         let (r, timing, calls, red_clock) = (&mut self.readings, &self.timing, self.calls, &self.red_clock);
         let program = timing.program();
         let count = program.phase_count().min(P);
@@ -68,6 +78,7 @@ impl<const G: usize, const P: usize> PhaseController<G, P> {
 /// What a controller's readings table was last filled from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct ReadFrom<const G: usize> {
+    /// A numbered demand's revision alone (its counts are not copied), or a demand's counts.
     demand: SiteDemand<G>,
     calls: GroupSet,
     /// `None`: the table was not filled yet.
