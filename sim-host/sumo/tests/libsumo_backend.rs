@@ -7,6 +7,8 @@
 //!
 //! libsumo holds one simulation per process, so the tests take turns ([`LIBSUMO`]).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -20,27 +22,12 @@ use sotl_sumo::own_program::SumoType;
 use sotl_sumo::results::{self, Row};
 use sotl_sumo::stepping::Backend;
 use sotl_sumo::sumo_home::SumoHome;
+
+use common::{scratch, sumo};
 use sotl_sumo::two_way_grid::TwoWayGrid;
 
 /// One libsumo simulation per process: the tests run one at a time.
 static LIBSUMO: Mutex<()> = Mutex::new(());
-
-fn sumo(test: &str) -> Option<SumoHome> {
-    match SumoHome::from_venv() {
-        Ok(s) => Some(s),
-        Err(e) => {
-            eprintln!("\n*** SKIPPED {test}: {e} ***\n");
-            None
-        }
-    }
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sotl-sumo-libsumo-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    dir
-}
 
 fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))

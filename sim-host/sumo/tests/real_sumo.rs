@@ -2,6 +2,8 @@
 //! TraCI client, the sites built from real networks, and a short co-simulation. Each test says
 //! loudly that it was skipped when `.venv` has no SUMO.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use sotl_firmware::Method;
@@ -15,28 +17,13 @@ use sotl_sumo::own_program::SumoType;
 use sotl_sumo::site_from_program::LightSite;
 use sotl_sumo::stepping::Backend;
 use sotl_sumo::sumo_home::SumoHome;
+
+use common::{scratch, sumo};
 use sotl_sumo::sumo_process::SumoProcess;
 use sotl_sumo::traci::TraciError;
 use sotl_sumo::traci::quiet_lanes::{self, QuietLanes, WatchedLane};
 use sotl_sumo::traci::step_presence::{LoopGets, LoopRead};
 use sotl_sumo::two_way_grid::TwoWayGrid;
-
-fn sumo(test: &str) -> Option<SumoHome> {
-    match SumoHome::from_venv() {
-        Ok(s) => Some(s),
-        Err(e) => {
-            eprintln!("\n*** SKIPPED {test}: {e} ***\n");
-            None
-        }
-    }
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("sotl-sumo-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    dir
-}
 
 fn small_grid(sumo: &SumoHome, dir: &Path) -> (PathBuf, PathBuf) {
     let grid = OneWayGrid { size: 3, ..OneWayGrid::PAPER };
