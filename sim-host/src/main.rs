@@ -30,8 +30,8 @@ use sotl_sim::sweep::{
     CarsRange, SweepSpec, fraction_range, run_sweep, seed_range, write_csv, write_waits_csv,
 };
 use sotl_sim::{
-    Boundary, ConfigError, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, plot, run,
-    write_series,
+    Boundary, ConfigError, Detectors, Directions, Experiment, GridConfig, RunConfig, SCALE, local_control,
+    plot, run_with, write_series,
 };
 
 #[derive(Parser, Debug)]

@@ -108,7 +108,8 @@ fn rates(cfg: &RunConfig, repeats: u32) -> Result<(f64, String)> {
     let (mut wall_rates, mut cpu_rates) = (Vec::new(), Vec::new());
     for _ in 0..repeats.max(1) {
         let (start, cpu0) = (WallClock::now(), thread_cpu_ns());
-        let out = run(cfg, false)?;
+        // Every car of every tick: a rate of the car procedure, gridlocked cars included.
+        let out = run_with(cfg, local_control(cfg)?, false)?;
         let wall = start.elapsed().as_secs_f64();
         wall_rates.push(out.summary.car_steps as f64 / wall);
         if let (Some(c0), Some(c1)) = (cpu0, thread_cpu_ns()) {

@@ -23,7 +23,8 @@
 //!
 //! Only runs whose lights nobody watches skip this work ([`Sim::skip_gridlock`]): `run` and the
 //! sweeps; the live view, the animations, the event log, the bus runs (whose frames are their
-//! output) and `bench` step every car of every tick in full.
+//! output) and `bench`'s per-method rates step every car of every tick in full; `bench`'s full
+//! reproduction runs the sweeps as `sweep` does, so its car-steps count the skipped cars too.
 
 use sotl_grid::config::{Boundary, SCALE};
 use sotl_grid::control::SignalControl;
